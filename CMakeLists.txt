@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.20)
+project(particlebox VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Bit-for-bit reproducible arithmetic: no fused multiply-add contraction, no
+# fast-math. -O2 keeps -O3's vectoriser reordering out of the question.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(PARTICLEBOX_VALIDATE "Heavier run-time validation in core (finite values, overlap bound)" OFF)
+option(PARTICLEBOX_BUILD_RENDER "Build the OpenGL renderer (needs OSMesa)" ON)
+option(PARTICLEBOX_BUILD_TESTS "Build the doctest suites" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+add_subdirectory(core)
+if(PARTICLEBOX_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(app)
+
+if(PARTICLEBOX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,113 @@
+// particlebox bench: particle-steps per second on the built-in benchmark
+// scenes (the same `gas` and `pile` files the tests and the window use).
+#include "commands.hpp"
+#include "output_files.hpp"
+
+#include "core/scene_file.hpp"
+#include "core/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+namespace pb {
+
+namespace {
+
+std::string machine_description() {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    std::string line, model = "unknown CPU";
+    while (std::getline(cpuinfo, line))
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    return format("%s, %u hardware threads, g++ %s", model.c_str(), std::thread::hardware_concurrency(),
+                  __VERSION__);
+}
+
+struct BenchCase {
+    std::string label;
+    Scene scene;
+    int warmup_steps = 0;
+};
+
+// Gas at area fraction 0.1: the gas scene, the box sized for N.
+BenchCase gas_case(long n) {
+    Scene base = load_scene("gas");
+    const double r = base.particles.radius;
+    const double side = std::sqrt(double(n) * M_PI * r * r / 0.1);
+    BenchCase c;
+    c.label = format("gas N=%ld", n);
+    c.scene = load_scene("gas", {format("particles.count=%ld", n), format("box.width=%.17g", side),
+                                 format("box.height=%.17g", side), "particles.layout=\"random\""});
+    c.warmup_steps = 10;
+    return c;
+}
+
+// A pile: the pile scene's grid packed close (gaps of 5 % of r), so that it is
+// in contact within a few hundred steps; timed while it settles.
+BenchCase pile_case(long n) {
+    Scene base = load_scene("pile");
+    const double r = base.particles.radius;
+    const double side = 4.0 * r + 2.1 * r * std::ceil(std::sqrt(double(n)));
+    BenchCase c;
+    c.label = format("pile N=%ld", n);
+    c.scene = load_scene("pile", {format("particles.count=%ld", n), format("box.width=%.17g", side),
+                                  format("box.height=%.17g", side), "particles.layout=\"grid\"",
+                                  "particles.max_speed=0.0", "particles.max_omega=0.0"});
+    c.warmup_steps = 300;
+    return c;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+}  // namespace
+
+int bench_command(const BenchOptions& options) {
+    using Clock = std::chrono::steady_clock;
+    std::vector<BenchCase> cases;
+    for (long n : options.sizes) cases.push_back(gas_case(n));
+    if (options.pile_size > 0) cases.push_back(pile_case(options.pile_size));
+
+    const std::string machine = machine_description();
+    std::printf("# particlebox bench on %s\n# 1 thread, median of %d repeats of ~%.2g s each\n", machine.c_str(),
+                options.repeats, options.seconds);
+    std::printf("%-16s %12s %14s %14s %10s\n", "case", "particles", "p-steps/s", "ns/p-step", "contacts");
+    std::string csv = "case,particles,particle_steps_per_second,ns_per_particle_step,repeats,machine\n";
+    for (auto& c : cases) {
+        Simulation sim(c.scene);
+        for (int k = 0; k < c.warmup_steps; ++k) sim.step();
+        const double n = double(sim.state().size());
+        std::vector<double> rates;
+        for (int rep = 0; rep < options.repeats; ++rep) {
+            long steps = 0;
+            const auto start = Clock::now();
+            double elapsed = 0.0;
+            while (elapsed < options.seconds) {
+                sim.step();
+                ++steps;
+                if (steps % 8 == 0 || n > 50000)
+                    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+            }
+            rates.push_back(n * double(steps) / elapsed);
+        }
+        const double rate = median(rates);
+        std::printf("%-16s %12.0f %14.4g %14.1f %10zu\n", c.label.c_str(), n, rate, 1e9 / rate,
+                    sim.pair_contacts().size());
+        std::fflush(stdout);
+        csv += format("%s,%.0f,%.6g,%.3f,%d,\"%s\"\n", c.label.c_str(), n, rate, 1e9 / rate, options.repeats,
+                      machine.c_str());
+    }
+    if (!options.csv_path.empty()) write_file_atomic(options.csv_path, csv);
+    return 0;
+}
+
+}  // namespace pb

@@ -1,0 +1,137 @@
+#include "forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pb {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// v(h) for dv/dt = a - beta v with a and beta held fixed: exact, and equal to
+// v + a h when beta = 0. (1 - e^-z)/z is written with expm1 so small z loses nothing.
+inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double h) {
+    const double z = beta * h;
+    const double decay = std::exp(-z);
+    const double phi1 = z > 0.0 ? -std::expm1(-z) / z : 1.0;
+    return v * decay + a * (h * phi1);
+}
+}  // namespace
+
+double schiller_naumann_phi(double reynolds) {
+    return reynolds <= 1000.0 ? 1.0 + 0.15 * std::pow(reynolds, 0.687) : 0.44 * reynolds / 24.0;
+}
+
+void ForceModel::build(const Scene& scene, const State& s) {
+    const auto& fl = scene.fluid;
+    const std::size_t n = s.size();
+    gravity_ = scene.forces.gravity;
+    has_gravity_ = gravity_.squaredNorm() > 0.0;
+    const bool fluid = fl.density > 0.0;
+    drag_ = fluid ? fl.drag : DragModel::Off;
+    has_drag_ = drag_ != DragModel::Off;
+    has_lift_ = fluid && fl.lift == LiftModel::Magnus;
+    has_spin_drag_ = fluid && fl.spin_drag && fl.viscosity > 0.0;
+    lift_coefficient_max_ = fl.lift_coefficient_max;
+    const bool buoyancy = fluid && fl.buoyancy;
+    const bool added_mass = fluid && fl.added_mass;
+    uniform_gravity_ = !buoyancy && !added_mass;
+
+    gravity_accel_.assign(n, Vec2::Zero());
+    gravity_mass_.assign(n, 0.0);
+    quadratic_k_.assign(has_drag_ && drag_ == DragModel::Quadratic ? n : 0, 0.0);
+    stokes_rate_.assign(has_drag_ && drag_ == DragModel::SchillerNaumann ? n : 0, 0.0);
+    reynolds_per_speed_.assign(stokes_rate_.size(), 0.0);
+    lift_k_.assign(has_lift_ ? n : 0, 0.0);
+    diameter_.assign(has_lift_ ? n : 0, 0.0);
+    spin_decay_rate_.assign(has_spin_drag_ ? n : 0, 0.0);
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = s.radius[i], d = 2.0 * r, m = s.mass[i];
+        const double V = scene.volume(r), A = kPi * r * r;
+        const double displaced = fluid ? fl.density * V : 0.0;  // kg of fluid displaced
+        const double m_eff = m + (added_mass ? fl.added_mass_coefficient * displaced : 0.0);
+        gravity_mass_[i] = m - (buoyancy ? displaced : 0.0);
+        gravity_accel_[i] = gravity_ * (gravity_mass_[i] / m_eff);
+        if (!quadratic_k_.empty()) quadratic_k_[i] = fl.density * fl.drag_coefficient * A / (2.0 * m_eff);
+        if (!stokes_rate_.empty()) {
+            stokes_rate_[i] = 3.0 * kPi * fl.viscosity * d / m_eff;
+            reynolds_per_speed_[i] = fl.density * d / fl.viscosity;
+        }
+        if (has_lift_) {
+            lift_k_[i] = fl.density * A / (2.0 * m_eff);
+            diameter_[i] = d;
+        }
+        if (has_spin_drag_) spin_decay_rate_[i] = 8.0 * kPi * fl.viscosity * r * r * r * s.inv_inertia[i];
+    }
+}
+
+double ForceModel::drag_rate(std::size_t i, const Vec2& v) const {
+    switch (drag_) {
+        case DragModel::Quadratic: return quadratic_k_[i] * v.norm();
+        case DragModel::SchillerNaumann:
+            return stokes_rate_[i] * schiller_naumann_phi(reynolds_per_speed_[i] * v.norm());
+        case DragModel::Off: break;
+    }
+    return 0.0;
+}
+
+Vec2 ForceModel::other_acceleration(const State& s, std::size_t i, const Vec2& v) const {
+    Vec2 a = gravity_accel_[i];
+    if (has_lift_) {
+        // F_L = 1/2 rho_f A min(d|w|, C_L,max |v|) sign(w) (z x v): Rubinow-Keller
+        // pi r^3 rho_f w (z x v) while the spin ratio d|w|/|v| is below C_L,max.
+        const double w = s.omega[i];
+        const double lift = std::min(diameter_[i] * std::abs(w), lift_coefficient_max_ * v.norm());
+        const double sign = w > 0.0 ? 1.0 : (w < 0.0 ? -1.0 : 0.0);
+        a += (lift_k_[i] * lift * sign) * Vec2(-v.y(), v.x());
+    }
+    return a;
+}
+
+void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) const {
+    const Vec2 v = s.velocity[i];
+    Vec2 a = other_acceleration(s, i, v);
+    double beta = has_drag_ ? drag_rate(i, v) : 0.0;
+    if (midpoint) {
+        const Vec2 v_mid = exponential_update(v, a, beta, 0.5 * h);
+        a = other_acceleration(s, i, v_mid);
+        beta = has_drag_ ? drag_rate(i, v_mid) : 0.0;
+    }
+    s.velocity[i] = exponential_update(v, a, beta, h);
+}
+
+void ForceModel::kick(State& s, double h) const {
+    const std::size_t n = s.size();
+    if (!has_drag_ && !has_lift_) {
+        if (!has_gravity_) return;
+        if (uniform_gravity_) {
+            const Vec2 dv = gravity_ * h;
+            for (std::size_t i = 0; i < n; ++i) s.velocity[i] += dv;
+        } else {
+            for (std::size_t i = 0; i < n; ++i) s.velocity[i] += gravity_accel_[i] * h;
+        }
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) kick_one(s, i, h, false);
+}
+
+void ForceModel::kick_midpoint(State& s, double h) const {
+    // constant accelerations: the midpoint rule is the plain kick
+    if (!has_drag_ && !has_lift_) return kick(s, h);
+    for (std::size_t i = 0; i < s.size(); ++i) kick_one(s, i, h, true);
+}
+
+void ForceModel::spin_decay(State& s, double h) const {
+    if (!has_spin_drag_) return;
+    for (std::size_t i = 0; i < s.size(); ++i) s.omega[i] *= std::exp(-spin_decay_rate_[i] * h);
+}
+
+double ForceModel::potential_energy(const State& s) const {
+    if (!has_gravity_) return 0.0;
+    double pe = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) pe -= gravity_mass_[i] * gravity_.dot(s.position[i]);
+    return pe;
+}
+
+}  // namespace pb

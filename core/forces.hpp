@@ -1,0 +1,66 @@
+// The smooth forces of physics.md 5: gravity, buoyancy, added mass, drag
+// (quadratic or Schiller-Naumann), Magnus lift and spin drag. The fluid is at
+// rest, so the relative velocity is the particle velocity. Drag is integrated
+// with an exponential update, exact for linear drag (physics.md 7.1): stable
+// and free of sign flips at any dt.
+#pragma once
+
+#include "scene.hpp"
+#include "state.hpp"
+
+#include <vector>
+
+namespace pb {
+
+// Per-particle constants of the force model, derived once from the scene and
+// the radii and masses; rebuilt when either changes.
+class ForceModel {
+public:
+    void build(const Scene& scene, const State& state);
+
+    bool any_translational() const { return has_gravity_ || has_drag_ || has_lift_; }
+    bool has_gravity() const { return has_gravity_; }
+    bool has_drag() const { return has_drag_; }
+    bool has_lift() const { return has_lift_; }
+    bool has_spin_drag() const { return has_spin_drag_; }
+    bool changes_spin() const { return has_spin_drag_; }
+
+    // Velocity update over h with the drag rate frozen at the start (first order).
+    void kick(State& s, double h) const;
+    // Velocity update over h with the drag rate and lift taken at the midpoint
+    // of the kick (second order, for velocity Verlet).
+    void kick_midpoint(State& s, double h) const;
+    // Spin drag over h: exact exponential decay of omega (Stokes torque).
+    void spin_decay(State& s, double h) const;
+
+    // Acceleration from forces other than drag, and the drag rate beta
+    // (F_D = -m_eff beta v), for particle i at velocity v: exposed for tests.
+    Vec2 other_acceleration(const State& s, std::size_t i, const Vec2& v) const;
+    double drag_rate(std::size_t i, const Vec2& v) const;
+
+    // Potential energy of gravity (with buoyancy), J, zero at y = 0 for g along -y.
+    double potential_energy(const State& s) const;
+
+private:
+    void kick_one(State& s, std::size_t i, double h, bool midpoint) const;
+
+    bool has_gravity_ = false, has_drag_ = false, has_lift_ = false, has_spin_drag_ = false;
+    bool uniform_gravity_ = true;  // every particle feels exactly g (no buoyancy, no added mass)
+    DragModel drag_ = DragModel::Off;
+    Vec2 gravity_ = Vec2::Zero();
+    double lift_coefficient_max_ = 0.4;
+
+    std::vector<Vec2> gravity_accel_;     // (N x 2) m/s^2: (m - rho_f V) g / m_eff
+    std::vector<double> gravity_mass_;    // (N) kg: m - rho_f V (buoyancy), for the potential energy
+    std::vector<double> quadratic_k_;     // (N) 1/m: beta = k |v|, k = rho_f C_D A / (2 m_eff)
+    std::vector<double> stokes_rate_;     // (N) 1/s: 3 pi mu d / m_eff
+    std::vector<double> reynolds_per_speed_;  // (N) s/m: rho_f d / mu
+    std::vector<double> lift_k_;          // (N): rho_f A / (2 m_eff), with d for the spin ratio
+    std::vector<double> diameter_;        // (N) m
+    std::vector<double> spin_decay_rate_; // (N) 1/s: 8 pi mu r^3 / I
+};
+
+// Schiller-Naumann correction phi(Re) = C_D Re / 24 (physics.md 5.1).
+double schiller_naumann_phi(double reynolds);
+
+}  // namespace pb

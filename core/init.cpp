@@ -1,0 +1,222 @@
+#include "init.hpp"
+
+#include "rng.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+namespace pb {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+// Grid neighbours keep this much gap (relative), so no pair starts touching.
+constexpr double kGridGap = 1e-6;
+
+struct GridShape {
+    long max_cols = 0, max_rows = 0;
+    double margin = 0.0;  // centre distance kept from the walls, m
+};
+
+// Walls: centres at least one diameter from each wall (as the report); a
+// periodic box has no walls, the grid cells tile it.
+GridShape grid_shape(const Scene& scene, double r) {
+    GridShape g;
+    const double pitch = 2.0 * r * (1.0 + kGridGap);
+    if (scene.box.boundary == Boundary::Periodic) {
+        g.max_cols = static_cast<long>(std::floor(scene.box.width / pitch));
+        g.max_rows = static_cast<long>(std::floor(scene.box.height / pitch));
+    } else {
+        g.margin = 2.0 * r;
+        const double aw = scene.box.width - 2.0 * g.margin;
+        const double ah = scene.box.height - 2.0 * g.margin;
+        if (aw < 0.0 || ah < 0.0) return g;
+        g.max_cols = static_cast<long>(std::floor(aw / pitch)) + 1;
+        g.max_rows = static_cast<long>(std::floor(ah / pitch)) + 1;
+    }
+    return g;
+}
+
+std::vector<Vec2> grid_positions(const Scene& scene, long n, double r) {
+    const GridShape g = grid_shape(scene, r);
+    if (n > g.max_cols * g.max_rows) {
+        std::ostringstream msg;
+        msg << scene.source << ": particles.count = " << n << " does not fit the grid layout: at most "
+            << g.max_cols * g.max_rows << " particles of radius " << r << " m fit a " << scene.box.width
+            << " x " << scene.box.height << " m box (centres one diameter from the walls)";
+        throw SceneError(msg.str());
+    }
+    const double W = scene.box.width, H = scene.box.height;
+    long cols = static_cast<long>(std::ceil(std::sqrt(double(n) * W / H)));
+    cols = std::clamp(cols, 1L, g.max_cols);
+    long rows = (n + cols - 1) / cols;
+    if (rows > g.max_rows) {
+        rows = g.max_rows;
+        cols = (n + rows - 1) / rows;
+    }
+    std::vector<Vec2> out;
+    out.reserve(n);
+    for (long k = 0; k < n; ++k) {
+        const long col = k % cols, row = k / cols;
+        double x, y;
+        if (scene.box.boundary == Boundary::Periodic) {
+            x = (col + 0.5) * W / cols;
+            y = (row + 0.5) * H / rows;
+        } else {
+            const double aw = W - 2.0 * g.margin, ah = H - 2.0 * g.margin;
+            x = cols > 1 ? g.margin + aw * col / double(cols - 1) : 0.5 * W;
+            y = rows > 1 ? g.margin + ah * row / double(rows - 1) : 0.5 * H;
+        }
+        out.emplace_back(x, y);
+    }
+    return out;
+}
+
+// Random sequential placement without overlaps, checked on a cell grid.
+std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>& radii, Rng& rng) {
+    const double W = scene.box.width, H = scene.box.height;
+    const bool periodic = scene.box.boundary == Boundary::Periodic;
+    const double r_max = *std::max_element(radii.begin(), radii.end());
+    const double cell = 2.0 * r_max;
+    const long ncx = std::max(1L, static_cast<long>(W / cell));
+    const long ncy = std::max(1L, static_cast<long>(H / cell));
+    std::unordered_map<long, std::vector<int>> cells;
+    std::vector<Vec2> out;
+    out.reserve(radii.size());
+    auto cell_of = [&](double v, double L, long nc) {
+        return std::clamp(static_cast<long>(v / L * nc), 0L, nc - 1);
+    };
+    const long attempts_per_particle = 20000;
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+        const double r = radii[i];
+        bool placed = false;
+        for (long attempt = 0; attempt < attempts_per_particle && !placed; ++attempt) {
+            Vec2 x = periodic ? Vec2(rng.uniform(0.0, W), rng.uniform(0.0, H))
+                              : Vec2(rng.uniform(r, W - r), rng.uniform(r, H - r));
+            const long cx = cell_of(x.x(), W, ncx), cy = cell_of(x.y(), H, ncy);
+            bool free = true;
+            for (long dy = -1; dy <= 1 && free; ++dy)
+                for (long dx = -1; dx <= 1 && free; ++dx) {
+                    long nx = cx + dx, ny = cy + dy;
+                    if (periodic) {
+                        nx = (nx + ncx) % ncx;
+                        ny = (ny + ncy) % ncy;
+                    } else if (nx < 0 || ny < 0 || nx >= ncx || ny >= ncy) {
+                        continue;
+                    }
+                    auto it = cells.find(ny * ncx + nx);
+                    if (it == cells.end()) continue;
+                    for (int j : it->second) {
+                        Vec2 d = out[j] - x;
+                        if (periodic) {
+                            d.x() -= W * std::round(d.x() / W);
+                            d.y() -= H * std::round(d.y() / H);
+                        }
+                        const double sigma = r + radii[j];
+                        if (d.squaredNorm() < sigma * sigma * (1.0 + kGridGap)) {
+                            free = false;
+                            break;
+                        }
+                    }
+                }
+            if (free) {
+                cells[cy * ncx + cx].push_back(static_cast<int>(out.size()));
+                out.push_back(x);
+                placed = true;
+            }
+        }
+        if (!placed) {
+            double area = 0.0;
+            for (double rr : radii) area += 3.141592653589793 * rr * rr;
+            std::ostringstream msg;
+            msg << scene.source << ": particles.count = " << radii.size()
+                << " does not fit the random layout: placed " << i << " without overlaps, then gave up"
+                << " (area fraction " << area / (W * H)
+                << "; random placement jams near 0.5; use layout = \"grid\" or a larger box)";
+            throw SceneError(msg.str());
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+double particle_mass(const Scene& scene, double radius, double density) {
+    return density * scene.volume(radius);
+}
+
+long grid_capacity(const Scene& scene, double radius) {
+    const GridShape g = grid_shape(scene, radius);
+    return g.max_cols * g.max_rows;
+}
+
+State make_initial_state(const Scene& scene) {
+    State s;
+    const double kappa = scene.inertia_factor();
+    if (!scene.explicit_particles.empty()) {
+        for (const auto& p : scene.explicit_particles) {
+            const double r = p.radius > 0.0 ? p.radius : scene.particles.radius;
+            const double rho = p.density > 0.0 ? p.density : scene.particles.density;
+            const double m = p.mass > 0.0 ? p.mass : particle_mass(scene, r, rho);
+            s.add(Vec2(p.x, p.y), Vec2(p.vx, p.vy), r, m, kappa, p.angle, p.omega);
+        }
+        return s;
+    }
+
+    const auto& pp = scene.particles;
+    Rng rng(pp.seed);
+    const long n = pp.count;
+    std::vector<double> radii(n, pp.radius);
+    const bool spread = pp.radius_min > 0.0 && pp.radius_max > 0.0;
+    if (spread)
+        for (auto& r : radii) r = rng.uniform(pp.radius_min, pp.radius_max);
+    const double r_max = *std::max_element(radii.begin(), radii.end());
+
+    const std::vector<Vec2> positions =
+        pp.layout == Layout::Grid ? grid_positions(scene, n, r_max) : random_positions(scene, radii, rng);
+
+    std::vector<Vec2> velocities(n);
+    std::vector<double> spins(n);
+    if (pp.velocity_distribution == VelocityDistribution::Uniform) {
+        // the report's start: speed uniform in [0, max], direction uniform
+        for (long i = 0; i < n; ++i) {
+            const double speed = rng.uniform(0.0, pp.max_speed);
+            const double theta = rng.uniform(0.0, kTwoPi);
+            velocities[i] = speed * Vec2(std::cos(theta), std::sin(theta));
+            spins[i] = rng.uniform(-pp.max_omega, pp.max_omega);
+        }
+    } else {
+        // Maxwellian components, zero total momentum, scaled to the asked mean speed
+        for (long i = 0; i < n; ++i) {
+            const double vx = rng.normal();
+            const double vy = rng.normal();
+            velocities[i] = Vec2(vx, vy);
+            spins[i] = rng.uniform(-pp.max_omega, pp.max_omega);
+        }
+        if (n >= 2) {
+            Vec2 momentum = Vec2::Zero();
+            double total_mass = 0.0;
+            for (long i = 0; i < n; ++i) {
+                const double m = particle_mass(scene, radii[i], pp.density);
+                momentum += m * velocities[i];
+                total_mass += m;
+            }
+            const Vec2 drift = momentum / total_mass;
+            for (auto& v : velocities) v -= drift;
+        }
+        double mean_speed = 0.0;
+        for (const auto& v : velocities) mean_speed += v.norm();
+        mean_speed /= double(n);
+        const double scale = mean_speed > 0.0 ? pp.max_speed / mean_speed : 0.0;
+        for (auto& v : velocities) v *= scale;
+    }
+
+    for (long i = 0; i < n; ++i)
+        s.add(positions[i], velocities[i], radii[i], particle_mass(scene, radii[i], pp.density), kappa,
+              0.0, spins[i]);
+    return s;
+}
+
+}  // namespace pb

@@ -1,0 +1,62 @@
+#include "metrics.hpp"
+
+#include <cmath>
+
+namespace pb {
+
+double mean_speed(const State& s) {
+    if (s.size() == 0) return 0.0;
+    double sum = 0.0;
+    for (const auto& v : s.velocity) sum += v.norm();
+    return sum / double(s.size());
+}
+
+Energies kinetic_energy(const State& s) {
+    Energies e;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        e.translational += 0.5 * s.mass[i] * s.velocity[i].squaredNorm();
+        e.rotational += 0.5 * s.inertia[i] * s.omega[i] * s.omega[i];
+    }
+    return e;
+}
+
+Vec2 total_momentum(const State& s) {
+    Vec2 p = Vec2::Zero();
+    for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.velocity[i];
+    return p;
+}
+
+double angular_momentum(const State& s) {
+    double L = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const Vec2& x = s.position[i];
+        const Vec2& v = s.velocity[i];
+        L += s.inertia[i] * s.omega[i] + s.mass[i] * (x.x() * v.y() - x.y() * v.x());
+    }
+    return L;
+}
+
+void TauTracker::start(double t0, double u_initial) {
+    u_initial_ = u_initial;
+    t_prev_ = t0;
+    ubar_prev_ = 1.0;
+    tau_.reset();
+}
+
+bool TauTracker::update(double t, double u_avg) {
+    if (!defined() || tau_) return false;
+    const double ubar = u_avg / u_initial_;
+    bool crossed = false;
+    if (ubar <= threshold_) {
+        // linear interpolation between the two steps that bracket the crossing
+        const double drop = ubar_prev_ - ubar;
+        const double frac = drop > 0.0 ? (ubar_prev_ - threshold_) / drop : 1.0;
+        tau_ = t_prev_ + frac * (t - t_prev_);
+        crossed = true;
+    }
+    t_prev_ = t;
+    ubar_prev_ = ubar;
+    return crossed;
+}
+
+}  // namespace pb

@@ -1,0 +1,62 @@
+// What a run measures (physics.md 1): the mean speed U = (1/N) sum |v_i|, the
+// ratio Ubar = U / U(0), kinetic energies, and tau, the first time Ubar <= 0.2,
+// interpolated linearly between the two steps that bracket it.
+#pragma once
+
+#include "state.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace pb {
+
+struct Energies {
+    double translational = 0.0;  // J, sum 1/2 m |v|^2
+    double rotational = 0.0;     // J, sum 1/2 I omega^2
+    double total() const { return translational + rotational; }
+};
+
+double mean_speed(const State& s);  // m/s
+Energies kinetic_energy(const State& s);
+Vec2 total_momentum(const State& s);  // kg m/s
+// Total angular momentum about the origin, sum I w + m (x cross v), kg m^2/s.
+double angular_momentum(const State& s);
+
+// One row of timeseries.csv.
+struct Sample {
+    double t = 0.0;             // s
+    std::optional<double> ubar; // empty when U(0) = 0 (Ubar undefined)
+    double u_avg = 0.0;         // m/s
+    Energies kinetic;
+    double potential = 0.0;     // J, gravity (with buoyancy)
+    std::int64_t collisions = 0;  // pair impacts so far
+    std::int64_t wall_hits = 0;   // wall impacts so far
+    double max_overlap = 0.0;   // largest overlap in the interval, relative to the smaller radius
+};
+
+// Watches Ubar step by step and records the first crossing of the threshold.
+class TauTracker {
+public:
+    explicit TauTracker(double threshold = 0.2) : threshold_(threshold) {}
+    // U(0); Ubar is undefined (and tau never reached) when it is zero.
+    void start(double t0, double u_initial);
+    // Ubar at the end of a step; returns true on the step that crosses.
+    bool update(double t, double u_avg);
+    bool defined() const { return u_initial_ > 0.0; }
+    bool reached() const { return tau_.has_value(); }
+    std::optional<double> tau() const { return tau_; }
+    double u_initial() const { return u_initial_; }
+    std::optional<double> ubar(double u_avg) const {
+        if (!defined()) return std::nullopt;
+        return u_avg / u_initial_;
+    }
+    double threshold() const { return threshold_; }
+
+private:
+    double threshold_;
+    double u_initial_ = 0.0;
+    double t_prev_ = 0.0, ubar_prev_ = 1.0;
+    std::optional<double> tau_;
+};
+
+}  // namespace pb

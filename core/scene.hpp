@@ -1,0 +1,179 @@
+// The parameters of a simulation: what a scene file says, with every default.
+// Nothing here changes during a step. SI units throughout. The TOML keys are
+// the field names (see assets/scenes/README.md for the full list).
+#pragma once
+
+#include "state.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pb {
+
+// Bad input: one line that names the file, the key or line, what was wrong and
+// what is accepted. The command line turns it into exit code 2.
+struct SceneError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+enum class Boundary { Walls, Periodic };
+enum class WallModel { Crowe, Report };        // Report: the seed's rule (physics.md 3.3)
+enum class Shape { Sphere, Disk };             // I = 2/5 m r^2 | 1/2 m r^2
+enum class Layout { Grid, Random };
+enum class VelocityDistribution { Uniform, Maxwell };
+enum class CollisionModel { Crowe, ReportOriginal };  // ReportOriginal: the seed's eq. 2
+enum class DragModel { Off, Quadratic, SchillerNaumann };
+enum class LiftModel { Off, Magnus };
+enum class Integrator { Euler, SymplecticEuler, VelocityVerlet, EventDriven };
+
+// One [[particle]] entry of a scene file.
+struct ExplicitParticle {
+    double x = 0.0, y = 0.0;        // m
+    double vx = 0.0, vy = 0.0;      // m/s
+    double omega = 0.0;             // rad/s
+    double angle = 0.0;             // rad
+    double radius = 0.0;            // m (0: particles.radius)
+    double density = 0.0;           // kg/m^3 (0: particles.density)
+    double mass = 0.0;              // kg (0: from density and shape)
+};
+
+struct BoxParams {
+    double width = 0.8;   // m
+    double height = 0.8;  // m
+    Boundary boundary = Boundary::Walls;
+    WallModel wall_model = WallModel::Crowe;
+};
+
+struct ParticleParams {
+    int count = 35;
+    double radius = 0.02;      // m
+    double radius_min = 0.0;   // m; radius_min and radius_max both > 0: uniform spread
+    double radius_max = 0.0;   // m
+    double density = 2500.0;   // kg/m^3
+    Shape shape = Shape::Sphere;
+    Layout layout = Layout::Grid;
+    VelocityDistribution velocity_distribution = VelocityDistribution::Uniform;
+    double max_speed = 0.1;    // m/s (uniform: speeds in [0, max]; maxwell: mean speed)
+    double max_omega = 0.5;    // rad/s, spins uniform in [-max, max]
+    std::uint64_t seed = 1;
+};
+
+struct CollisionParams {
+    double restitution = 0.8;       // e, particle-particle
+    double friction = 0.5;          // f, particle-particle
+    double wall_restitution = 0.8;  // e_w
+    double wall_friction = 0.5;     // f_w
+    CollisionModel model = CollisionModel::Crowe;
+    // Normal impacts slower than this are perfectly inelastic, so resting
+    // contacts under gravity do not jitter (physics.md 7.3). Negative: automatic,
+    // 4 |g| dt (0 without gravity).
+    double rest_velocity = -1.0;    // m/s
+    int iterations = 10;            // velocity passes over the contacts per step (Gauss-Seidel)
+    int position_iterations = 4;    // overlap-removal passes per step
+    double allowed_overlap = 1e-4;  // fraction of the smaller radius left unremoved (keeps resting contacts detected)
+};
+
+struct FluidParams {
+    std::string preset = "none";    // none | air | water | glycerol | corn-syrup | molasses
+    double density = 0.0;           // kg/m^3
+    double viscosity = 0.0;         // Pa s
+    DragModel drag = DragModel::Off;
+    double drag_coefficient = 0.5;  // C_D for "quadratic"
+    bool buoyancy = false;
+    bool added_mass = false;
+    double added_mass_coefficient = 0.5;  // C_A, 1/2 for a sphere
+    LiftModel lift = LiftModel::Off;
+    double lift_coefficient_max = 0.4;    // C_L = min(spin ratio, this) (physics.md 5.4)
+    bool spin_drag = false;
+};
+
+struct ForceParams {
+    Vec2 gravity = Vec2(0.0, 0.0);  // m/s^2
+};
+
+struct IntegratorParams {
+    Integrator method = Integrator::SymplecticEuler;
+    double dt = 1e-4;     // s
+    int substeps = 1;     // steps of dt/substeps per step
+};
+
+struct RunParams {
+    double t_max = 300.0;          // s of simulated time
+    double stop_at_ubar = 0.2;     // stop once Ubar reaches this (0: never stop early)
+    double output_interval = 0.01; // s between timeseries rows
+    double tau_threshold = 0.2;    // Ubar level that defines tau
+};
+
+struct Scene {
+    std::string name = "untitled";
+    std::string description;
+    std::string source;  // file the scene came from (for messages); empty if built in code
+
+    BoxParams box;
+    ParticleParams particles;
+    std::vector<ExplicitParticle> explicit_particles;  // [[particle]]: replaces generated ones
+    CollisionParams collision;
+    FluidParams fluid;
+    ForceParams forces;
+    IntegratorParams integrator;
+    RunParams run;
+
+    // Moment of inertia factor kappa in I = kappa m r^2.
+    double inertia_factor() const { return particles.shape == Shape::Disk ? 0.5 : 0.4; }
+    // Volume of a particle of radius r: sphere 4/3 pi r^3; a disk is a cylinder
+    // of length 2r seen end-on (2 pi r^3).
+    double volume(double r) const;
+    // The step the integrator takes: dt / substeps.
+    double step_dt() const { return integrator.dt / integrator.substeps; }
+    // The threshold below which normal impacts are perfectly inelastic.
+    double resolved_rest_velocity() const;
+    bool has_fluid() const { return fluid.density > 0.0; }
+};
+
+// A fluid of physics.md 6.1 (about 20 C, 1 atm).
+struct FluidPreset {
+    const char* name;
+    double density;    // kg/m^3
+    double viscosity;  // Pa s
+};
+const std::vector<FluidPreset>& fluid_presets();
+std::optional<FluidPreset> find_fluid_preset(const std::string& name);
+
+// Enum <-> the strings scene files use: one table per enum, in scene.cpp.
+template <class E>
+struct EnumName {
+    const char* name;
+    E value;
+};
+template <class E>
+const std::vector<EnumName<E>>& enum_names();
+
+template <class E>
+const char* to_string(E value) {
+    for (const auto& entry : enum_names<E>())
+        if (entry.value == value) return entry.name;
+    return "?";
+}
+
+template <class E>
+std::optional<E> enum_from_string(const std::string& name) {
+    for (const auto& entry : enum_names<E>())
+        if (name == entry.name) return entry.value;
+    return std::nullopt;
+}
+
+// "a | b | c": the accepted names, for error messages.
+template <class E>
+std::string enum_choices() {
+    std::string out;
+    for (const auto& entry : enum_names<E>()) {
+        if (!out.empty()) out += " | ";
+        out += entry.name;
+    }
+    return out;
+}
+
+}  // namespace pb

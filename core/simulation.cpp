@@ -1,0 +1,265 @@
+#include "simulation.hpp"
+
+#include "collision.hpp"
+#include "init.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pb {
+
+Vec2 wall_normal(int side) {
+    switch (side) {
+        case 0: return Vec2(-1.0, 0.0);
+        case 1: return Vec2(1.0, 0.0);
+        case 2: return Vec2(0.0, -1.0);
+        default: return Vec2(0.0, 1.0);
+    }
+}
+
+Simulation::Simulation(const Scene& scene) : Simulation(scene, make_initial_state(scene)) {}
+
+Simulation::Simulation(const Scene& scene, State state) : scene_(scene), state_(std::move(state)) {
+    angle_time_ = state_.time;
+    rebuild();
+}
+
+void Simulation::set_scene(const Scene& scene) {
+    sync_angles();
+    scene_ = scene;
+    rebuild();
+}
+
+const State& Simulation::state() const {
+    sync_angles();
+    return state_;
+}
+
+State& Simulation::edit_state() {
+    sync_angles();
+    return state_;
+}
+
+void Simulation::state_changed() {
+    angle_time_ = state_.time;
+    previous_pairs_.clear();
+    rebuild();
+}
+
+void Simulation::rebuild() {
+    forces_.build(scene_, state_);
+    const auto& c = scene_.collision;
+    const bool report_walls =
+        scene_.box.boundary == Boundary::Walls && scene_.box.wall_model == WallModel::Report;
+    const bool crowe_pairs = c.model == CollisionModel::Crowe;
+    rotation_active_ = (crowe_pairs && c.friction > 0.0) || forces_.changes_spin() || report_walls ||
+                       (scene_.box.boundary == Boundary::Walls && !report_walls && c.wall_friction > 0.0);
+    min_radius_ = state_.size() ? *std::min_element(state_.radius.begin(), state_.radius.end()) : 0.0;
+}
+
+void Simulation::sync_angles() const {
+    // Without anything that changes spins, angle(t) = angle(t0) + omega (t - t0):
+    // no per-step rotation work.
+    if (rotation_active_ || angle_time_ == state_.time) return;
+    const double elapsed = state_.time - angle_time_;
+    for (std::size_t i = 0; i < state_.size(); ++i) state_.angle[i] += state_.omega[i] * elapsed;
+    angle_time_ = state_.time;
+}
+
+void Simulation::step() {
+    for (int k = 0; k < scene_.integrator.substeps; ++k) substep();
+}
+
+void Simulation::substep() {
+    const double h = scene_.step_dt();
+    switch (scene_.integrator.method) {
+        case Integrator::Euler:  // forward Euler: move with the old velocity, then kick
+            drift(h);
+            forces_.kick(state_, h);
+            break;
+        case Integrator::VelocityVerlet:  // kick, drift, kick
+            forces_.kick_midpoint(state_, 0.5 * h);
+            drift(h);
+            forces_.kick_midpoint(state_, 0.5 * h);
+            break;
+        case Integrator::SymplecticEuler:
+        case Integrator::EventDriven:  // (event-driven stepping is not implemented yet)
+        default:
+            forces_.kick(state_, h);
+            drift(h);
+            break;
+    }
+    forces_.spin_decay(state_, h);
+    wrap_periodic();
+    find_contacts();
+    if (scene_.collision.model == CollisionModel::ReportOriginal) resolve_report_original_pairs();
+    resolve_velocities();
+    remove_overlaps();
+    state_.time += h;
+    ++state_.steps;
+}
+
+void Simulation::drift(double h) {
+    auto& s = state_;
+    const std::size_t n = s.size();
+    double max_speed2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        s.position[i] += s.velocity[i] * h;
+        max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
+    }
+    if (rotation_active_)
+        for (std::size_t i = 0; i < n; ++i) s.angle[i] += s.omega[i] * h;
+    // a particle that moves more than the smallest radius in one step can pass
+    // through another unseen (tunnelling): count such steps
+    if (max_speed2 * h * h > min_radius_ * min_radius_) ++counters_.fast_steps;
+}
+
+void Simulation::wrap_periodic() {
+    if (scene_.box.boundary != Boundary::Periodic) return;
+    const double W = scene_.box.width, H = scene_.box.height;
+    for (auto& x : state_.position) {
+        if (x.x() < 0.0 || x.x() >= W) x.x() -= W * std::floor(x.x() / W);
+        if (x.y() < 0.0 || x.y() >= H) x.y() -= H * std::floor(x.y() / H);
+        // floor can round a tiny negative up to exactly W
+        if (x.x() >= W) x.x() = 0.0;
+        if (x.y() >= H) x.y() = 0.0;
+    }
+}
+
+void Simulation::find_contacts() {
+    auto& s = state_;
+    finder_.find(s, scene_.box, pairs_, pair_search_);
+    walls_.clear();
+    double worst = 0.0;
+    for (const auto& c : pairs_)
+        worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
+    if (scene_.box.boundary == Boundary::Walls) {
+        const double W = scene_.box.width, H = scene_.box.height;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const double r = s.radius[i];
+            const Vec2& x = s.position[i];
+            const double depth[4] = {r - x.x(), x.x() - (W - r), r - x.y(), x.y() - (H - r)};
+            for (int side = 0; side < 4; ++side)
+                if (depth[side] > 0.0) {
+                    walls_.push_back({static_cast<std::int32_t>(i), side, depth[side], false});
+                    worst = std::max(worst, depth[side] / r);
+                }
+        }
+    }
+    counters_.max_overlap = std::max(counters_.max_overlap, worst);
+    counters_.interval_max_overlap = std::max(counters_.interval_max_overlap, worst);
+}
+
+void Simulation::resolve_velocities() {
+    auto& s = state_;
+    const auto& c = scene_.collision;
+    const double rest_velocity = scene_.resolved_rest_velocity();
+    const bool crowe_pairs = c.model == CollisionModel::Crowe;
+    const bool report_walls = scene_.box.wall_model == WallModel::Report;
+
+    if (report_walls) {
+        // the seed's rule acts once per step on every particle within r of a wall
+        for (auto& w : walls_) {
+            if (wall_normal(w.side).dot(s.velocity[w.i]) > 0.0) ++counters_.wall_hits;
+            collide_wall_report(s.velocity[w.i], s.omega[w.i], wall_normal(w.side), c.wall_restitution);
+        }
+    }
+
+    for (int pass = 0; pass < std::max(1, c.iterations); ++pass) {
+        bool any = false;
+        if (crowe_pairs) {
+            for (auto& p : pairs_) {
+                const int i = p.i, j = p.j;
+                const double approach = p.normal.dot(s.velocity[i] - s.velocity[j]);
+                const Impulse imp = collide_pair(s.velocity[i], s.omega[i], s.velocity[j], s.omega[j],
+                                                 p.normal, s.radius[i], s.radius[j], s.inv_mass[i],
+                                                 s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j],
+                                                 c.restitution, c.friction, rest_velocity);
+                if (!imp.applied) continue;
+                any = true;
+                if (!p.impact_counted && approach >= rest_velocity) {
+                    p.impact_counted = true;
+                    ++counters_.collisions;
+                }
+            }
+        }
+        if (!report_walls) {
+            for (auto& w : walls_) {
+                const Vec2 n = wall_normal(w.side);
+                const double approach = n.dot(s.velocity[w.i]);
+                const Impulse imp = collide_wall(s.velocity[w.i], s.omega[w.i], n, s.radius[w.i],
+                                                 s.inv_mass[w.i], s.inv_inertia[w.i], c.wall_restitution,
+                                                 c.wall_friction, rest_velocity);
+                if (!imp.applied) continue;
+                any = true;
+                if (!w.impact_counted && approach >= rest_velocity) {
+                    w.impact_counted = true;
+                    ++counters_.wall_hits;
+                }
+            }
+        }
+        if (!any) break;
+    }
+}
+
+void Simulation::resolve_report_original_pairs() {
+    // The seed's collision matrix: a pair is resolved once when it first
+    // overlaps, then ignored until it separates (physics.md 2.7).
+    auto& s = state_;
+    std::vector<std::uint64_t> current;
+    current.reserve(pairs_.size());
+    for (const auto& p : pairs_) {
+        const auto a = static_cast<std::uint32_t>(std::min(s.id[p.i], s.id[p.j]));
+        const auto b = static_cast<std::uint32_t>(std::max(s.id[p.i], s.id[p.j]));
+        const std::uint64_t key = (std::uint64_t(a) << 32) | b;
+        current.push_back(key);
+        if (std::binary_search(previous_pairs_.begin(), previous_pairs_.end(), key)) continue;
+        collide_pair_report_original(s.velocity[p.i], s.velocity[p.j], p.normal);
+        ++counters_.collisions;
+    }
+    std::sort(current.begin(), current.end());
+    previous_pairs_.swap(current);
+}
+
+void Simulation::remove_overlaps() {
+    auto& s = state_;
+    const auto& c = scene_.collision;
+    // the report's exchange never separated overlapping pairs
+    if (c.model == CollisionModel::Crowe) {
+        for (int pass = 0; pass < c.position_iterations; ++pass) {
+            bool moved = false;
+            for (const auto& p : pairs_) {
+                const int i = p.i, j = p.j;
+                const Vec2 d = separation(s.position[i], s.position[j], scene_.box);
+                Vec2 n;
+                const double dist = normal_of(d, n);
+                const double allowed = c.allowed_overlap * std::min(s.radius[i], s.radius[j]);
+                const double excess = s.radius[i] + s.radius[j] - dist - allowed;
+                if (excess <= 0.0) continue;
+                const double wi = s.inv_mass[i], wj = s.inv_mass[j];
+                const double share = excess / (wi + wj);
+                s.position[i] -= n * (share * wi);
+                s.position[j] += n * (share * wj);
+                clamp_to_walls(i);
+                clamp_to_walls(j);
+                moved = true;
+            }
+            if (!moved) break;
+        }
+    }
+    // only particles that touched a wall, or were just moved (clamped above), can be outside
+    for (const auto& w : walls_) clamp_to_walls(w.i);
+    wrap_periodic();
+}
+
+void Simulation::clamp_to_walls(std::size_t i) {
+    if (scene_.box.boundary != Boundary::Walls) return;
+    // Crowe walls: back to contact. The report's rule let centres sit within r
+    // of the wall; it still never leaves the box.
+    const double r = scene_.box.wall_model == WallModel::Report ? 0.0 : state_.radius[i];
+    Vec2& x = state_.position[i];
+    x.x() = std::clamp(x.x(), r, scene_.box.width - r);
+    x.y() = std::clamp(x.y(), r, scene_.box.height - r);
+}
+
+}  // namespace pb

@@ -1,0 +1,110 @@
+// Time stepping: smooth forces, motion, then hard-sphere contacts resolved as
+// impulses. The step is a function of the scene (parameters, constant during a
+// step) and the state (arrays, changed by the step).
+//
+// Contacts in a time-stepped hard-sphere code (physics.md 7.3). After the
+// particles move, every overlapping pair and wall is a contact. Velocities:
+// sequential impulses (Gauss-Seidel) over the contacts, each applied only while
+// the contact approaches, repeated until none approaches or the pass limit is
+// reached -- so a pair never sticks or vibrates, and a column of particles
+// carries its weight down to the floor within the step. Impacts slower than
+// the rest velocity (a few |g| dt) are perfectly inelastic, so resting beds go
+// quiet instead of jittering. Positions: the overlap beyond a tiny allowance is
+// removed by moving the pair apart along n (mass-weighted), and wall
+// penetration by moving the particle back to contact; velocities are not
+// touched, so no kinetic energy is injected. The allowance keeps a resting
+// contact detected from one step to the next.
+#pragma once
+
+#include "forces.hpp"
+#include "pair_search.hpp"
+#include "scene.hpp"
+#include "state.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace pb {
+
+struct Counters {
+    std::int64_t collisions = 0;      // pair impacts (approach speed at least the rest velocity)
+    std::int64_t wall_hits = 0;       // wall impacts, likewise
+    double max_overlap = 0.0;         // largest overlap of the run, relative to the smaller radius
+    double interval_max_overlap = 0.0;  // the same since reset_interval()
+    std::int64_t fast_steps = 0;      // steps in which a particle moved more than the smallest radius
+};
+
+// A wall contact: side 0 left (x = 0), 1 right (x = W), 2 floor (y = 0), 3 ceiling (y = H).
+struct WallContact {
+    std::int32_t i = 0;
+    std::int32_t side = 0;
+    double overlap = 0.0;  // m
+    bool impact_counted = false;
+};
+
+// Unit vector from a particle towards wall `side` (physics.md 3.1 table).
+Vec2 wall_normal(int side);
+
+class Simulation {
+public:
+    // The initial state from the scene (throws SceneError if it cannot be built).
+    explicit Simulation(const Scene& scene);
+    Simulation(const Scene& scene, State state);
+
+    // Advances by integrator.dt (integrator.substeps steps of dt/substeps).
+    void step();
+    // One step of dt/substeps.
+    void substep();
+
+    const Scene& scene() const { return scene_; }
+    // New parameters for the same particles (the window's sliders): takes
+    // effect from the next step.
+    void set_scene(const Scene& scene);
+
+    // The state, with angles brought up to the current time.
+    const State& state() const;
+    // For edits of the state (particles added, moved, removed); call
+    // state_changed() afterwards.
+    State& edit_state();
+    void state_changed();
+
+    const Counters& counters() const { return counters_; }
+    void reset_interval() { counters_.interval_max_overlap = 0.0; }
+    const ForceModel& forces() const { return forces_; }
+    const std::vector<PairContact>& pair_contacts() const { return pairs_; }
+    const std::vector<WallContact>& wall_contacts() const { return walls_; }
+
+    void set_pair_search(PairSearch method) { pair_search_ = method; }
+    PairSearch last_pair_search() const { return finder_.last_method(); }
+
+    // Potential energy of gravity, J.
+    double potential_energy() const { return forces_.potential_energy(state()); }
+
+private:
+    void rebuild();
+    void drift(double h);
+    void wrap_periodic();
+    void find_contacts();
+    void resolve_velocities();
+    void resolve_report_original_pairs();
+    void remove_overlaps();
+    void clamp_to_walls(std::size_t i);
+    void sync_angles() const;
+
+    Scene scene_;
+    mutable State state_;
+    ForceModel forces_;
+    PairFinder finder_;
+    PairSearch pair_search_ = PairSearch::Auto;
+    std::vector<PairContact> pairs_;
+    std::vector<WallContact> walls_;
+    std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
+    Counters counters_;
+
+    // derived from scene and state by rebuild()
+    bool rotation_active_ = false;  // omega can change (friction, spin drag, report walls)
+    double min_radius_ = 0.0;
+    mutable double angle_time_ = 0.0;  // angles are valid at this time when rotation is inactive
+};
+
+}  // namespace pb

@@ -1,0 +1,29 @@
+# doctest suites, one executable per module; each file in a folder joins its
+# module's suite. ctest runs each suite as one test.
+find_package(doctest REQUIRED)
+include(doctest)
+
+file(GLOB PB_TEST_CORE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+add_executable(test_core main.cpp ${PB_TEST_CORE})
+target_link_libraries(test_core PRIVATE pbcore doctest::doctest)
+add_test(NAME core COMMAND test_core)
+
+if(TARGET pbrender)
+  file(GLOB PB_TEST_RENDER CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  if(PB_TEST_RENDER)
+    add_executable(test_render main.cpp ${PB_TEST_RENDER})
+    target_link_libraries(test_render PRIVATE pbrender pbcore doctest::doctest)
+    add_test(NAME render COMMAND test_render)
+  endif()
+endif()
+
+# App tests drive the real particlebox binary (path passed in the environment).
+file(GLOB PB_TEST_APP CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+if(PB_TEST_APP)
+  add_executable(test_app main.cpp ${PB_TEST_APP})
+  target_link_libraries(test_app PRIVATE pbcore doctest::doctest)
+  add_test(NAME app COMMAND test_app)
+  set_tests_properties(app PROPERTIES ENVIRONMENT
+    "PARTICLEBOX_BIN=$<TARGET_FILE:particlebox>;PARTICLEBOX_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  add_dependencies(test_app particlebox)
+endif()
