@@ -5,7 +5,9 @@
 
 #include "state.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pb {
 
@@ -20,15 +22,61 @@ struct Impulse {
 // Unit tangent t0 = z x n (n turned by +90 degrees).
 inline Vec2 tangent_of(const Vec2& n) { return Vec2(-n.y(), n.x()); }
 
-// Crowe tangential impulse for a slip u (signed, along t0), normal impulse jn
-// and compliance K_t = 1/m1 + 1/m2 + r1^2/I1 + r2^2/I2: sticking if the
-// friction available suffices, else sliding at the Coulomb limit
-// (physics.md 2.4). Safe at u = 0.
-inline double tangential_impulse(double slip, double jn, double friction, double kt) {
-    const double stick = std::abs(slip) / kt;
-    const double slide = friction * std::abs(jn);
-    const double magnitude = stick < slide ? stick : slide;
-    return slip > 0.0 ? -magnitude : (slip < 0.0 ? magnitude : 0.0);
+// The impulses a contact has received so far in a step, for the sequential
+// (Gauss-Seidel) resolution of many contacts at once.
+struct ContactAccumulator {
+    double push = 0.0;        // accumulated normal impulse magnitude, N s (>= 0; J_n = -push)
+    double tangential = 0.0;  // accumulated J_t along t0, N s, |J_t| <= f push
+    // The normal relative velocity n.G the contact is driven to: -e g_n, set at
+    // its first approach in the step (0 below the rest velocity); NaN before.
+    double target = std::numeric_limits<double>::quiet_NaN();
+    bool impact = false;      // the first approach was at least the rest velocity
+};
+
+// One update of one contact, the Crowe hard-sphere model (physics.md 2.3-2.5)
+// in accumulated form: the normal impulse brings n.G to its target and never
+// pulls (push >= 0); the tangential impulse brings the slip to zero within the
+// Coulomb limit |J_t| <= f push. For an isolated pair, one update from zero is
+// exactly the collision of physics.md 2.5; repeated updates change nothing.
+// Particle 2 is a wall (infinite mass, at rest, flat) when v2 is null.
+// n: unit normal from 1 to 2. Returns the largest impulse change (N s).
+inline double solve_contact(Vec2& v1, double& omega1, Vec2* v2, double* omega2, const Vec2& n, double r1,
+                            double r2, double inv_m1, double inv_m2, double inv_I1, double inv_I2,
+                            double restitution, double friction, double rest_velocity,
+                            ContactAccumulator& acc) {
+    const Vec2 G = v2 ? Vec2(v1 - *v2) : v1;
+    const double gn = n.dot(G);
+    if (std::isnan(acc.target)) {
+        if (!(gn > 0.0)) return 0.0;  // touching but separating: nothing
+        acc.impact = gn >= rest_velocity;
+        acc.target = acc.impact ? -restitution * gn : 0.0;
+    }
+    const double reduced_mass = 1.0 / (inv_m1 + inv_m2);
+    const double push = std::max(acc.push + (gn - acc.target) * reduced_mass, 0.0);
+    const double d_push = push - acc.push;
+    acc.push = push;
+    v1 -= n * (d_push * inv_m1);
+    if (v2) *v2 += n * (d_push * inv_m2);
+    double d_tangential = 0.0;
+    if (friction > 0.0) {
+        // the normal impulse does not change the slip (physics.md 2.4)
+        const Vec2 t0 = tangent_of(n);
+        const double slip =
+            (v2 ? Vec2(v1 - *v2) : v1).dot(t0) + r1 * omega1 + (v2 ? r2 * *omega2 : 0.0);
+        const double kt = inv_m1 + inv_m2 + r1 * r1 * inv_I1 + r2 * r2 * inv_I2;
+        const double limit = friction * acc.push;
+        const double tangential = std::clamp(acc.tangential - slip / kt, -limit, limit);
+        d_tangential = tangential - acc.tangential;
+        acc.tangential = tangential;
+        v1 += t0 * (d_tangential * inv_m1);
+        // both spins change in the same sense (physics.md 2.2)
+        omega1 += r1 * d_tangential * inv_I1;
+        if (v2) {
+            *v2 -= t0 * (d_tangential * inv_m2);
+            *omega2 += r2 * d_tangential * inv_I2;
+        }
+    }
+    return std::max(std::abs(d_push), std::abs(d_tangential));
 }
 
 // Particle-particle collision, Crowe hard-sphere model (physics.md 2.5).
@@ -38,27 +86,13 @@ inline Impulse collide_pair(Vec2& v1, double& omega1, Vec2& v2, double& omega2, 
                             double r1, double r2, double inv_m1, double inv_m2, double inv_I1,
                             double inv_I2, double restitution, double friction,
                             double rest_velocity = 0.0) {
+    ContactAccumulator acc;
+    solve_contact(v1, omega1, &v2, &omega2, n, r1, r2, inv_m1, inv_m2, inv_I1, inv_I2, restitution,
+                  friction, rest_velocity, acc);
     Impulse out;
-    const Vec2 G = v1 - v2;
-    const double gn = n.dot(G);
-    if (!(gn > 0.0)) return out;  // touching but separating: nothing
-    const double e = gn < rest_velocity ? 0.0 : restitution;
-    const double reduced_mass = 1.0 / (inv_m1 + inv_m2);
-    out.applied = true;
-    out.normal = -(1.0 + e) * reduced_mass * gn;
-    Vec2 J = out.normal * n;
-    if (friction > 0.0) {
-        const Vec2 t0 = tangent_of(n);
-        const double slip = G.dot(t0) + r1 * omega1 + r2 * omega2;
-        const double kt = inv_m1 + inv_m2 + r1 * r1 * inv_I1 + r2 * r2 * inv_I2;
-        out.tangential = tangential_impulse(slip, out.normal, friction, kt);
-        J += out.tangential * t0;
-        // both spins change in the same sense (physics.md 2.2)
-        omega1 += r1 * out.tangential * inv_I1;
-        omega2 += r2 * out.tangential * inv_I2;
-    }
-    v1 += J * inv_m1;
-    v2 -= J * inv_m2;
+    out.applied = !std::isnan(acc.target);
+    out.normal = -acc.push;
+    out.tangential = acc.tangential;
     return out;
 }
 
@@ -67,22 +101,13 @@ inline Impulse collide_pair(Vec2& v1, double& omega1, Vec2& v2, double& omega2, 
 inline Impulse collide_wall(Vec2& v, double& omega, const Vec2& n, double r, double inv_m,
                             double inv_I, double restitution, double friction,
                             double rest_velocity = 0.0) {
+    ContactAccumulator acc;
+    solve_contact(v, omega, nullptr, nullptr, n, r, 0.0, inv_m, 0.0, inv_I, 0.0, restitution, friction,
+                  rest_velocity, acc);
     Impulse out;
-    const double gn = n.dot(v);
-    if (!(gn > 0.0)) return out;
-    const double e = gn < rest_velocity ? 0.0 : restitution;
-    out.applied = true;
-    out.normal = -(1.0 + e) * gn / inv_m;
-    Vec2 J = out.normal * n;
-    if (friction > 0.0) {
-        const Vec2 t0 = tangent_of(n);
-        const double slip = v.dot(t0) + r * omega;
-        const double kt = inv_m + r * r * inv_I;
-        out.tangential = tangential_impulse(slip, out.normal, friction, kt);
-        J += out.tangential * t0;
-        omega += r * out.tangential * inv_I;
-    }
-    v += J * inv_m;
+    out.applied = !std::isnan(acc.target);
+    out.normal = -acc.push;
+    out.tangential = acc.tangential;
     return out;
 }
 

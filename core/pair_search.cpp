@@ -15,7 +15,6 @@ inline bool test_pair(const State& s, const BoxParams& box, std::int32_t i, std:
     c.i = i;
     c.j = j;
     c.overlap = sigma - normal_of(d, c.normal);
-    c.impact_counted = false;
     return true;
 }
 }  // namespace

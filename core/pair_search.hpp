@@ -16,7 +16,6 @@ struct PairContact {
     std::int32_t i = 0, j = 0;  // particle indices, i < j
     Vec2 normal = Vec2::Zero(); // unit, from i to j (minimum image in a periodic box)
     double overlap = 0.0;       // r_i + r_j - distance, m (> 0)
-    bool impact_counted = false;
 };
 
 enum class PairSearch { Auto, BruteForce, Grid };

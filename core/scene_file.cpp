@@ -55,6 +55,13 @@ std::string format_number(double v) {
     return s;
 }
 
+// A computed quantity in a message: 6 significant digits.
+std::string format_rounded(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
 // A float literal for TOML/JSON: always has a '.' or an exponent.
 std::string format_float(double v) {
     std::string s = format_number(v);
@@ -174,7 +181,8 @@ struct Range {
     // "0 <= e <= 1", "f >= 0", "r > 0", "any finite number"
     std::string describe() const {
         const std::string s = symbol;
-        const bool has_lo = lo > -kInf, has_hi = hi < kInf;
+        // an integer's type limit is not worth printing
+        const bool has_lo = lo > -kInf, has_hi = hi < static_cast<double>(INT_MAX);
         if (has_lo && has_hi)
             return format_number(lo) + (lo_open ? " < " : " <= ") + s + (hi_open ? " < " : " <= ") +
                    format_number(hi);
@@ -505,6 +513,15 @@ struct Origins {
         const std::string o = override_of(key);
         return o.empty() ? source : o;
     }
+    // Where a check involving several keys points: a --set of any of them
+    // (the likely culprit), else the first given in the file, else the file.
+    std::string at_any(std::initializer_list<const char*> keys) const {
+        for (const char* k : keys)
+            if (const std::string o = override_of(k); !o.empty()) return o;
+        for (const char* k : keys)
+            if (const auto it = where.find(k); it != where.end()) return it->second;
+        return source;
+    }
     // Where the node of `key` came from, while reading.
     std::string of_node(const std::string& key, const toml::node& node) const {
         const std::string o = override_of(key);
@@ -734,7 +751,10 @@ Override parse_override(const std::string& text) {
         }
     } catch (const toml::parse_error&) {
     }
-    if (!parsed) {
+    // a string key takes the text as it is (--set name=2024)
+    const KeySpec* spec = find_key(o.key);
+    const bool wants_string = spec && (spec->kind == Kind::String || spec->kind == Kind::Choice);
+    if (!parsed || (wants_string && !o.holder.get("v")->is_string())) {
         o.holder = toml::table{};
         o.holder.insert("v", value);
     }
@@ -805,32 +825,33 @@ void validate_impl(const Scene& s, const Origins& o) {
 
     const auto& box = s.box;
     const auto& pp = s.particles;
-    const std::string box_text = format_number(box.width) + " m x " + format_number(box.height) + " m";
+    const std::string box_text = format_rounded(box.width) + " m x " + format_rounded(box.height) + " m";
 
     // generated particles: size spread, fit in the box
     const bool spread = pp.radius_min > 0.0 || pp.radius_max > 0.0;
     if (spread && !(pp.radius_min > 0.0 && pp.radius_max > 0.0)) {
         const std::string given = pp.radius_min > 0.0 ? "particles.radius_min" : "particles.radius_max";
-        fail(o.at(given), given + " is given without " +
+        fail(o.at_any({given.c_str()}), given + " is given without " +
                               (pp.radius_min > 0.0 ? "particles.radius_max" : "particles.radius_min") +
                               ": accepted both > 0 (a uniform spread of radii) or neither");
     }
     if (spread && pp.radius_min > pp.radius_max)
-        fail(o.at("particles.radius_min"), "particles.radius_min = " + format_number(pp.radius_min) +
+        fail(o.at_any({"particles.radius_min", "particles.radius_max"}), "particles.radius_min = " + format_number(pp.radius_min) +
                                                " is larger than particles.radius_max = " +
                                                format_number(pp.radius_max) + ": accepted radius_min <= radius_max");
     if (s.explicit_particles.empty()) {
         const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
         const double r = spread ? pp.radius_max : pp.radius;
         if (2.0 * r > box.width || 2.0 * r > box.height)
-            fail(o.at(rkey), rkey + " = " + format_number(r) + " does not fit in the box (" + box_text +
+            fail(o.at_any({rkey.c_str(), "box.width", "box.height"}), rkey + " = " + format_number(r) + " does not fit in the box (" + box_text +
                                  "): accepted 2 r <= box.width and 2 r <= box.height");
         const double r_small = spread ? pp.radius_min : pp.radius;
         const double fraction = pp.count * kPi * r_small * r_small / (box.width * box.height);
         if (fraction > kMaxAreaFraction)
-            fail(o.at("particles.count"), "particles.count = " + std::to_string(pp.count) + " particles of radius " +
+            fail(o.at_any({"particles.count", "particles.radius", "particles.radius_min", "box.width", "box.height"}),
+                 "particles.count = " + std::to_string(pp.count) + " particles of radius " +
                                               format_number(r_small) + " m cannot fit in the box (" + box_text +
-                                              "): area fraction " + format_number(std::round(fraction * 1000) / 1000) +
+                                              "): area fraction " + format_rounded(fraction) +
                                               ", accepted at most " + format_number(kMaxAreaFraction) +
                                               " (densest packing)");
     }
@@ -838,14 +859,14 @@ void validate_impl(const Scene& s, const Origins& o) {
     // fluid forces need the fluid properties they use
     const auto& fl = s.fluid;
     if (fl.drag != DragModel::Off && !(fl.density > 0.0))
-        fail(o.at("fluid.drag"), std::string("fluid.drag = \"") + to_string(fl.drag) +
+        fail(o.at_any({"fluid.drag", "fluid.density", "fluid.preset"}), std::string("fluid.drag = \"") + to_string(fl.drag) +
                                      "\" needs a fluid, but fluid.density is 0: set fluid.preset or fluid.density "
                                      "(or fluid.drag = \"off\")");
     if (fl.drag == DragModel::SchillerNaumann && !(fl.viscosity > 0.0))
-        fail(o.at("fluid.drag"), "fluid.drag = \"schiller-naumann\" needs a viscosity, but fluid.viscosity is 0: "
+        fail(o.at_any({"fluid.drag", "fluid.viscosity", "fluid.preset"}), "fluid.drag = \"schiller-naumann\" needs a viscosity, but fluid.viscosity is 0: "
                                  "set fluid.preset or fluid.viscosity (or use \"quadratic\")");
     if (fl.spin_drag && !(fl.viscosity > 0.0))
-        fail(o.at("fluid.spin_drag"), "fluid.spin_drag = true needs a viscosity, but fluid.viscosity is 0: set "
+        fail(o.at_any({"fluid.spin_drag", "fluid.viscosity", "fluid.preset"}), "fluid.spin_drag = true needs a viscosity, but fluid.viscosity is 0: set "
                                       "fluid.preset or fluid.viscosity (or fluid.spin_drag = false)");
 
     // event-driven stepping needs free flight (constant acceleration) between events
@@ -858,7 +879,7 @@ void validate_impl(const Scene& s, const Origins& o) {
             std::vector<std::string> others;
             for (const auto& e : enum_names<Integrator>())
                 if (e.value != Integrator::EventDriven) others.emplace_back(e.name);
-            fail(o.at("integrator.method"),
+            fail(o.at_any({"integrator.method", "fluid.drag", "fluid.lift", "fluid.spin_drag"}),
                  "integrator.method = \"event-driven\" cannot model velocity-dependent forces (" + join(on, ", ") +
                      " on): accepted " + join(others, " | ") + ", or turn them off");
         }
@@ -866,7 +887,11 @@ void validate_impl(const Scene& s, const Origins& o) {
 
     // explicit particles: finite, positive sizes, inside the box, no overlaps
     const auto& ps = s.explicit_particles;
+    // a --set of the box is the likely culprit if an entry does not fit
+    const bool box_overridden = !o.override_of("box.width").empty() || !o.override_of("box.height").empty() ||
+                                !o.override_of("box.boundary").empty();
     auto entry_where = [&](std::size_t i) {
+        if (box_overridden) return o.at_any({"box.width", "box.height", "box.boundary"});
         return i < o.particle_where.size() ? o.particle_where[i] : o.at("particle");
     };
     auto entry_name = [](std::size_t i) { return "[[particle]] #" + std::to_string(i + 1); };
@@ -912,8 +937,8 @@ void validate_impl(const Scene& s, const Origins& o) {
             const double contact = radii[i] + radii[j];
             if (distance < contact * (1.0 - 1e-12))
                 fail(entry_where(j), entry_name(i) + " and " + entry_name(j) + " overlap: centres " +
-                                         format_number(distance) + " m apart, less than the sum of their radii " +
-                                         format_number(contact) + " m (accepted: no overlap)");
+                                         format_rounded(distance) + " m apart, less than the sum of their radii " +
+                                         format_rounded(contact) + " m (accepted: no overlap)");
         }
     }
 }
@@ -1092,10 +1117,11 @@ std::string scene_to_json(const Scene& scene) {
 std::string scene_keys_markdown() {
     const Scene defaults;
     std::string out;
-    auto cell = [](std::string s) {
-        // keep table cells on one line and free of column separators
-        std::replace(s.begin(), s.end(), '|', '/');
-        return s;
+    auto cell = [](const std::string& s) {
+        // a '|' inside a cell must not end it
+        std::string out;
+        for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+        return out;
     };
     for (const auto& section : sections()) {
         out += section.empty() ? "### Top level\n\n" : "### [" + section + "]\n\n";
@@ -1103,10 +1129,10 @@ std::string scene_keys_markdown() {
         for (const auto& spec : key_table()) {
             if (section_of(spec.key) != section) continue;
             static const char* const kind_names[] = {"float", "integer", "boolean", "string", "string", "[float, float]"};
-            std::string def = value_text(spec.get(defaults));
-            if (spec.key == "name") def = "\"untitled\" (or the file's stem)";
-            out += "| `" + spec.key + "` | " + kind_names[static_cast<int>(spec.kind)] + " | " + spec.unit + " | `" +
-                   def + "` | " + cell(accepted_text(spec)) + " | " + spec.meaning + " |\n";
+            std::string def = "`" + value_text(spec.get(defaults)) + "`";
+            if (spec.key == "name") def += " (or the file's stem)";
+            out += "| `" + spec.key + "` | " + kind_names[static_cast<int>(spec.kind)] + " | " + spec.unit + " | " +
+                   def + " | " + cell(accepted_text(spec)) + " | " + cell(spec.meaning) + " |\n";
         }
         out += "\n";
     }
@@ -1114,8 +1140,8 @@ std::string scene_keys_markdown() {
     out += "| key | type | unit | default | accepted | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
     for (const auto& pk : particle_keys()) {
         const std::string accepted = pk.range.lo > -kInf ? pk.range.describe() : "any finite number";
-        out += std::string("| `") + pk.name + "` | float | " + pk.unit + " | " + pk.default_text + " | " + accepted +
-               " | " + pk.meaning + " |\n";
+        out += std::string("| `") + pk.name + "` | float | " + pk.unit + " | " + pk.default_text + " | " +
+               cell(accepted) + " | " + cell(pk.meaning) + " |\n";
     }
     return out;
 }

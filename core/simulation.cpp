@@ -72,6 +72,7 @@ void Simulation::step() {
 
 void Simulation::substep() {
     const double h = scene_.step_dt();
+    if (state_.size() >= kReorderMinParticles && state_.steps % kReorderInterval == 0) reorder_by_cell();
     switch (scene_.integrator.method) {
         case Integrator::Euler:  // forward Euler: move with the old velocity, then kick
             drift(h);
@@ -97,6 +98,36 @@ void Simulation::substep() {
     remove_overlaps();
     state_.time += h;
     ++state_.steps;
+}
+
+void Simulation::reorder_by_cell() {
+    // A counting sort by row-major cell of side 2 r_max; stable, so the order
+    // (and so the result) depends only on the state.
+    auto& s = state_;
+    const std::size_t n = s.size();
+    const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
+    const double cell = std::max(2.0 * r_max, std::sqrt(scene_.box.width * scene_.box.height / (16.0 * n + 1024.0)));
+    const long ncx = std::max(1L, static_cast<long>(scene_.box.width / cell));
+    const long ncy = std::max(1L, static_cast<long>(scene_.box.height / cell));
+    std::vector<std::int32_t> key(n);
+    std::vector<std::int32_t> start(ncx * ncy + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const long cx = std::clamp(static_cast<long>(s.position[i].x() / scene_.box.width * ncx), 0L, ncx - 1);
+        const long cy = std::clamp(static_cast<long>(s.position[i].y() / scene_.box.height * ncy), 0L, ncy - 1);
+        key[i] = static_cast<std::int32_t>(cy * ncx + cx);
+        ++start[key[i] + 1];
+    }
+    for (long c = 0; c < ncx * ncy; ++c) start[c + 1] += start[c];
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[start[key[i]]++] = static_cast<std::int32_t>(i);
+    auto permute = [&](auto& a) {
+        auto copy = a;
+        for (std::size_t k = 0; k < n; ++k) a[k] = copy[order_[k]];
+    };
+    permute(s.position); permute(s.velocity); permute(s.angle); permute(s.omega);
+    permute(s.radius); permute(s.mass); permute(s.inv_mass); permute(s.inertia);
+    permute(s.inv_inertia); permute(s.id);
+    forces_.build(scene_, state_);
 }
 
 void Simulation::drift(double h) {
@@ -141,7 +172,7 @@ void Simulation::find_contacts() {
             const double depth[4] = {r - x.x(), x.x() - (W - r), r - x.y(), x.y() - (H - r)};
             for (int side = 0; side < 4; ++side)
                 if (depth[side] > 0.0) {
-                    walls_.push_back({static_cast<std::int32_t>(i), side, depth[side], false});
+                    walls_.push_back({static_cast<std::int32_t>(i), side, depth[side]});
                     worst = std::max(worst, depth[side] / r);
                 }
         }
@@ -149,6 +180,7 @@ void Simulation::find_contacts() {
     counters_.max_overlap = std::max(counters_.max_overlap, worst);
     counters_.interval_max_overlap = std::max(counters_.interval_max_overlap, worst);
 }
+
 
 void Simulation::resolve_velocities() {
     auto& s = state_;
@@ -164,41 +196,92 @@ void Simulation::resolve_velocities() {
             collide_wall_report(s.velocity[w.i], s.omega[w.i], wall_normal(w.side), c.wall_restitution);
         }
     }
+    const std::size_t n_pairs = crowe_pairs ? pairs_.size() : 0;
+    const std::size_t n_walls = report_walls ? 0 : walls_.size();
+    pair_acc_.assign(n_pairs, ContactAccumulator{});
+    wall_acc_.assign(n_walls, ContactAccumulator{});
 
-    for (int pass = 0; pass < std::max(1, c.iterations); ++pass) {
-        bool any = false;
-        if (crowe_pairs) {
-            for (auto& p : pairs_) {
-                const int i = p.i, j = p.j;
-                const double approach = p.normal.dot(s.velocity[i] - s.velocity[j]);
-                const Impulse imp = collide_pair(s.velocity[i], s.omega[i], s.velocity[j], s.omega[j],
-                                                 p.normal, s.radius[i], s.radius[j], s.inv_mass[i],
-                                                 s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j],
-                                                 c.restitution, c.friction, rest_velocity);
-                if (!imp.applied) continue;
-                any = true;
-                if (!p.impact_counted && approach >= rest_velocity) {
-                    p.impact_counted = true;
-                    ++counters_.collisions;
-                }
-            }
+    // Targets come from the approach speeds at the start of the solve, before
+    // any impulse: a bounce computed from a velocity that another contact's
+    // impulse produced mid-solve could feed energy into a resting bed.
+    auto classify = [&](double approach, double restitution, ContactAccumulator& acc) {
+        if (!(approach > 0.0)) return;
+        acc.impact = approach >= rest_velocity;
+        acc.target = acc.impact ? -restitution * approach : 0.0;
+    };
+    for (std::size_t k = 0; k < n_pairs; ++k) {
+        const auto& p = pairs_[k];
+        classify(p.normal.dot(s.velocity[p.i] - s.velocity[p.j]), c.restitution, pair_acc_[k]);
+    }
+    for (std::size_t k = 0; k < n_walls; ++k)
+        classify(wall_normal(walls_[k].side).dot(s.velocity[walls_[k].i]), c.wall_restitution, wall_acc_[k]);
+    // A contact first driven together during the solve (a chain hit at one
+    // end) bounces with e, as a sequence of binary collisions would; under
+    // gravity it is inelastic, for the reason above.
+    const bool gravity = rest_velocity > 0.0;
+    const double pair_e = gravity ? 0.0 : c.restitution;
+    const double wall_e = gravity ? 0.0 : c.wall_restitution;
+
+    // Gauss-Seidel passes until no impulse changes (to a velocity change of
+    // 1e-9 of the rest velocity) or the pass limit
+    const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
+    bool changed = true;
+    for (int pass = 0; pass < std::max(1, c.iterations) && changed; ++pass) {
+        changed = false;
+        for (std::size_t k = 0; k < n_pairs; ++k) {
+            const auto& p = pairs_[k];
+            const int i = p.i, j = p.j;
+            const double d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal,
+                                           s.radius[i], s.radius[j], s.inv_mass[i], s.inv_mass[j],
+                                           s.inv_inertia[i], s.inv_inertia[j], pair_e, c.friction,
+                                           rest_velocity, pair_acc_[k]);
+            changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
         }
-        if (!report_walls) {
-            for (auto& w : walls_) {
-                const Vec2 n = wall_normal(w.side);
-                const double approach = n.dot(s.velocity[w.i]);
-                const Impulse imp = collide_wall(s.velocity[w.i], s.omega[w.i], n, s.radius[w.i],
-                                                 s.inv_mass[w.i], s.inv_inertia[w.i], c.wall_restitution,
-                                                 c.wall_friction, rest_velocity);
-                if (!imp.applied) continue;
-                any = true;
-                if (!w.impact_counted && approach >= rest_velocity) {
-                    w.impact_counted = true;
-                    ++counters_.wall_hits;
-                }
-            }
+        for (std::size_t k = 0; k < n_walls; ++k) {
+            const auto& w = walls_[k];
+            const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, wall_normal(w.side),
+                                           s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
+                                           wall_e, c.wall_friction, rest_velocity, wall_acc_[k]);
+            changed |= d * s.inv_mass[w.i] > velocity_tolerance;
         }
-        if (!any) break;
+    }
+    if (gravity && changed) propagate_support();
+
+    for (const auto& acc : pair_acc_) counters_.collisions += acc.impact;
+    for (const auto& acc : wall_acc_) counters_.wall_hits += acc.impact;
+}
+
+void Simulation::propagate_support() {
+    // Shock propagation (Guendelman, Bridson & Fedkiw 2003): Gauss-Seidel
+    // passes carry the weight of a column down to the floor only slowly, and
+    // the approach they leave would keep a bed jittering. One last pass, from
+    // the floor up, treats the lower particle of each contact as immovable and
+    // removes what approach is left (inelastically): nothing in a stack then
+    // approaches, and kinetic energy can only go down.
+    auto& s = state_;
+    const auto& c = scene_.collision;
+    const Vec2 up = -scene_.forces.gravity.normalized();
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+        const auto& w = walls_[k];
+        ContactAccumulator acc;
+        solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, wall_normal(w.side), s.radius[w.i], 0.0,
+                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, c.wall_friction, 0.0, acc);
+    }
+    support_order_.resize(pairs_.size());
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+        const auto& p = pairs_[k];
+        support_order_[k] = {std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j])), static_cast<std::int32_t>(k)};
+    }
+    std::sort(support_order_.begin(), support_order_.end());
+    for (const auto& entry : support_order_) {
+        const auto& p = pairs_[entry.second];
+        const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
+        const int i = p.i, j = p.j;
+        ContactAccumulator acc;
+        solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i], s.radius[j],
+                      i_lower ? 0.0 : s.inv_mass[i], i_lower ? s.inv_mass[j] : 0.0,
+                      i_lower ? 0.0 : s.inv_inertia[i], i_lower ? s.inv_inertia[j] : 0.0, 0.0, c.friction, 0.0,
+                      acc);
     }
 }
 

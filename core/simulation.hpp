@@ -16,6 +16,7 @@
 // contact detected from one step to the next.
 #pragma once
 
+#include "collision.hpp"
 #include "forces.hpp"
 #include "pair_search.hpp"
 #include "scene.hpp"
@@ -39,7 +40,6 @@ struct WallContact {
     std::int32_t i = 0;
     std::int32_t side = 0;
     double overlap = 0.0;  // m
-    bool impact_counted = false;
 };
 
 // Unit vector from a particle towards wall `side` (physics.md 3.1 table).
@@ -82,10 +82,12 @@ public:
 
 private:
     void rebuild();
+    void reorder_by_cell();
     void drift(double h);
     void wrap_periodic();
     void find_contacts();
     void resolve_velocities();
+    void propagate_support();
     void resolve_report_original_pairs();
     void remove_overlaps();
     void clamp_to_walls(std::size_t i);
@@ -98,10 +100,18 @@ private:
     PairSearch pair_search_ = PairSearch::Auto;
     std::vector<PairContact> pairs_;
     std::vector<WallContact> walls_;
+    std::vector<ContactAccumulator> pair_acc_, wall_acc_;  // (contacts) impulses of this step
+    std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     Counters counters_;
 
     // derived from scene and state by rebuild()
+    // Particles are re-sorted by grid cell every so often, so that neighbours
+    // in space are neighbours in memory (above this many particles).
+    static constexpr std::size_t kReorderMinParticles = 4096;
+    static constexpr std::int64_t kReorderInterval = 200;  // steps
+    std::vector<std::int32_t> order_;  // scratch of reorder_by_cell
+
     bool rotation_active_ = false;  // omega can change (friction, spin drag, report walls)
     double min_radius_ = 0.0;
     mutable double angle_time_ = 0.0;  // angles are valid at this time when rotation is inactive

@@ -1,0 +1,81 @@
+#include "gl_loader.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace pb::render {
+
+void GlFunctions::load(GetProcFn get_proc) {
+    if (!get_proc) throw std::runtime_error("GL loader: no get_proc function given");
+    std::string missing;
+#define PB_GL_LOAD(type, name)                                      \
+    name = reinterpret_cast<type>(get_proc("gl" #name));            \
+    if (!name) missing += (missing.empty() ? "gl" : ", gl") + std::string(#name);
+    PB_GL_FUNCTION_LIST(PB_GL_LOAD)
+#undef PB_GL_LOAD
+    if (!missing.empty()) {
+        *this = GlFunctions{};
+        throw std::runtime_error("GL loader: the current context lacks " + missing +
+                                 " (an OpenGL 3.3 core context is needed)");
+    }
+}
+
+std::string gl_description(const GlFunctions& gl) {
+    auto str = [&](GLenum e) {
+        const GLubyte* s = gl.GetString(e);
+        return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+    };
+    return "OpenGL " + str(GL_VERSION) + " (" + str(GL_RENDERER) + ")";
+}
+
+namespace {
+
+GLuint compile(const GlFunctions& gl, GLenum kind, const char* src, const char* what) {
+    const GLuint shader = gl.CreateShader(kind);
+    gl.ShaderSource(shader, 1, &src, nullptr);
+    gl.CompileShader(shader);
+    GLint ok = 0;
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+        gl.DeleteShader(shader);
+        throw std::runtime_error(std::string(what) +
+                                 (kind == GL_VERTEX_SHADER ? ": vertex" : ": fragment") +
+                                 " shader does not compile: " + log);
+    }
+    return shader;
+}
+
+}  // namespace
+
+GLuint build_program(const GlFunctions& gl, const char* vertex_src,
+                     const char* fragment_src, const char* what) {
+    const GLuint vs = compile(gl, GL_VERTEX_SHADER, vertex_src, what);
+    GLuint fs = 0;
+    try {
+        fs = compile(gl, GL_FRAGMENT_SHADER, fragment_src, what);
+    } catch (...) {
+        gl.DeleteShader(vs);
+        throw;
+    }
+    const GLuint program = gl.CreateProgram();
+    gl.AttachShader(program, vs);
+    gl.AttachShader(program, fs);
+    gl.LinkProgram(program);
+    gl.DetachShader(program, vs);
+    gl.DetachShader(program, fs);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    GLint ok = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+        gl.DeleteProgram(program);
+        throw std::runtime_error(std::string(what) + ": program does not link: " + log);
+    }
+    return program;
+}
+
+}  // namespace pb::render

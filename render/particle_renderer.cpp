@@ -1,0 +1,356 @@
+#include "particle_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pb::render {
+
+namespace {
+
+// One instance per disk; the quad's corners span the disk plus 1 px for the
+// antialiased edge. Positions arrive in metres and are mapped to pixels here
+// with the same formula as BoxView::to_pixel.
+const char* kDiskVertex = R"(#version 330 core
+layout(location = 0) in vec2 corner;      // [-1, 1]^2
+layout(location = 1) in vec4 disk;        // centre x, y (box coordinates, m), radius m, angle rad (ccw from +x)
+layout(location = 2) in float value;      // colour value (speed or spin)
+uniform vec2 viewport;                    // px
+uniform vec2 origin;                      // pixel of box (0, 0): (left, bottom)
+uniform float scale;                      // px per m
+uniform vec2 value_map;                   // t = (value - x) * y
+out vec2 local;                           // px from the centre, y down
+flat out float radius;                    // px
+flat out vec2 spot;                       // spot centre, px from the centre, y down
+flat out float t;
+void main() {
+    // a disk never shrinks below a visible dot
+    radius = max(disk.z * scale, 0.75);
+    local = corner * (radius + 1.0);
+    spot = 0.5 * radius * vec2(cos(disk.w), -sin(disk.w));
+    t = clamp((value - value_map.x) * value_map.y, 0.0, 1.0);
+    vec2 p = origin + vec2(disk.x, -disk.y) * scale + local;
+    gl_Position = vec4(2.0 * p.x / viewport.x - 1.0, 1.0 - 2.0 * p.y / viewport.y, 0.0, 1.0);
+}
+)";
+
+// Analytic antialiasing: coverage ramps from 1 to 0 over the pixel that
+// straddles the edge (distance radius - 0.5 .. radius + 0.5).
+const char* kDiskFragment = R"(#version 330 core
+in vec2 local;
+flat in float radius;
+flat in vec2 spot;
+flat in float t;
+uniform sampler2D colormap;
+uniform int use_map;
+uniform vec3 flat_color;
+uniform float spot_size;                  // spot radius / disk radius (0: no spot)
+out vec4 frag;
+void main() {
+    float coverage = clamp(radius - length(local) + 0.5, 0.0, 1.0);
+    if (coverage <= 0.0) discard;
+    vec3 c = use_map != 0 ? texture(colormap, vec2(t * (255.0 / 256.0) + 0.5 / 256.0, 0.5)).rgb
+                          : flat_color;
+    // lighter spot; on an already light colour (white spin 0) a darker one
+    float luma = dot(c, vec3(0.299, 0.587, 0.114));
+    vec3 spot_color = luma > 0.8 ? c * 0.55 : mix(c, vec3(1.0), 0.55);
+    float in_spot = clamp(spot_size * radius - length(local - spot) + 0.5, 0.0, 1.0);
+    frag = vec4(mix(c, spot_color, spot_size > 0.0 ? in_spot : 0.0), coverage);
+}
+)";
+
+const char* kRectVertex = R"(#version 330 core
+layout(location = 0) in vec2 pixel;
+uniform vec2 viewport;
+void main() {
+    gl_Position = vec4(2.0 * pixel.x / viewport.x - 1.0, 1.0 - 2.0 * pixel.y / viewport.y, 0.0, 1.0);
+}
+)";
+
+const char* kRectFragment = R"(#version 330 core
+uniform vec3 color;
+out vec4 frag;
+void main() { frag = vec4(color, 1.0); }
+)";
+
+constexpr float kSpotSize = 0.28f;  // spot radius as a fraction of the disk radius
+
+// Appends the two triangles of an axis-aligned rectangle (pixel coordinates).
+void push_rect(std::vector<float>& v, double x0, double y0, double x1, double y1) {
+    const float a = static_cast<float>(x0), b = static_cast<float>(y0);
+    const float c = static_cast<float>(x1), d = static_cast<float>(y1);
+    const float quad[] = {a, b, c, b, c, d, a, b, c, d, a, d};
+    v.insert(v.end(), std::begin(quad), std::end(quad));
+}
+
+}  // namespace
+
+float frame_font_px(int width_px, int height_px) {
+    const int side = std::min(width_px, height_px);
+    return std::clamp(std::round(side / 30.0f), 13.0f, 40.0f);
+}
+
+ColorRange resolve_color_range(const pb::State& state, const DrawOptions& options) {
+    ColorRange range;
+    switch (options.color_mode) {
+        case ColorMode::Flat:
+            break;
+        case ColorMode::Speed: {
+            double top = options.speed_max;
+            if (!(top > 0.0)) {
+                top = 0.0;
+                for (const auto& v : state.velocity) top = std::max(top, v.norm());
+            }
+            range = {0.0, top > 0.0 ? top : 1.0, Colormap::Viridis, "speed", "m/s"};
+            break;
+        }
+        case ColorMode::Spin: {
+            double top = options.omega_max;
+            if (!(top > 0.0)) {
+                top = 0.0;
+                for (double w : state.omega) top = std::max(top, std::abs(w));
+            }
+            if (!(top > 0.0)) top = 1.0;
+            range = {-top, top, Colormap::BlueRed, "spin", "rad/s"};
+            break;
+        }
+    }
+    return range;
+}
+
+BoxView fit_box(const pb::BoxParams& box, int width_px, int height_px,
+                const DrawOptions& options) {
+    BoxView view;
+    view.width = width_px;
+    view.height = height_px;
+    view.font_px = frame_font_px(width_px, height_px);
+    const double side = std::min(width_px, height_px);
+    view.wall_px = options.wall_px > 0 ? options.wall_px : std::max(2.0, std::round(side / 200.0));
+    const double margin = std::max(view.wall_px + 2.0, std::round(side * 0.025));
+
+    // room on the right: a bar and tick labels like "0.123"
+    view.has_color_bar = options.color_bar && options.color_mode != ColorMode::Flat;
+    const double bar_w = std::max(8.0, std::round(view.font_px * 0.9));
+    const double strip = view.has_color_bar ? bar_w + view.font_px * 5.5 : 0.0;
+
+    const double avail_w = std::max(1.0, width_px - 2 * margin - strip);
+    const double avail_h = std::max(1.0, height_px - 2 * margin);
+    const double bw = box.width > 0 ? box.width : 1.0;
+    const double bh = box.height > 0 ? box.height : 1.0;
+    view.scale = std::min(avail_w / bw, avail_h / bh);
+    view.left = margin + (avail_w - bw * view.scale) / 2;
+    view.top = margin + (avail_h - bh * view.scale) / 2;
+    view.right = view.left + bw * view.scale;
+    view.bottom = view.top + bh * view.scale;
+
+    if (view.has_color_bar) {
+        const double x0 = view.right + view.wall_px + std::max(6.0, view.font_px * 0.6);
+        // below a two-line caption ("speed" / "(m/s)"), down to the box bottom
+        view.bar_x0 = x0;
+        view.bar_x1 = x0 + bar_w;
+        view.bar_y0 = view.top + std::round(view.font_px * 2.8);
+        view.bar_y1 = std::max(view.bar_y0 + 1.0, view.bottom - std::round(view.font_px * 0.6));
+    }
+    return view;
+}
+
+ParticleRenderer::~ParticleRenderer() { shutdown(); }
+
+void ParticleRenderer::init(const GlFunctions& gl) {
+    if (gl_) shutdown();
+    if (!gl.loaded()) throw std::runtime_error("particle renderer: GL functions not loaded");
+    disk_program_ = build_program(gl, kDiskVertex, kDiskFragment, "particle renderer (disks)");
+    rect_program_ = build_program(gl, kRectVertex, kRectFragment, "particle renderer (box)");
+    gl_ = &gl;
+
+    u_disk_viewport_ = gl.GetUniformLocation(disk_program_, "viewport");
+    u_disk_origin_ = gl.GetUniformLocation(disk_program_, "origin");
+    u_disk_scale_ = gl.GetUniformLocation(disk_program_, "scale");
+    u_disk_value_ = gl.GetUniformLocation(disk_program_, "value_map");
+    u_disk_use_map_ = gl.GetUniformLocation(disk_program_, "use_map");
+    u_disk_flat_ = gl.GetUniformLocation(disk_program_, "flat_color");
+    u_disk_spot_ = gl.GetUniformLocation(disk_program_, "spot_size");
+    u_disk_map_ = gl.GetUniformLocation(disk_program_, "colormap");
+    u_rect_viewport_ = gl.GetUniformLocation(rect_program_, "viewport");
+    u_rect_color_ = gl.GetUniformLocation(rect_program_, "color");
+
+    // disks: a static corner strip plus the per-instance stream, packed in
+    // two attributes (llvmpipe's cost grows with the attribute count: five
+    // separate ones took twice as long)
+    gl.GenVertexArrays(1, &disk_vao_);
+    gl.BindVertexArray(disk_vao_);
+    const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+    gl.GenBuffers(1, &quad_vbo_);
+    gl.BindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
+    gl.BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    gl.GenBuffers(1, &instance_vbo_);
+    gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+    const GLsizei stride = 5 * sizeof(float);
+    const int sizes[] = {4, 1};  // centre, radius, angle | value
+    std::size_t offset = 0;
+    for (int a = 0; a < 2; ++a) {
+        gl.EnableVertexAttribArray(1 + a);
+        gl.VertexAttribPointer(1 + a, sizes[a], GL_FLOAT, GL_FALSE, stride,
+                               reinterpret_cast<const void*>(offset * sizeof(float)));
+        gl.VertexAttribDivisor(1 + a, 1);
+        offset += sizes[a];
+    }
+
+    gl.GenVertexArrays(1, &rect_vao_);
+    gl.BindVertexArray(rect_vao_);
+    gl.GenBuffers(1, &rect_vbo_);
+    gl.BindBuffer(GL_ARRAY_BUFFER, rect_vbo_);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    gl.BindVertexArray(0);
+
+    gl.GenTextures(2, colormap_tex_);
+    const Colormap maps[] = {Colormap::Viridis, Colormap::BlueRed};
+    for (int i = 0; i < 2; ++i) {
+        const auto table = colormap_table(maps[i]);
+        gl.BindTexture(GL_TEXTURE_2D, colormap_tex_[i]);
+        gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                      table.data());
+    }
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+}
+
+void ParticleRenderer::shutdown() {
+    if (!gl_) return;
+    const GlFunctions& gl = *gl_;
+    gl.DeleteProgram(disk_program_);
+    gl.DeleteProgram(rect_program_);
+    const GLuint buffers[] = {quad_vbo_, instance_vbo_, rect_vbo_};
+    gl.DeleteBuffers(3, buffers);
+    const GLuint arrays[] = {disk_vao_, rect_vao_};
+    gl.DeleteVertexArrays(2, arrays);
+    gl.DeleteTextures(2, colormap_tex_);
+    disk_program_ = rect_program_ = 0;
+    disk_vao_ = quad_vbo_ = instance_vbo_ = rect_vao_ = rect_vbo_ = 0;
+    colormap_tex_[0] = colormap_tex_[1] = 0;
+    gl_ = nullptr;
+}
+
+void ParticleRenderer::draw_rects(const float* xy_px, int vertex_count, const Rgb& color,
+                                  int vw, int vh) {
+    const GlFunctions& gl = *gl_;
+    gl.UseProgram(rect_program_);
+    gl.Uniform2f(u_rect_viewport_, static_cast<float>(vw), static_cast<float>(vh));
+    gl.Uniform3f(u_rect_color_, color.r, color.g, color.b);
+    gl.BindVertexArray(rect_vao_);
+    gl.BindBuffer(GL_ARRAY_BUFFER, rect_vbo_);
+    gl.BufferData(GL_ARRAY_BUFFER, vertex_count * 2 * sizeof(float), xy_px, GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, vertex_count);
+    ++stats_.draw_calls;
+}
+
+BoxView ParticleRenderer::draw(const pb::State& state, const pb::BoxParams& box,
+                               const DrawOptions& options, int vw, int vh) {
+    if (!gl_) throw std::runtime_error("particle renderer: draw() before init()");
+    const GlFunctions& gl = *gl_;
+    const BoxView view = fit_box(box, vw, vh, options);
+    const ColorRange range = resolve_color_range(state, options);
+    const bool periodic = box.boundary == pb::Boundary::Periodic;
+    stats_ = {};
+
+    gl.Viewport(0, 0, vw, vh);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.Enable(GL_BLEND);
+    gl.BlendEquation(GL_FUNC_ADD);
+    // colour blends; destination alpha stays 1 so the image is opaque
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl.ClearColor(options.outside.r, options.outside.g, options.outside.b, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+
+    std::vector<float> rects;
+    push_rect(rects, view.left, view.top, view.right, view.bottom);
+    draw_rects(rects.data(), 6, options.background, vw, vh);
+
+    // instance stream: x, y, r, angle, value; periodic boxes add the images
+    // of disks that cross an edge, and clip to the interior
+    const std::size_t n = state.size();
+    instances_.clear();
+    instances_.reserve(n * 5);
+    const double W = box.width, H = box.height;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = state.position[i].x(), y = state.position[i].y();
+        const double r = state.radius[i];
+        const double a = i < state.angle.size() ? state.angle[i] : 0.0;
+        double value = 0.0;
+        if (options.color_mode == ColorMode::Speed) value = state.velocity[i].norm();
+        if (options.color_mode == ColorMode::Spin) value = state.omega[i];
+        auto push = [&](double px, double py) {
+            const float inst[] = {static_cast<float>(px), static_cast<float>(py),
+                                  static_cast<float>(r), static_cast<float>(a),
+                                  static_cast<float>(value)};
+            instances_.insert(instances_.end(), std::begin(inst), std::end(inst));
+        };
+        push(x, y);
+        if (periodic) {
+            const double sx = x < r ? W : (x > W - r ? -W : 0.0);
+            const double sy = y < r ? H : (y > H - r ? -H : 0.0);
+            if (sx != 0.0) push(x + sx, y);
+            if (sy != 0.0) push(x, y + sy);
+            if (sx != 0.0 && sy != 0.0) push(x + sx, y + sy);
+        }
+    }
+    const int count = static_cast<int>(instances_.size() / 5);
+    if (count > 0) {
+        if (periodic) {
+            gl.Enable(GL_SCISSOR_TEST);
+            const int x0 = static_cast<int>(std::floor(view.left));
+            const int y1 = static_cast<int>(std::ceil(view.bottom));
+            gl.Scissor(x0, vh - y1, static_cast<int>(std::ceil(view.right)) - x0,
+                       y1 - static_cast<int>(std::floor(view.top)));
+        }
+        gl.UseProgram(disk_program_);
+        gl.Uniform2f(u_disk_viewport_, static_cast<float>(vw), static_cast<float>(vh));
+        gl.Uniform2f(u_disk_origin_, static_cast<float>(view.left), static_cast<float>(view.bottom));
+        gl.Uniform1f(u_disk_scale_, static_cast<float>(view.scale));
+        gl.Uniform2f(u_disk_value_, static_cast<float>(range.lo),
+                     static_cast<float>(1.0 / (range.hi - range.lo)));
+        gl.Uniform1i(u_disk_use_map_, options.color_mode != ColorMode::Flat);
+        gl.Uniform3f(u_disk_flat_, options.flat_color.r, options.flat_color.g, options.flat_color.b);
+        gl.Uniform1f(u_disk_spot_, options.show_spot ? kSpotSize : 0.0f);
+        gl.Uniform1i(u_disk_map_, 0);
+        gl.ActiveTexture(GL_TEXTURE0);
+        gl.BindTexture(GL_TEXTURE_2D, colormap_tex_[range.map == Colormap::BlueRed ? 1 : 0]);
+        gl.BindVertexArray(disk_vao_);
+        gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+        // orphan last frame's storage, then fill
+        gl.BufferData(GL_ARRAY_BUFFER, instances_.size() * sizeof(float), nullptr, GL_STREAM_DRAW);
+        gl.BufferSubData(GL_ARRAY_BUFFER, 0, instances_.size() * sizeof(float), instances_.data());
+        gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count);
+        ++stats_.draw_calls;
+        stats_.instances = count;
+        gl.Disable(GL_SCISSOR_TEST);
+    }
+
+    // the walls: a frame around the interior, drawn last so it covers any
+    // sub-pixel overlap of a disk resting on a wall
+    rects.clear();
+    const double t = view.wall_px;
+    push_rect(rects, view.left - t, view.top - t, view.right + t, view.top);
+    push_rect(rects, view.left - t, view.bottom, view.right + t, view.bottom + t);
+    push_rect(rects, view.left - t, view.top, view.left, view.bottom);
+    push_rect(rects, view.right, view.top, view.right + t, view.bottom);
+    Rgb wall = options.wall_color;
+    if (periodic)  // an open edge: dimmer
+        wall = {0.5f * (wall.r + options.background.r), 0.5f * (wall.g + options.background.g),
+                0.5f * (wall.b + options.background.b)};
+    draw_rects(rects.data(), 24, wall, vw, vh);
+    gl.BindVertexArray(0);
+    gl.UseProgram(0);
+    return view;
+}
+
+}  // namespace pb::render
