@@ -6,31 +6,89 @@
 namespace pb {
 
 namespace {
+// The skin of the neighbour list, relative to the smallest radius: larger
+// lists, rarer rebuilds.
+constexpr double kSkinPerRadius = 0.3;
+
+inline bool by_pair(const PairContact& a, const PairContact& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+}
+
 inline bool test_pair(const State& s, const BoxParams& box, std::int32_t i, std::int32_t j,
-                      PairContact& c) {
+                      PairContact& c, double margin = 0.0) {
     const Vec2 d = separation(s.position[i], s.position[j], box);
-    const double sigma = s.radius[i] + s.radius[j];
+    const double sigma = s.radius[i] + s.radius[j] + margin;
     const double dist2 = d.squaredNorm();
     if (!(dist2 < sigma * sigma)) return false;
     c.i = i;
     c.j = j;
-    c.overlap = sigma - normal_of(d, c.normal);
+    c.overlap = sigma - margin - normal_of(d, c.normal);
     return true;
 }
 }  // namespace
+
+const char* to_string(PairSearch method) {
+    switch (method) {
+        case PairSearch::BruteForce: return "brute-force";
+        case PairSearch::Grid: return "grid";
+        case PairSearch::NeighborList: return "neighbor-list";
+        case PairSearch::Auto: break;
+    }
+    return "auto";
+}
 
 void PairFinder::find(const State& s, const BoxParams& box, std::vector<PairContact>& out,
                       PairSearch method) {
     out.clear();
     if (method == PairSearch::Auto)
-        method = s.size() <= kBruteForceMax ? PairSearch::BruteForce : PairSearch::Grid;
-    if (method == PairSearch::Grid && grid(s, box, out)) {
+        method = s.size() <= kBruteForceMax ? PairSearch::BruteForce : PairSearch::NeighborList;
+    if (method == PairSearch::NeighborList) {
+        neighbor_list(s, box, out);
+        last_method_ = PairSearch::NeighborList;
+        return;
+    }
+    if (method == PairSearch::Grid && grid(s, box, 0.0, out)) {
+        std::sort(out.begin(), out.end(), by_pair);
         last_method_ = PairSearch::Grid;
         return;
     }
     out.clear();
     brute_force(s, box, out);
     last_method_ = PairSearch::BruteForce;
+}
+
+void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
+    const std::size_t n = s.size();
+    // rebuild once a particle may have moved half the skin (then no pair can
+    // have closed the skin unseen)
+    bool rebuild = !list_valid_ || built_at_.size() != n;
+    if (!rebuild) {
+        const double limit2 = 0.25 * skin_ * skin_;
+        for (std::size_t i = 0; i < n; ++i)
+            if (separation(built_at_[i], s.position[i], box).squaredNorm() > limit2) {
+                rebuild = true;
+                break;
+            }
+    }
+    if (rebuild) {
+        skin_ = kSkinPerRadius * *std::min_element(s.radius.begin(), s.radius.end());
+        candidates_.clear();
+        if (!grid(s, box, skin_, candidates_)) {
+            candidates_.clear();
+            const auto m = static_cast<std::int32_t>(n);
+            PairContact c;
+            for (std::int32_t i = 0; i < m; ++i)
+                for (std::int32_t j = i + 1; j < m; ++j)
+                    if (test_pair(s, box, i, j, c, skin_)) candidates_.push_back(c);
+        }
+        std::sort(candidates_.begin(), candidates_.end(), by_pair);
+        built_at_ = s.position;
+        list_valid_ = true;
+        ++list_builds_;
+    }
+    PairContact c;
+    for (const auto& candidate : candidates_)
+        if (test_pair(s, box, candidate.i, candidate.j, c)) out.push_back(c);
 }
 
 void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
@@ -41,14 +99,14 @@ void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<P
             if (test_pair(s, box, i, j, c)) out.push_back(c);
 }
 
-bool PairFinder::grid(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
+bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out) {
     const auto n = static_cast<std::int32_t>(s.size());
     if (n == 0) return true;
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
     // no pair interacts farther apart than 2 r_max; in a very dilute box the
     // cells grow so that there are not many more cells than particles
     const double max_cells = 16.0 * n + 1024.0;
-    const double reach = std::max(2.0 * r_max, std::sqrt(box.width * box.height / max_cells));
+    const double reach = std::max(2.0 * r_max + margin, std::sqrt(box.width * box.height / max_cells));
     const bool periodic = box.boundary == Boundary::Periodic;
     const long ncx = std::max(1L, static_cast<long>(box.width / reach));
     const long ncy = std::max(1L, static_cast<long>(box.height / reach));
@@ -74,30 +132,42 @@ bool PairFinder::grid(const State& s, const BoxParams& box, std::vector<PairCont
         for (std::int32_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
     }
 
-    // for each i, the j > i in the 3 x 3 cells around it, then sorted by j
+    // Half stencil: each particle against the rest of its own cell and the
+    // four cells east, north-east, north and north-west, so each pair is met
+    // once. The caller puts them in (i, j) order.
+    static const long stencil[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
     PairContact c;
-    for (std::int32_t i = 0; i < n; ++i) {
-        const long cx = cell_of_[i] % ncx, cy = cell_of_[i] / ncx;
-        scratch_.clear();
-        for (long dy = -1; dy <= 1; ++dy) {
-            long ny = cy + dy;
-            if (periodic) ny = (ny + ncy) % ncy;
-            else if (ny < 0 || ny >= ncy) continue;
-            for (long dx = -1; dx <= 1; ++dx) {
-                long nx = cx + dx;
-                if (periodic) nx = (nx + ncx) % ncx;
-                else if (nx < 0 || nx >= ncx) continue;
-                const long cell = ny * ncx + nx;
-                for (std::int32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-                    const std::int32_t j = sorted_[k];
-                    if (j > i && test_pair(s, box, i, j, c)) scratch_.push_back(c);
+    for (long cy = 0; cy < ncy; ++cy) {
+        for (long cx = 0; cx < ncx; ++cx) {
+            const long cell = cy * ncx + cx;
+            const std::int32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
+            if (begin == end) continue;
+            for (std::int32_t a = begin; a < end; ++a) {
+                const std::int32_t i = sorted_[a];
+                for (std::int32_t b = a + 1; b < end; ++b) {
+                    const std::int32_t j = sorted_[b];
+                    if (test_pair(s, box, std::min(i, j), std::max(i, j), c, margin)) out.push_back(c);
+                }
+            }
+            for (const auto& offset : stencil) {
+                long nx = cx + offset[0], ny = cy + offset[1];
+                if (periodic) {
+                    nx = (nx + ncx) % ncx;
+                    ny = (ny + ncy) % ncy;
+                } else if (nx < 0 || nx >= ncx || ny >= ncy) {
+                    continue;
+                }
+                const long other = ny * ncx + nx;
+                const std::int32_t obegin = cell_start_[other], oend = cell_start_[other + 1];
+                for (std::int32_t a = begin; a < end; ++a) {
+                    const std::int32_t i = sorted_[a];
+                    for (std::int32_t b = obegin; b < oend; ++b) {
+                        const std::int32_t j = sorted_[b];
+                        if (test_pair(s, box, std::min(i, j), std::max(i, j), c, margin)) out.push_back(c);
+                    }
                 }
             }
         }
-        if (scratch_.size() > 1)
-            std::sort(scratch_.begin(), scratch_.end(),
-                      [](const PairContact& a, const PairContact& b) { return a.j < b.j; });
-        out.insert(out.end(), scratch_.begin(), scratch_.end());
     }
     return true;
 }

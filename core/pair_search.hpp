@@ -1,7 +1,11 @@
-// Finding the overlapping pairs: brute force for a handful of particles, a
-// uniform grid (cell list, counting sort into flat arrays) beyond that. Both
-// give the same pairs in the same (i, j) order, so the contact resolution that
-// follows does not depend on which one ran.
+// Finding the overlapping pairs: brute force for a handful of particles; beyond
+// that a neighbour list (every pair closer than r_i + r_j + skin, found on a
+// uniform grid) that is rebuilt only once some particle has moved half the
+// skin since it was built -- in a gas that is every few hundred steps, so a
+// step costs a pass over the list instead of a pass over the grid. A per-step
+// grid is kept as a method of its own for comparison. All give the same pairs
+// in the same (i, j) order, so the contact resolution that follows does not
+// depend on which one ran.
 #pragma once
 
 #include "scene.hpp"
@@ -18,28 +22,41 @@ struct PairContact {
     double overlap = 0.0;       // r_i + r_j - distance, m (> 0)
 };
 
-enum class PairSearch { Auto, BruteForce, Grid };
+enum class PairSearch { Auto, BruteForce, Grid, NeighborList };
+const char* to_string(PairSearch method);
 
 class PairFinder {
 public:
     // Below this many particles Auto uses brute force.
-    static constexpr std::size_t kBruteForceMax = 48;
+    static constexpr std::size_t kBruteForceMax = 12;
 
     // All pairs with distance < r_i + r_j, sorted by (i, j).
     void find(const State& s, const BoxParams& box, std::vector<PairContact>& out,
               PairSearch method = PairSearch::Auto);
     PairSearch last_method() const { return last_method_; }
+    // The particles were reordered, added, removed or resized: rebuild the list.
+    void invalidate() { list_valid_ = false; }
+    std::int64_t list_builds() const { return list_builds_; }
 
 private:
     void brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out);
-    bool grid(const State& s, const BoxParams& box, std::vector<PairContact>& out);
+    // All pairs closer than r_i + r_j + margin, in cell order (not sorted); false
+    // if the box is too small for a grid (then brute force serves).
+    bool grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out);
+    void neighbor_list(const State& s, const BoxParams& box, std::vector<PairContact>& out);
 
     PairSearch last_method_ = PairSearch::Auto;
     std::vector<std::int32_t> cell_of_;     // (N) cell index of each particle
     std::vector<std::int32_t> cell_start_;  // (cells + 1) offsets into sorted_
     std::vector<std::int32_t> sorted_;      // (N) particle indices grouped by cell
-    std::vector<PairContact> scratch_;      // pairs of one particle, before sorting by j
     std::vector<std::int32_t> scratch_cells_;  // (cells) fill cursor of the counting sort
+
+    // the neighbour list
+    bool list_valid_ = false;
+    double skin_ = 0.0;                       // m
+    std::vector<PairContact> candidates_;     // pairs closer than r_i + r_j + skin at the build, (i, j) order
+    std::vector<Vec2> built_at_;              // (N x 2) m, positions at the build
+    std::int64_t list_builds_ = 0;
 };
 
 // Separation x_j - x_i, through the nearest periodic image when the box is periodic.

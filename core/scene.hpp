@@ -74,6 +74,11 @@ struct CollisionParams {
     int iterations = 10;            // velocity passes over the contacts per step (Gauss-Seidel)
     int position_iterations = 4;    // overlap-removal passes per step
     double allowed_overlap = 1e-4;  // fraction of the smaller radius left unremoved (keeps resting contacts detected)
+    // Event-driven stepping only, the TC model against inelastic collapse
+    // (Luding & McNamara 1998, physics.md 7.4): a pair collision of a particle
+    // that collided (with a particle or a wall) less than this ago is elastic
+    // (e = 1, f = 0). 0: off.
+    double tc_time = 1e-5;          // s
 };
 
 struct FluidParams {

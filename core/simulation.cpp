@@ -48,6 +48,7 @@ void Simulation::state_changed() {
 
 void Simulation::rebuild() {
     forces_.build(scene_, state_);
+    finder_.invalidate();
     const auto& c = scene_.collision;
     const bool report_walls =
         scene_.box.boundary == Boundary::Walls && scene_.box.wall_model == WallModel::Report;
@@ -55,6 +56,9 @@ void Simulation::rebuild() {
     rotation_active_ = (crowe_pairs && c.friction > 0.0) || forces_.changes_spin() || report_walls ||
                        (scene_.box.boundary == Boundary::Walls && !report_walls && c.wall_friction > 0.0);
     min_radius_ = state_.size() ? *std::min_element(state_.radius.begin(), state_.radius.end()) : 0.0;
+    event_driven_.reset();
+    if (scene_.integrator.method == Integrator::EventDriven)
+        event_driven_ = std::make_unique<EventDrivenStepper>(scene_, state_);
 }
 
 void Simulation::sync_angles() const {
@@ -67,6 +71,17 @@ void Simulation::sync_angles() const {
 }
 
 void Simulation::step() {
+    if (event_driven_) {
+        // exact free flight and collisions up to the end of the step (event_driven.hpp);
+        // it keeps the angles itself
+        const std::int64_t collisions = event_driven_->collisions(), wall_hits = event_driven_->wall_hits();
+        event_driven_->advance_to(state_, state_.time + scene_.integrator.dt);
+        counters_.collisions += event_driven_->collisions() - collisions;
+        counters_.wall_hits += event_driven_->wall_hits() - wall_hits;
+        angle_time_ = state_.time;
+        ++state_.steps;
+        return;
+    }
     for (int k = 0; k < scene_.integrator.substeps; ++k) substep();
 }
 
@@ -128,6 +143,7 @@ void Simulation::reorder_by_cell() {
     permute(s.radius); permute(s.mass); permute(s.inv_mass); permute(s.inertia);
     permute(s.inv_inertia); permute(s.id);
     forces_.build(scene_, state_);
+    finder_.invalidate();
 }
 
 void Simulation::drift(double h) {
@@ -259,13 +275,12 @@ void Simulation::propagate_support() {
     // removes what approach is left (inelastically): nothing in a stack then
     // approaches, and kinetic energy can only go down.
     auto& s = state_;
-    const auto& c = scene_.collision;
     const Vec2 up = -scene_.forces.gravity.normalized();
     for (std::size_t k = 0; k < walls_.size(); ++k) {
         const auto& w = walls_[k];
         ContactAccumulator acc;
         solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, wall_normal(w.side), s.radius[w.i], 0.0,
-                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, c.wall_friction, 0.0, acc);
+                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc);
     }
     support_order_.resize(pairs_.size());
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -277,11 +292,18 @@ void Simulation::propagate_support() {
         const auto& p = pairs_[entry.second];
         const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
         const int i = p.i, j = p.j;
+        // Holding the lower particle fixed only removes energy while it does not
+        // itself move towards the upper one (then the upper one is merely
+        // stopped relative to it); otherwise the pair is resolved two-body,
+        // inelastically. The tangential part is left to the passes above.
+        const int lower = i_lower ? i : j;
+        const Vec2 lower_to_upper = i_lower ? p.normal : Vec2(-p.normal);
+        const bool fixed_lower = lower_to_upper.dot(s.velocity[lower]) <= 0.0;
+        const double inv_m_i = fixed_lower && i_lower ? 0.0 : s.inv_mass[i];
+        const double inv_m_j = fixed_lower && !i_lower ? 0.0 : s.inv_mass[j];
         ContactAccumulator acc;
         solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i], s.radius[j],
-                      i_lower ? 0.0 : s.inv_mass[i], i_lower ? s.inv_mass[j] : 0.0,
-                      i_lower ? 0.0 : s.inv_inertia[i], i_lower ? s.inv_inertia[j] : 0.0, 0.0, c.friction, 0.0,
-                      acc);
+                      inv_m_i, inv_m_j, s.inv_inertia[i], s.inv_inertia[j], 0.0, 0.0, 0.0, acc);
     }
 }
 

@@ -17,12 +17,14 @@
 #pragma once
 
 #include "collision.hpp"
+#include "event_driven.hpp"
 #include "forces.hpp"
 #include "pair_search.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pb {
@@ -104,12 +106,14 @@ private:
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     Counters counters_;
+    // integrator.method = "event-driven": the stepper (created by rebuild())
+    std::unique_ptr<EventDrivenStepper> event_driven_;
 
     // derived from scene and state by rebuild()
     // Particles are re-sorted by grid cell every so often, so that neighbours
     // in space are neighbours in memory (above this many particles).
     static constexpr std::size_t kReorderMinParticles = 4096;
-    static constexpr std::int64_t kReorderInterval = 200;  // steps
+    static constexpr std::int64_t kReorderInterval = 1000;  // steps
     std::vector<std::int32_t> order_;  // scratch of reorder_by_cell
 
     bool rotation_active_ = false;  // omega can change (friction, spin drag, report walls)

@@ -1,0 +1,588 @@
+#include "event_driven.hpp"
+
+#include "collision.hpp"
+#include "forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pb {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Unit vector from a particle towards wall `side` (physics.md 3.1 table).
+Vec2 normal_towards(int side) {
+    switch (side) {
+        case 0: return Vec2(-1.0, 0.0);
+        case 1: return Vec2(1.0, 0.0);
+        case 2: return Vec2(0.0, -1.0);
+        default: return Vec2(0.0, 1.0);
+    }
+}
+
+// First t >= 0 at which a gap s(t) = s0 + u t + alpha t^2/2 reaches zero while
+// decreasing (physics.md 7.4, the same forms for every wall and cell face);
+// infinity if never. No root is computed as a difference of nearly equal
+// numbers: the approaching root is 2 s0/(-u + sqrt(D)), the returning one
+// (u + sqrt(D))/(-alpha), D = u^2 - 2 alpha s0.
+double first_gap_zero(double s0, double u, double alpha) {
+    if (s0 <= 0.0) {
+        // at (or past, by round-off) the surface
+        if (u < 0.0) return 0.0;
+        if (alpha < 0.0) {
+            const double D = std::max(u * u - 2.0 * alpha * s0, 0.0);
+            return (u + std::sqrt(D)) / (-alpha);
+        }
+        return kInf;
+    }
+    if (alpha < 0.0) {  // pushed towards the surface: always reached
+        const double sq = std::sqrt(u * u - 2.0 * alpha * s0);
+        return u < 0.0 ? 2.0 * s0 / (-u + sq) : (u + sq) / (-alpha);
+    }
+    if (u >= 0.0) return kInf;
+    if (alpha > 0.0) {  // pulled away: reached only if fast enough
+        const double D = u * u - 2.0 * alpha * s0;
+        if (D < 0.0) return kInf;
+        return 2.0 * s0 / (-u + std::sqrt(D));
+    }
+    return s0 / (-u);
+}
+
+// Real roots of t^3 + a t^2 + b t + c (Numerical Recipes 5.6), polished by
+// Newton. Returns how many were written to out.
+int cubic_roots(double a, double b, double c, double out[3]) {
+    const double Q = (a * a - 3.0 * b) / 9.0;
+    const double R = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
+    int n = 0;
+    if (R * R < Q * Q * Q) {
+        const double theta = std::acos(std::clamp(R / std::sqrt(Q * Q * Q), -1.0, 1.0));
+        const double m = -2.0 * std::sqrt(Q);
+        out[0] = m * std::cos(theta / 3.0) - a / 3.0;
+        out[1] = m * std::cos((theta + 2.0 * kPi) / 3.0) - a / 3.0;
+        out[2] = m * std::cos((theta - 2.0 * kPi) / 3.0) - a / 3.0;
+        n = 3;
+    } else {
+        const double A = -std::copysign(std::cbrt(std::abs(R) + std::sqrt(R * R - Q * Q * Q)), R);
+        const double B = A != 0.0 ? Q / A : 0.0;
+        out[0] = (A + B) - a / 3.0;
+        n = 1;
+    }
+    for (int k = 0; k < n; ++k) {
+        double t = out[k];
+        for (int it = 0; it < 3; ++it) {
+            const double p = ((t + a) * t + b) * t + c;
+            const double dp = (3.0 * t + 2.0 * a) * t + b;
+            if (dp == 0.0) break;
+            const double tn = t - p / dp;
+            if (!std::isfinite(tn)) break;
+            t = tn;
+        }
+        out[k] = t;
+    }
+    return n;
+}
+
+// First t >= 0 with |p(t)|^2 = s2 while |p| decreases, p(t) = d + w t + A t^2/2,
+// given |d|^2 >= s2 (A != 0: the relative motion of a pair with unequal
+// accelerations). h(t) = |p|^2 - s2 is a quartic with positive leading
+// coefficient; between consecutive zeros of h'/2 = p.p' (a cubic) it is
+// monotone, so the first decreasing stretch that reaches zero brackets the
+// root, which safeguarded Newton then finds to round-off.
+double quartic_contact_time(const Vec2& d, const Vec2& w, const Vec2& A, double s2) {
+    auto p_at = [&](double t) { return Vec2(d + t * (w + (0.5 * t) * A)); };
+    auto h = [&](double t) { return p_at(t).squaredNorm() - s2; };
+    auto g = [&](double t) { return p_at(t).dot(w + t * A); };  // h'/2
+
+    const double A2 = A.squaredNorm();
+    double roots[3];
+    const int nr = cubic_roots(3.0 * w.dot(A) / A2, 2.0 * (w.squaredNorm() + d.dot(A)) / A2, 2.0 * d.dot(w) / A2,
+                               roots);
+    double pts[4];
+    int np = 0;
+    pts[np++] = 0.0;
+    std::sort(roots, roots + nr);
+    for (int k = 0; k < nr; ++k)
+        if (roots[k] > 0.0 && std::isfinite(roots[k])) pts[np++] = roots[k];
+
+    // a natural time scale, for the open last stretch
+    const double scale = std::sqrt(std::sqrt(std::max(d.squaredNorm(), s2)) / std::sqrt(A2)) +
+                         std::sqrt(std::max(d.squaredNorm(), s2)) / std::max(w.norm(), 1e-300);
+    for (int k = 0; k < np; ++k) {
+        const double lo = pts[k];
+        double hi = k + 1 < np ? pts[k + 1] : kInf;
+        if (std::isinf(hi)) {
+            // after the last critical point h increases; round-off in the cubic
+            // could hide one, so look, and grow the stretch if it decreases
+            double probe = lo + std::max(scale, lo);
+            if (!(g(probe) < 0.0) && !(g(0.5 * (lo + probe)) < 0.0)) return kInf;
+            hi = probe;
+            for (int it = 0; it < 200 && g(hi) < 0.0 && h(hi) > 0.0; ++it) hi *= 2.0;
+        } else if (!(g(0.5 * (lo + hi)) < 0.0)) {
+            continue;  // increasing stretch
+        }
+        const double hlo = h(lo);
+        if (hlo <= 0.0) return lo;
+        if (h(hi) > 0.0) continue;
+        // h(a) > 0 >= h(b): safeguarded Newton
+        double a = lo, b = hi, t = lo;
+        for (int it = 0; it < 200; ++it) {
+            const double dh = 2.0 * g(t);
+            double tn = dh != 0.0 ? t - h(t) / dh : 0.5 * (a + b);
+            if (!(tn > a && tn < b)) tn = 0.5 * (a + b);
+            t = tn;
+            if (h(t) > 0.0) a = t;
+            else b = t;
+            if (b - a <= 4.0 * kEps * b) break;
+        }
+        return a;
+    }
+    return kInf;
+}
+
+// Time from now until the pair's next contact (relative motion d + w t + A t^2/2,
+// contact distance sigma), infinity if none.
+double contact_time(const Vec2& d, const Vec2& w, const Vec2& A, double sigma) {
+    const double s2 = sigma * sigma;
+    const double f0 = d.squaredNorm() - s2;
+    const double b = d.dot(w);
+    double target = s2;  // |p|^2 at the contact
+    if (f0 <= 0.0) {
+        // touching or overlapping (round-off): collide now if it approaches;
+        // otherwise not before the overlap has grown by the slack
+        if (b < 0.0 && -b > 1e-9 * std::sqrt(d.squaredNorm() * w.squaredNorm())) return 0.0;
+        const double s = sigma * (1.0 - EventDrivenStepper::kContactSlack);
+        target = std::min(s * s, d.squaredNorm() * (1.0 - 2.0 * EventDrivenStepper::kContactSlack));
+    }
+    if (A.x() == 0.0 && A.y() == 0.0) {
+        // straight relative motion: physics.md 7.4
+        if (b >= 0.0) return kInf;
+        const double c = d.squaredNorm() - target;
+        const double D = b * b - w.squaredNorm() * c;
+        if (!(D > 0.0)) return kInf;
+        return c / (-b + std::sqrt(D));
+    }
+    return quartic_contact_time(d, w, A, target);
+}
+
+}  // namespace
+
+EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& state)
+    : EventDrivenStepper(scene, state, Options{}) {}
+
+EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options options) {
+    ForceModel forces;
+    forces.build(scene, s);
+    if (forces.has_drag() || forces.has_lift() || forces.has_spin_drag())
+        throw std::runtime_error(
+            "event-driven stepping needs free flight between events: turn off fluid.drag, fluid.lift and "
+            "fluid.spin_drag, or use a time-stepped integrator");
+    width_ = scene.box.width;
+    height_ = scene.box.height;
+    periodic_ = scene.box.boundary == Boundary::Periodic;
+    report_walls_ = !periodic_ && scene.box.wall_model == WallModel::Report;
+    report_pairs_ = scene.collision.model == CollisionModel::ReportOriginal;
+    e_ = scene.collision.restitution;
+    f_ = scene.collision.friction;
+    e_wall_ = scene.collision.wall_restitution;
+    f_wall_ = scene.collision.wall_friction;
+    tc_ = scene.collision.tc_time;
+
+    n_ = s.size();
+    now_ = s.time;
+    t_local_.assign(n_, s.time);
+    base_accel_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) base_accel_[i] = forces.other_acceleration(s, i, s.velocity[i]);
+    accel_ = base_accel_;
+    rest_.assign(n_, 0);
+    last_collision_.assign(n_, -kInf);
+    count_.assign(n_, 0);
+    seq_.assign(n_, 0);
+
+    // the grid: cells at least one largest diameter wide (so that touching
+    // particles are in neighbouring cells), and about one particle per cell
+    double r_max = 0.0;
+    for (double r : s.radius) r_max = std::max(r_max, r);
+    double target = 2.0 * r_max * (1.0 + 1e-9);
+    if (n_ > 0) target = std::max(target, std::sqrt(width_ * height_ / static_cast<double>(n_)));
+    auto cells_along = [&](double length) {
+        if (options.brute_force || !(target > 0.0)) return 1;
+        const double c = std::floor(length / target);
+        return static_cast<int>(std::clamp(c, 1.0, 4096.0));
+    };
+    ncx_ = cells_along(width_);
+    ncy_ = cells_along(height_);
+    if (periodic_) {
+        // minimum image is right for neighbours only with 4 or more cells
+        if (ncx_ < 4) ncx_ = 1;
+        if (ncy_ < 4) ncy_ = 1;
+        images_x_ = ncx_ == 1;
+        images_y_ = ncy_ == 1;
+    }
+    cw_ = width_ / ncx_;
+    ch_ = height_ / ncy_;
+    head_.assign(static_cast<std::size_t>(ncx_) * ncy_, -1);
+    cell_.assign(n_, -1);
+    next_.assign(n_, -1);
+    prev_.assign(n_, -1);
+    for (std::size_t i = 0; i < n_; ++i) {
+        Vec2& x = s.position[i];
+        if (periodic_) {
+            x.x() -= width_ * std::floor(x.x() / width_);
+            x.y() -= height_ * std::floor(x.y() / height_);
+            if (x.x() >= width_) x.x() = 0.0;
+            if (x.y() >= height_) x.y() = 0.0;
+        }
+        const int cx = std::clamp(static_cast<int>(std::floor(x.x() / cw_)), 0, ncx_ - 1);
+        const int cy = std::clamp(static_cast<int>(std::floor(x.y() / ch_)), 0, ncy_ - 1);
+        cell_insert(i, cell_index(cx, cy));
+    }
+    heap_.reserve(4 * n_ + 1024);
+    for (std::size_t i = 0; i < n_; ++i) predict(s, i);
+}
+
+void EventDrivenStepper::cell_insert(std::size_t i, int cell) {
+    cell_[i] = cell;
+    prev_[i] = -1;
+    next_[i] = head_[cell];
+    if (head_[cell] >= 0) prev_[head_[cell]] = static_cast<std::int32_t>(i);
+    head_[cell] = static_cast<std::int32_t>(i);
+}
+
+void EventDrivenStepper::cell_remove(std::size_t i) {
+    const int cell = cell_[i];
+    if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+    else head_[cell] = next_[i];
+    if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+    next_[i] = prev_[i] = -1;
+}
+
+Vec2 EventDrivenStepper::min_image(Vec2 d) const {
+    if (!periodic_) return d;
+    if (d.x() > 0.5 * width_) d.x() -= width_;
+    else if (d.x() < -0.5 * width_) d.x() += width_;
+    if (d.y() > 0.5 * height_) d.y() -= height_;
+    else if (d.y() < -0.5 * height_) d.y() += height_;
+    return d;
+}
+
+void EventDrivenStepper::update(State& s, std::size_t i, double t) {
+    const double dt = t - t_local_[i];
+    if (dt == 0.0) return;
+    const Vec2& a = accel_[i];
+    s.position[i] += dt * (s.velocity[i] + (0.5 * dt) * a);
+    s.velocity[i] += dt * a;
+    s.angle[i] += s.omega[i] * dt;
+    t_local_[i] = t;
+}
+
+Vec2 EventDrivenStepper::position_at(const State& s, std::size_t j, double t) const {
+    const double dt = t - t_local_[j];
+    return s.position[j] + dt * (s.velocity[j] + (0.5 * dt) * accel_[j]);
+}
+
+Vec2 EventDrivenStepper::velocity_at(const State& s, std::size_t j, double t) const {
+    return s.velocity[j] + (t - t_local_[j]) * accel_[j];
+}
+
+void EventDrivenStepper::set_acceleration(std::size_t i) {
+    Vec2 a = base_accel_[i];
+    if (rest_[i] & 0x3) a.x() = 0.0;
+    if (rest_[i] & 0xC) a.y() = 0.0;
+    accel_[i] = a;
+}
+
+void EventDrivenStepper::wall_gap(const State& s, std::size_t i, int side, double& gap, double& rate,
+                                  double& alpha) const {
+    const Vec2& x = s.position[i];
+    const Vec2& v = s.velocity[i];
+    const Vec2& a = accel_[i];
+    const double r = s.radius[i];
+    switch (side) {
+        case 0: gap = x.x() - r; rate = v.x(); alpha = a.x(); break;
+        case 1: gap = width_ - r - x.x(); rate = -v.x(); alpha = -a.x(); break;
+        case 2: gap = x.y() - r; rate = v.y(); alpha = a.y(); break;
+        default: gap = height_ - r - x.y(); rate = -v.y(); alpha = -a.y(); break;
+    }
+}
+
+double EventDrivenStepper::wall_alpha(std::size_t i, int side) const {
+    const Vec2& a = base_accel_[i];
+    switch (side) {
+        case 0: return a.x();
+        case 1: return -a.x();
+        case 2: return a.y();
+        default: return -a.y();
+    }
+}
+
+double EventDrivenStepper::wall_time(const State& s, std::size_t i, int side) const {
+    double gap, rate, alpha;
+    wall_gap(s, i, side, gap, rate, alpha);
+    return now_ + first_gap_zero(gap, rate, alpha);
+}
+
+double EventDrivenStepper::crossing_time(const State& s, std::size_t i, int& direction) const {
+    double best = kInf;
+    const int cx = cell_[i] % ncx_, cy = cell_[i] / ncx_;
+    const Vec2& x = s.position[i];
+    const Vec2& v = s.velocity[i];
+    const Vec2& a = accel_[i];
+    auto axis = [&](int c, int nc, double size, double length, double q, double u, double acc, int dir_lo) {
+        if (nc == 1 && !periodic_) return;
+        const double lo = c * size;
+        const double hi = c == nc - 1 ? length : (c + 1) * size;
+        if (periodic_ || c < nc - 1) {
+            const double t = first_gap_zero(hi - q, -u, -acc);
+            if (t < best) { best = t; direction = dir_lo + 1; }
+        }
+        if (periodic_ || c > 0) {
+            const double t = first_gap_zero(q - lo, u, acc);
+            if (t < best) { best = t; direction = dir_lo; }
+        }
+    };
+    axis(cx, ncx_, cw_, width_, x.x(), v.x(), a.x(), 0);
+    axis(cy, ncy_, ch_, height_, x.y(), v.y(), a.y(), 2);
+    return now_ + best;
+}
+
+double EventDrivenStepper::pair_time(const State& s, std::size_t i, std::size_t j, const Vec2& xi,
+                                     const Vec2& vi) const {
+    const Vec2 d0 = position_at(s, j, now_) - xi;
+    const Vec2 w = velocity_at(s, j, now_) - vi;
+    const Vec2 A = accel_[j] - accel_[i];
+    const double sigma = s.radius[i] + s.radius[j];
+    if (!images_x_ && !images_y_) return now_ + contact_time(min_image(d0), w, A, sigma);
+    // a periodic axis of one cell: every image along it
+    Vec2 d = d0;
+    if (!images_x_) d.x() = min_image(d0).x();
+    if (!images_y_) d.y() = min_image(d0).y();
+    double best = kInf;
+    for (int kx = images_x_ ? -1 : 0; kx <= (images_x_ ? 1 : 0); ++kx)
+        for (int ky = images_y_ ? -1 : 0; ky <= (images_y_ ? 1 : 0); ++ky)
+            best = std::min(best, contact_time(Vec2(d.x() + kx * width_, d.y() + ky * height_), w, A, sigma));
+    return now_ + best;
+}
+
+void EventDrivenStepper::push(const Event& e) {
+    heap_.push_back(e);
+    std::push_heap(heap_.begin(), heap_.end(), Later{});
+}
+
+void EventDrivenStepper::compact_heap() {
+    heap_.erase(std::remove_if(heap_.begin(), heap_.end(), [&](const Event& e) { return e.seq != seq_[e.i]; }),
+                heap_.end());
+    std::make_heap(heap_.begin(), heap_.end(), Later{});
+}
+
+void EventDrivenStepper::predict(State& s, std::size_t i) {
+    update(s, i, now_);
+    Event best{kInf, static_cast<std::int32_t>(i), -1, 0, 0, kPair};
+    const Vec2 xi = s.position[i], vi = s.velocity[i];
+
+    // pairs, against the particles of the neighbouring cells
+    const int cx = cell_[i] % ncx_, cy = cell_[i] / ncx_;
+    int xs[3], ys[3], nx = 0, ny = 0;
+    auto neighbours = [&](int c, int nc, int* out, int& n) {
+        if (nc == 1) { out[n++] = 0; return; }
+        for (int k = -1; k <= 1; ++k) {
+            int q = c + k;
+            if (periodic_) q = (q + nc) % nc;
+            else if (q < 0 || q >= nc) continue;
+            out[n++] = q;
+        }
+    };
+    neighbours(cx, ncx_, xs, nx);
+    neighbours(cy, ncy_, ys, ny);
+    for (int a = 0; a < ny; ++a)
+        for (int b = 0; b < nx; ++b)
+            for (std::int32_t j = head_[cell_index(xs[b], ys[a])]; j >= 0; j = next_[j]) {
+                if (static_cast<std::size_t>(j) == i) continue;
+                const double t = pair_time(s, i, j, xi, vi);
+                if (t < best.t) {
+                    best.t = t;
+                    best.j = j;
+                    best.cj = count_[j];
+                    best.type = kPair;
+                }
+            }
+    // walls
+    if (!periodic_)
+        for (int side = 0; side < 4; ++side) {
+            if (rest_[i] >> side & 1u) continue;
+            const double t = wall_time(s, i, side);
+            if (t < best.t) {
+                best.t = t;
+                best.j = side;
+                best.type = kWall;
+            }
+        }
+    // cell faces
+    int direction = 0;
+    const double t = crossing_time(s, i, direction);
+    if (t < best.t) {
+        best.t = t;
+        best.j = direction;
+        best.type = kCross;
+    }
+    best.seq = ++seq_[i];
+    if (std::isfinite(best.t)) push(best);
+}
+
+void EventDrivenStepper::after_velocity_change(State& s, std::size_t i) {
+    // a rested particle leaves its wall once its normal velocity is not zero
+    if (rest_[i]) {
+        for (int side = 0; side < 4; ++side)
+            if ((rest_[i] >> side & 1u) && normal_towards(side).dot(s.velocity[i]) != 0.0)
+                rest_[i] = static_cast<unsigned char>(rest_[i] & ~(1u << side));
+        set_acceleration(i);
+    }
+}
+
+void EventDrivenStepper::process_pair(State& s, std::size_t i, std::size_t j) {
+    update(s, i, now_);
+    update(s, j, now_);
+    const Vec2 d = min_image(Vec2(s.position[j] - s.position[i]));
+    const double dist = d.norm();
+    const Vec2 n = dist > 0.0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
+    const double gn = n.dot(s.velocity[i] - s.velocity[j]);
+    const bool elastic = tc_ > 0.0 && (now_ - last_collision_[i] < tc_ || now_ - last_collision_[j] < tc_);
+    const double e = elastic ? 1.0 : e_, f = elastic ? 0.0 : f_;
+    bool applied = false;
+    if (report_pairs_) {
+        if (gn > 0.0) {
+            collide_pair_report_original(s.velocity[i], s.velocity[j], n);
+            applied = true;
+        }
+    } else {
+        applied = collide_pair(s.velocity[i], s.omega[i], s.velocity[j], s.omega[j], n, s.radius[i], s.radius[j],
+                               s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j], e, f, 0.0)
+                      .applied;
+    }
+    if (applied) {
+        ++stats_.collisions;
+        if (elastic) ++stats_.elastic_tc;
+        last_collision_[i] = last_collision_[j] = now_;
+        if (log_)
+            log_->push_back({EventRecord::Pair, false, elastic, now_, static_cast<std::int32_t>(i),
+                             static_cast<std::int32_t>(j), gn});
+    }
+    ++count_[i];
+    ++count_[j];
+    after_velocity_change(s, i);
+    after_velocity_change(s, j);
+    predict(s, i);
+    predict(s, j);
+}
+
+void EventDrivenStepper::process_wall(State& s, std::size_t i, int side) {
+    update(s, i, now_);
+    const double r = s.radius[i];
+    Vec2& x = s.position[i];
+    Vec2& v = s.velocity[i];
+    // exactly at contact (the root put it there up to round-off)
+    switch (side) {
+        case 0: x.x() = r; break;
+        case 1: x.x() = width_ - r; break;
+        case 2: x.y() = r; break;
+        default: x.y() = height_ - r; break;
+    }
+    const Vec2 n = normal_towards(side);
+    const double vn = n.dot(v);
+    // resting rule: pushed towards this wall, and the rebound would rise less
+    // than kRestHeight r
+    const double alpha = wall_alpha(i, side);
+    const bool towards = alpha < 0.0;
+    const double v_rest = towards ? std::sqrt(2.0 * (-alpha) * kRestHeight * r) : 0.0;
+    const bool settle = towards && e_wall_ * std::max(vn, 0.0) < v_rest && vn > -v_rest;
+    if (vn > 0.0) {
+        const double e = settle ? 0.0 : e_wall_;
+        if (report_walls_) collide_wall_report(v, s.omega[i], n, e);
+        else collide_wall(v, s.omega[i], n, r, s.inv_mass[i], s.inv_inertia[i], e, f_wall_, 0.0);
+        ++stats_.wall_hits;
+        last_collision_[i] = now_;
+        if (log_)
+            log_->push_back({EventRecord::Wall, settle, false, now_, static_cast<std::int32_t>(i), side, vn});
+    }
+    if (settle) {
+        if (side < 2) v.x() = 0.0;
+        else v.y() = 0.0;
+        ++stats_.rests;
+    }
+    ++count_[i];
+    after_velocity_change(s, i);
+    if (settle) {
+        rest_[i] = static_cast<unsigned char>(rest_[i] | (1u << side));
+        set_acceleration(i);
+    }
+    predict(s, i);
+}
+
+void EventDrivenStepper::process_crossing(State& s, std::size_t i, int direction) {
+    update(s, i, now_);
+    int cx = cell_[i] % ncx_, cy = cell_[i] / ncx_;
+    Vec2& x = s.position[i];
+    switch (direction) {
+        case 0: if (--cx < 0) { cx = ncx_ - 1; x.x() += width_; } break;
+        case 1: if (++cx == ncx_) { cx = 0; x.x() -= width_; } break;
+        case 2: if (--cy < 0) { cy = ncy_ - 1; x.y() += height_; } break;
+        default: if (++cy == ncy_) { cy = 0; x.y() -= height_; } break;
+    }
+    cell_remove(i);
+    cell_insert(i, cell_index(cx, cy));
+    ++stats_.cell_crossings;
+    predict(s, i);
+}
+
+void EventDrivenStepper::advance_to(State& s, double t_target) {
+    if (s.size() != n_)
+        throw std::runtime_error("EventDrivenStepper::advance_to: the state has " + std::to_string(s.size()) +
+                                 " particles, the stepper was built for " + std::to_string(n_));
+    while (!heap_.empty() && heap_.front().t <= t_target) {
+        const Event ev = heap_.front();
+        std::pop_heap(heap_.begin(), heap_.end(), Later{});
+        heap_.pop_back();
+        if (ev.seq != seq_[ev.i]) {
+            ++stats_.stale;
+            continue;
+        }
+        now_ = std::max(now_, ev.t);
+        switch (ev.type) {
+            case kPair:
+                if (count_[ev.j] != ev.cj) {
+                    // the partner changed course: the owner's own motion did
+                    // not, so predicting again from here is exact
+                    ++stats_.repredictions;
+                    predict(s, ev.i);
+                } else {
+                    process_pair(s, ev.i, ev.j);
+                }
+                break;
+            case kWall: process_wall(s, ev.i, ev.j); break;
+            case kCross: process_crossing(s, ev.i, ev.j); break;
+        }
+        if (heap_.size() > 4 * n_ + 1024) compact_heap();
+    }
+    now_ = std::max(now_, t_target);
+    for (std::size_t i = 0; i < n_; ++i) {
+        update(s, i, now_);
+        // round-off may leave a centre a hair outside its range
+        Vec2& x = s.position[i];
+        if (periodic_) {
+            x.x() = std::clamp(x.x(), 0.0, std::nextafter(width_, 0.0));
+            x.y() = std::clamp(x.y(), 0.0, std::nextafter(height_, 0.0));
+        } else {
+            const double r = s.radius[i];
+            if (width_ >= 2.0 * r) x.x() = std::clamp(x.x(), r, width_ - r);
+            if (height_ >= 2.0 * r) x.y() = std::clamp(x.y(), r, height_ - r);
+        }
+    }
+    s.time = now_;
+}
+
+}  // namespace pb

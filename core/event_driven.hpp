@@ -1,0 +1,202 @@
+// Event-driven hard-sphere stepping (physics.md 7.4): between events every
+// particle flies freely and exactly (a straight line, or a parabola
+// x + v t + a t^2/2 under a uniform acceleration a); events are processed one
+// at a time, in time order, at the exact instant of contact.
+//
+// Events
+//   * pair contact: |d + w t + A t^2/2| = s12 with d = x_j - x_i, w = v_j - v_i,
+//     A = a_j - a_i. With equal accelerations (the usual case: gravity acts on
+//     every particle alike) A = 0 and the root is the cancellation-free
+//     t* = (|d|^2 - s12^2)/(-b + sqrt(D)), b = d.w < 0, D > 0 of physics.md 7.4.
+//     When A != 0 (one of the two rests on a wall, or buoyancy with unequal
+//     densities) the first down-crossing of the quartic is bracketed between
+//     the critical points (roots of its cubic derivative) and polished by
+//     safeguarded Newton.
+//   * wall contact (closed box): the signed gap s(t) = s0 + u t + alpha t^2/2
+//     to each wall (s0 = x - r for the left wall, W - r - x right, y - r floor,
+//     H - r - y ceiling), first zero with s decreasing, in the
+//     cancellation-free forms of physics.md 7.4 -- for any gravity vector.
+//   * cell crossing: particles live in a uniform grid of cells of side at least
+//     the largest diameter; a pair is only predicted when the two are in
+//     neighbouring cells, and a particle that crosses into another cell
+//     predicts again against its new neighbours. Periodic boxes: crossing the
+//     box edge wraps the position; pair predictions use the minimum image
+//     (grids of fewer than 4 cells along an axis become one cell there, and
+//     then the three images along that axis are all tried).
+//
+// Book-keeping: each particle owns at most one live event, the earliest of its
+// predictions, in a binary heap keyed by time. An event is stale when its owner
+// predicted again since (per-owner sequence number) or, for a pair event, when
+// the partner's velocity changed since the prediction (per-particle collision
+// counter); a stale-by-partner event makes its owner predict again at that
+// time, which is exact because the owner's own motion did not change. After a
+// collision only the two partners predict again. Particles are synchronised
+// lazily: each has its own time of last update and is brought to the event time
+// only when it takes part; advance_to() synchronises everyone at its end.
+//
+// Collisions: collide_pair / collide_wall (Crowe model, physics.md 2 and 3)
+// with e, f, e_w, f_w of the scene and rest_velocity 0, applied at the exact
+// contact. collision.model = "report-original" uses the seed's exchange and
+// box.wall_model = "report" the seed's wall rule, each once per contact.
+//
+// Inelastic collapse (physics.md 7.4)
+//   * TC model (Luding & McNamara 1998): a pair collision in which either
+//     particle collided (pair or wall) less than collision.tc_time ago is
+//     elastic, e = 1 and f = 0 (no dissipation at all); tc_time = 0 turns it
+//     off. Wall collisions always use e_w, f_w (the resting rule below ends a
+//     sequence of bounces instead).
+//   * Resting on a wall: when the acceleration pushes a particle towards a wall
+//     (the floor under gravity; any wall for a tilted gravity) and an impact
+//     would rebound slower than v_rest = sqrt(2 |alpha| h_rest), i.e. rise less
+//     than h_rest = kRestHeight r = 1e-9 r (for r = 2 cm, g = 9.81: 2e-5 m/s),
+//     the impact is made perfectly inelastic (friction as usual), the normal
+//     velocity is set to exactly 0, the centre exactly to contact, and the
+//     particle is constrained there: its normal acceleration is dropped, it
+//     slides or rolls with its tangential velocity (no rolling resistance and
+//     no continuous friction; a tangential component of gravity still acts)
+//     until a collision gives it a normal velocity again (away: it leaves;
+//     into the wall: an immediate wall impact).
+//   * Contact slack: a pair that touches (or overlaps by round-off) but barely
+//     approaches (normal approach below 1e-9 of the relative speed, e.g. after
+//     an e = 0 impact) is not collided again at once; its next contact is when
+//     the overlap has grown by kContactSlack = 1e-9 of s12 more. This keeps
+//     zero-time event loops out.
+// Not modelled: lasting multi-particle contacts (a pile resting under gravity
+// is a sequence of tiny elastic TC bounces: correct but costly); use a
+// time-stepped integrator for resting beds (physics.md 7.3). Velocity-dependent
+// forces (drag, lift, spin drag) are rejected: no free flight.
+#pragma once
+
+#include "scene.hpp"
+#include "state.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace pb {
+
+struct EventDrivenStats {
+    std::int64_t collisions = 0;      // pair impacts
+    std::int64_t wall_hits = 0;       // wall impacts (including the ones that put a particle at rest)
+    std::int64_t cell_crossings = 0;  // grid cells crossed (and periodic wraps)
+    std::int64_t rests = 0;           // times a particle was put at rest on a wall
+    std::int64_t elastic_tc = 0;      // pair collisions made elastic by the TC rule
+    std::int64_t stale = 0;           // invalidated events discarded
+    std::int64_t repredictions = 0;   // events whose partner had changed: the owner predicted again
+    // Collisions plus wall hits plus crossings: the events that did work.
+    std::int64_t events() const { return collisions + wall_hits + cell_crossings; }
+};
+
+// One processed impact, for tests and diagnostics (see set_event_log).
+struct EventRecord {
+    enum Kind : std::int8_t { Pair, Wall };
+    Kind kind = Pair;
+    bool rest = false;         // this wall impact put the particle at rest
+    bool elastic_tc = false;   // this pair impact was made elastic by the TC rule
+    double time = 0.0;         // s
+    std::int32_t i = 0;        // particle
+    std::int32_t other = 0;    // partner particle (Pair) or wall side 0..3 (Wall)
+    double normal_speed = 0.0; // approach speed before the impact, m/s
+};
+
+class EventDrivenStepper {
+public:
+    static constexpr double kRestHeight = 1e-9;    // bounce height, fraction of the radius, below which a particle rests
+    static constexpr double kContactSlack = 1e-9;  // fraction of s12, see the header comment
+    static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+    struct Options {
+        bool brute_force = false;  // one cell: every pair is predicted (for tests of the grid)
+    };
+
+    // Takes the particles as they are at state.time. Throws std::runtime_error
+    // for forces without free flight (drag, lift, spin drag).
+    EventDrivenStepper(const Scene& scene, State& state);
+    EventDrivenStepper(const Scene& scene, State& state, Options options);
+
+    // Processes every event up to t_target in time order, then brings every
+    // particle to t_target exactly (s.time = t_target). s must be the state
+    // given to the constructor, unchanged in between.
+    void advance_to(State& s, double t_target);
+
+    const EventDrivenStats& stats() const { return stats_; }
+    std::int64_t collisions() const { return stats_.collisions; }
+    std::int64_t wall_hits() const { return stats_.wall_hits; }
+    // Every impact is appended here while set (nullptr: off).
+    void set_event_log(std::vector<EventRecord>* log) { log_ = log; }
+    // Sides (bit k: wall k, 0 left, 1 right, 2 floor, 3 ceiling) particle i rests on.
+    unsigned resting(std::size_t i) const { return rest_[i]; }
+    int cells_x() const { return ncx_; }
+    int cells_y() const { return ncy_; }
+
+private:
+    enum Type : std::int8_t { kPair, kWall, kCross };
+    struct Event {
+        double t;
+        std::int32_t i;     // owner
+        std::int32_t j;     // pair: partner; wall: side; crossing: direction (0 -x, 1 +x, 2 -y, 3 +y)
+        std::uint32_t seq;  // owner's prediction number
+        std::uint32_t cj;   // pair: partner's collision counter at prediction
+        Type type;
+    };
+    struct Later {
+        bool operator()(const Event& a, const Event& b) const {
+            if (a.t != b.t) return a.t > b.t;
+            if (a.i != b.i) return a.i > b.i;
+            return a.seq > b.seq;
+        }
+    };
+
+    void update(State& s, std::size_t i, double t);
+    Vec2 position_at(const State& s, std::size_t j, double t) const;
+    Vec2 velocity_at(const State& s, std::size_t j, double t) const;
+    void predict(State& s, std::size_t i);
+    double pair_time(const State& s, std::size_t i, std::size_t j, const Vec2& xi, const Vec2& vi) const;
+    double wall_time(const State& s, std::size_t i, int side) const;
+    double crossing_time(const State& s, std::size_t i, int& direction) const;
+    void process_pair(State& s, std::size_t i, std::size_t j);
+    void process_wall(State& s, std::size_t i, int side);
+    void process_crossing(State& s, std::size_t i, int direction);
+    void after_velocity_change(State& s, std::size_t i);
+    void set_acceleration(std::size_t i);
+    int cell_index(int cx, int cy) const { return cy * ncx_ + cx; }
+    void cell_insert(std::size_t i, int cell);
+    void cell_remove(std::size_t i);
+    Vec2 min_image(Vec2 d) const;
+    void push(const Event& e);
+    void compact_heap();
+    // wall gap, its rate and the acceleration that drives it (physics.md 3.1 sides)
+    void wall_gap(const State& s, std::size_t i, int side, double& gap, double& rate, double& alpha) const;
+    double wall_alpha(std::size_t i, int side) const;
+
+    // scene
+    double width_ = 0.0, height_ = 0.0;
+    bool periodic_ = false;
+    bool report_walls_ = false, report_pairs_ = false;
+    double e_ = 1.0, f_ = 0.0, e_wall_ = 1.0, f_wall_ = 0.0, tc_ = 0.0;
+
+    // per particle
+    std::size_t n_ = 0;
+    std::vector<double> t_local_;          // time the particle's arrays in State refer to
+    std::vector<Vec2> base_accel_;         // acceleration in free flight
+    std::vector<Vec2> accel_;              // the same with the components normal to rested walls removed
+    std::vector<unsigned char> rest_;      // bit mask of the walls it rests on
+    std::vector<double> last_collision_;   // time of its last impact (TC model)
+    std::vector<std::uint32_t> count_;     // velocity changes
+    std::vector<std::uint32_t> seq_;       // predictions
+    std::vector<std::int32_t> cell_, next_, prev_;
+
+    // grid
+    int ncx_ = 1, ncy_ = 1;
+    double cw_ = 0.0, ch_ = 0.0;
+    std::vector<std::int32_t> head_;
+    bool images_x_ = false, images_y_ = false;  // periodic axis with one cell: try the 3 images
+
+    std::vector<Event> heap_;
+    double now_ = 0.0;
+    EventDrivenStats stats_;
+    std::vector<EventRecord>* log_ = nullptr;
+};
+
+}  // namespace pb

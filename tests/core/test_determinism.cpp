@@ -1,0 +1,116 @@
+// Determinism: a run is a pure function of its scene (and seed). Two runs of
+// the same scene agree bit for bit, a run restarted from a copy of its state
+// continues bit for bit, and the final state of the built-in `friction` scene
+// after 20000 steps has a pinned hash.
+
+#include "test_helpers.hpp"
+
+#include "core/scene_file.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <iomanip>
+#include <sstream>
+
+namespace {
+
+std::string hex(std::uint64_t h) {
+    std::ostringstream out;
+    out << "0x" << std::hex << std::setw(16) << std::setfill('0') << h;
+    return out.str();
+}
+
+}  // namespace
+
+TEST_CASE("determinism: the same scene and seed twice give bit-identical states") {
+    // Nothing in a step may depend on addresses, timing or uninitialised
+    // memory: two Simulations of one scene (friction with 100 particles at up
+    // to 1 m/s: collisions with friction, spins, walls) and of a denser periodic gas with a radius
+    // spread must agree in every bit after thousands of steps, and so must
+    // their counters.
+    for (const std::vector<std::string>& overrides :
+         {std::vector<std::string>{"particles.count=100", "particles.max_speed=1"},
+          std::vector<std::string>{"particles.count=400", "particles.radius_min=0.005", "particles.radius_max=0.015",
+                                   "particles.layout=\"random\"", "box.boundary=\"periodic\"",
+                                   "particles.max_speed=1"}}) {
+        const pb::Scene s = pb::load_scene("friction", overrides);
+        pb::Simulation a(s), b(s);
+        REQUIRE(pbtest::identical(a.state(), b.state()));
+        for (int k = 0; k < 3000; ++k) {
+            a.step();
+            b.step();
+        }
+        CHECK(a.counters().collisions > 0);
+        CHECK(pbtest::identical(a.state(), b.state()));
+        CHECK(a.counters().collisions == b.counters().collisions);
+        CHECK(a.counters().wall_hits == b.counters().wall_hits);
+        CHECK(pbtest::state_hash(a.state()) == pbtest::state_hash(b.state()));
+    }
+}
+
+TEST_CASE("determinism: different seeds give different runs") {
+    // The seed reaches the initial state (otherwise the test above proves little).
+    const pb::Scene s1 = pb::load_scene("friction", {"particles.seed=1"});
+    const pb::Scene s2 = pb::load_scene("friction", {"particles.seed=2"});
+    CHECK(pbtest::state_hash(pb::Simulation(s1).state()) != pbtest::state_hash(pb::Simulation(s2).state()));
+}
+
+TEST_CASE("determinism: a run restarted from a copy of its state continues bit for bit") {
+    // The state (with the scene) is everything: no hidden memory carried
+    // from one step to the next may change the continuation.
+    const pb::Scene s = pb::load_scene("friction", {"particles.count=100", "particles.max_speed=1"});
+    pb::Simulation a(s);
+    for (int k = 0; k < 1500; ++k) a.step();
+    pb::Simulation b(s, a.state());
+    for (int k = 0; k < 1500; ++k) {
+        a.step();
+        b.step();
+    }
+    CHECK(pbtest::identical(a.state(), b.state()));
+}
+
+TEST_CASE("determinism: pinned hash of the friction scene after 20000 steps") {
+    // FNV-1a (64 bit) over the bytes of every position, velocity and spin, in
+    // particle order, of the built-in `friction` scene (35 glass spheres,
+    // e = 0.8, f = 0.5, walls alike, dt = 1e-4 s) after 20000 steps (2 s).
+    //
+    // A change of this value means the physics (or the order of its
+    // floating-point operations) changed. That may be intended -- then check
+    // the other tests, and update the value deliberately, saying why in the
+    // commit -- but never just to make the test pass. The build uses
+    // -ffp-contract=off and no -ffast-math, so the value is the same on any
+    // x86-64 or ARM64 compiler that honours IEEE double arithmetic (std::cos,
+    // std::sin and std::log of the initial velocities aside: a different libm
+    // could change it too).
+    constexpr std::uint64_t kPinned = 0xf684524b6709b989ull;  // pinned 2026-12 (accumulated impulses + support pass)
+    const pb::Scene s = pb::load_scene("friction");
+    REQUIRE(s.integrator.dt == 1e-4);
+    REQUIRE(s.particles.count == 35);
+    pb::Simulation sim(s);
+    for (int k = 0; k < 20000; ++k) sim.step();
+    const std::uint64_t h = pbtest::state_hash(sim.state());
+    MESSAGE("friction scene after 20000 steps: hash " << hex(h) << ", " << sim.counters().collisions
+                                                       << " pair impacts, " << sim.counters().wall_hits
+                                                       << " wall hits, t = " << sim.state().time << " s");
+    CHECK(pbtest::all_finite(sim.state()));
+    CHECK(sim.state().steps == 20000);
+    CHECK(hex(h) == hex(kPinned));
+}
+
+TEST_CASE("determinism: pinned hash of a dense friction run (300 particles, 1 m/s, 3000 steps)") {
+    // The friction scene itself is dilute (a handful of impacts in 2 s); this
+    // variant pins the contact solver under load: ~10 impacts per particle,
+    // many simultaneous contacts, friction and walls. Same rules as above for
+    // changing the value.
+    constexpr std::uint64_t kPinned = 0x68940d20d07b9a74ull;  // pinned 2026-12, with the one above
+    const pb::Scene s = pb::load_scene("friction", {"particles.count=300", "particles.max_speed=1"});
+    pb::Simulation sim(s);
+    for (int k = 0; k < 3000; ++k) sim.step();
+    const std::uint64_t h = pbtest::state_hash(sim.state());
+    MESSAGE("dense friction run after 3000 steps: hash " << hex(h) << ", " << sim.counters().collisions
+                                                          << " pair impacts, " << sim.counters().wall_hits
+                                                          << " wall hits");
+    CHECK(sim.counters().collisions > 1000);
+    CHECK(hex(h) == hex(kPinned));
+}
