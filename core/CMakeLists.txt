@@ -1,8 +1,8 @@
-# The simulation. Links Eigen (and toml++ for scene files) only: no GL, no SDL.
+# The simulation. Links Eigen, OpenMP (and toml++ for scene files) only: no GL, no SDL.
 file(GLOB PB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pbcore STATIC ${PB_CORE_SOURCES})
 target_include_directories(pbcore PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pbcore PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(pbcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
 if(PARTICLEBOX_VALIDATE)
   target_compile_definitions(pbcore PUBLIC PARTICLEBOX_VALIDATE=1)
 endif()

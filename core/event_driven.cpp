@@ -111,8 +111,8 @@ double quartic_contact_time(const Vec2& d, const Vec2& w, const Vec2& A, double 
         if (roots[k] > 0.0 && std::isfinite(roots[k])) pts[np++] = roots[k];
 
     // a natural time scale, for the open last stretch
-    const double scale = std::sqrt(std::sqrt(std::max(d.squaredNorm(), s2)) / std::sqrt(A2)) +
-                         std::sqrt(std::max(d.squaredNorm(), s2)) / std::max(w.norm(), 1e-300);
+    const double length = std::sqrt(std::max(d.squaredNorm(), s2)), accel = std::sqrt(A2);
+    const double scale = std::sqrt(length / accel) + length / std::max(w.norm(), std::sqrt(length * accel));
     for (int k = 0; k < np; ++k) {
         const double lo = pts[k];
         double hi = k + 1 < np ? pts[k + 1] : kInf;
@@ -209,7 +209,8 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
     double r_max = 0.0;
     for (double r : s.radius) r_max = std::max(r_max, r);
     double target = 2.0 * r_max * (1.0 + 1e-9);
-    if (n_ > 0) target = std::max(target, std::sqrt(width_ * height_ / static_cast<double>(n_)));
+    if (n_ > 0 && options.cells_per_particle > 0.0)
+        target = std::max(target, std::sqrt(width_ * height_ / (options.cells_per_particle * static_cast<double>(n_))));
     auto cells_along = [&](double length) {
         if (options.brute_force || !(target > 0.0)) return 1;
         const double c = std::floor(length / target);
@@ -353,11 +354,23 @@ double EventDrivenStepper::crossing_time(const State& s, std::size_t i, int& dir
 
 double EventDrivenStepper::pair_time(const State& s, std::size_t i, std::size_t j, const Vec2& xi,
                                      const Vec2& vi) const {
-    const Vec2 d0 = position_at(s, j, now_) - xi;
-    const Vec2 w = velocity_at(s, j, now_) - vi;
-    const Vec2 A = accel_[j] - accel_[i];
+    const double dt = now_ - t_local_[j];
+    const Vec2& aj = accel_[j];
+    const Vec2 w = s.velocity[j] + dt * aj - vi;
+    Vec2 d0 = s.position[j] + dt * (s.velocity[j] + (0.5 * dt) * aj) - xi;
+    const Vec2 A = aj - accel_[i];
     const double sigma = s.radius[i] + s.radius[j];
-    if (!images_x_ && !images_y_) return now_ + contact_time(min_image(d0), w, A, sigma);
+    if (!images_x_ && !images_y_) {
+        if (periodic_) {
+            if (d0.x() > 0.5 * width_) d0.x() -= width_;
+            else if (d0.x() < -0.5 * width_) d0.x() += width_;
+            if (d0.y() > 0.5 * height_) d0.y() -= height_;
+            else if (d0.y() < -0.5 * height_) d0.y() += height_;
+        }
+        // the common case first: equal accelerations, apart and separating
+        if (A.x() == 0.0 && A.y() == 0.0 && d0.dot(w) >= 0.0 && d0.squaredNorm() > sigma * sigma) return kInf;
+        return now_ + contact_time(d0, w, A, sigma);
+    }
     // a periodic axis of one cell: every image along it
     Vec2 d = d0;
     if (!images_x_) d.x() = min_image(d0).x();

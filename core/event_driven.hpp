@@ -108,6 +108,7 @@ public:
 
     struct Options {
         bool brute_force = false;  // one cell: every pair is predicted (for tests of the grid)
+        double cells_per_particle = 1.0;  // grid density (cells of side >= the largest diameter regardless)
     };
 
     // Takes the particles as they are at state.time. Throws std::runtime_error

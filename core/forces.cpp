@@ -1,5 +1,7 @@
 #include "forces.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -37,8 +39,10 @@ void ForceModel::build(const Scene& scene, const State& s) {
     const bool added_mass = fluid && fl.added_mass;
     uniform_gravity_ = !buoyancy && !added_mass;
 
-    gravity_accel_.assign(n, Vec2::Zero());
-    gravity_mass_.assign(n, 0.0);
+    // per-particle gravity only where buoyancy or added mass make it differ
+    const bool per_particle_gravity = has_gravity_ && !uniform_gravity_;
+    gravity_accel_.assign(per_particle_gravity ? n : 0, Vec2::Zero());
+    gravity_mass_.assign(per_particle_gravity ? n : 0, 0.0);
     quadratic_k_.assign(has_drag_ && drag_ == DragModel::Quadratic ? n : 0, 0.0);
     stokes_rate_.assign(has_drag_ && drag_ == DragModel::SchillerNaumann ? n : 0, 0.0);
     reynolds_per_speed_.assign(stokes_rate_.size(), 0.0);
@@ -51,8 +55,10 @@ void ForceModel::build(const Scene& scene, const State& s) {
         const double V = scene.volume(r), A = kPi * r * r;
         const double displaced = fluid ? fl.density * V : 0.0;  // kg of fluid displaced
         const double m_eff = m + (added_mass ? fl.added_mass_coefficient * displaced : 0.0);
-        gravity_mass_[i] = m - (buoyancy ? displaced : 0.0);
-        gravity_accel_[i] = gravity_ * (gravity_mass_[i] / m_eff);
+        if (per_particle_gravity) {
+            gravity_mass_[i] = m - (buoyancy ? displaced : 0.0);
+            gravity_accel_[i] = gravity_ * (gravity_mass_[i] / m_eff);
+        }
         if (!quadratic_k_.empty()) quadratic_k_[i] = fl.density * fl.drag_coefficient * A / (2.0 * m_eff);
         if (!stokes_rate_.empty()) {
             stokes_rate_[i] = 3.0 * kPi * fl.viscosity * d / m_eff;
@@ -77,7 +83,7 @@ double ForceModel::drag_rate(std::size_t i, const Vec2& v) const {
 }
 
 Vec2 ForceModel::other_acceleration(const State& s, std::size_t i, const Vec2& v) const {
-    Vec2 a = gravity_accel_[i];
+    Vec2 a = gravity_accel_.empty() ? gravity_ : gravity_accel_[i];
     if (has_lift_) {
         // F_L = 1/2 rho_f A min(d|w|, C_L,max |v|) sign(w) (z x v): Rubinow-Keller
         // pi r^3 rho_f w (z x v) while the spin ratio d|w|/|v| is below C_L,max.
@@ -107,30 +113,37 @@ void ForceModel::kick(State& s, double h) const {
         if (!has_gravity_) return;
         if (uniform_gravity_) {
             const Vec2 dv = gravity_ * h;
-            for (std::size_t i = 0; i < n; ++i) s.velocity[i] += dv;
+            parallel_for(n, threads_, [&](std::size_t i) { s.velocity[i] += dv; });
         } else {
-            for (std::size_t i = 0; i < n; ++i) s.velocity[i] += gravity_accel_[i] * h;
+            parallel_for(n, threads_, [&](std::size_t i) { s.velocity[i] += gravity_accel_[i] * h; });
         }
         return;
     }
-    for (std::size_t i = 0; i < n; ++i) kick_one(s, i, h, false);
+    parallel_for(n, threads_, [&](std::size_t i) { kick_one(s, i, h, false); });
 }
 
 void ForceModel::kick_midpoint(State& s, double h) const {
     // constant accelerations: the midpoint rule is the plain kick
     if (!has_drag_ && !has_lift_) return kick(s, h);
-    for (std::size_t i = 0; i < s.size(); ++i) kick_one(s, i, h, true);
+    parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one(s, i, h, true); });
 }
 
 void ForceModel::spin_decay(State& s, double h) const {
     if (!has_spin_drag_) return;
-    for (std::size_t i = 0; i < s.size(); ++i) s.omega[i] *= std::exp(-spin_decay_rate_[i] * h);
+    parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= std::exp(-spin_decay_rate_[i] * h); });
+}
+
+std::size_t ForceModel::memory_bytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return bytes(gravity_accel_) + bytes(gravity_mass_) + bytes(quadratic_k_) + bytes(stokes_rate_) +
+           bytes(reynolds_per_speed_) + bytes(lift_k_) + bytes(diameter_) + bytes(spin_decay_rate_);
 }
 
 double ForceModel::potential_energy(const State& s) const {
     if (!has_gravity_) return 0.0;
     double pe = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) pe -= gravity_mass_[i] * gravity_.dot(s.position[i]);
+    for (std::size_t i = 0; i < s.size(); ++i)
+        pe -= (gravity_mass_.empty() ? s.mass[i] : gravity_mass_[i]) * gravity_.dot(s.position[i]);
     return pe;
 }
 

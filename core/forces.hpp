@@ -17,6 +17,7 @@ namespace pb {
 class ForceModel {
 public:
     void build(const Scene& scene, const State& state);
+    void set_threads(int threads) { threads_ = threads; }
 
     bool any_translational() const { return has_gravity_ || has_drag_ || has_lift_; }
     bool has_gravity() const { return has_gravity_; }
@@ -38,12 +39,15 @@ public:
     Vec2 other_acceleration(const State& s, std::size_t i, const Vec2& v) const;
     double drag_rate(std::size_t i, const Vec2& v) const;
 
+    std::size_t memory_bytes() const;
+
     // Potential energy of gravity (with buoyancy), J, zero at y = 0 for g along -y.
     double potential_energy(const State& s) const;
 
 private:
     void kick_one(State& s, std::size_t i, double h, bool midpoint) const;
 
+    int threads_ = 1;
     bool has_gravity_ = false, has_drag_ = false, has_lift_ = false, has_spin_drag_ = false;
     bool uniform_gravity_ = true;  // every particle feels exactly g (no buoyancy, no added mass)
     DragModel drag_ = DragModel::Off;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <unordered_map>
 
 namespace pb {
 
@@ -82,7 +81,10 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
     const double cell = 2.0 * r_max;
     const long ncx = std::max(1L, static_cast<long>(W / cell));
     const long ncy = std::max(1L, static_cast<long>(H / cell));
-    std::unordered_map<long, std::vector<int>> cells;
+    // cells as linked lists in flat arrays: head of each cell, next of each particle
+    std::vector<std::int32_t> head(static_cast<std::size_t>(ncx * ncy), -1);
+    std::vector<std::int32_t> next;
+    next.reserve(radii.size());
     std::vector<Vec2> out;
     out.reserve(radii.size());
     auto cell_of = [&](double v, double L, long nc) {
@@ -106,9 +108,7 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
                     } else if (nx < 0 || ny < 0 || nx >= ncx || ny >= ncy) {
                         continue;
                     }
-                    auto it = cells.find(ny * ncx + nx);
-                    if (it == cells.end()) continue;
-                    for (int j : it->second) {
+                    for (std::int32_t j = head[ny * ncx + nx]; j >= 0; j = next[j]) {
                         Vec2 d = out[j] - x;
                         if (periodic) {
                             d.x() -= W * std::round(d.x() / W);
@@ -122,7 +122,8 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
                     }
                 }
             if (free) {
-                cells[cy * ncx + cx].push_back(static_cast<int>(out.size()));
+                next.push_back(head[cy * ncx + cx]);
+                head[cy * ncx + cx] = static_cast<std::int32_t>(out.size());
                 out.push_back(x);
                 placed = true;
             }

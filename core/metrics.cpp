@@ -1,14 +1,31 @@
 #include "metrics.hpp"
 
+#include "parallel.hpp"
+
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 
 namespace pb {
 
-double mean_speed(const State& s) {
-    if (s.size() == 0) return 0.0;
+double mean_speed(const State& s, int threads) {
+    const std::size_t n = s.size();
+    if (n == 0) return 0.0;
+    // partial sums over fixed chunks, added in chunk order: the same result
+    // with any number of threads
+    constexpr std::size_t chunk = 4096;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    std::vector<double> partial(chunks, 0.0);
+    parallel_for(chunks, chunks * chunk >= kParallelMin ? threads : 1, [&](std::size_t c) {
+        double sum = 0.0;
+        const std::size_t end = std::min(n, (c + 1) * chunk);
+        for (std::size_t i = c * chunk; i < end; ++i) sum += s.velocity[i].norm();
+        partial[c] = sum;
+    });
     double sum = 0.0;
-    for (const auto& v : s.velocity) sum += v.norm();
-    return sum / double(s.size());
+    for (double p : partial) sum += p;
+    return sum / double(n);
 }
 
 Energies kinetic_energy(const State& s) {

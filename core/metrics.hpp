@@ -16,7 +16,7 @@ struct Energies {
     double total() const { return translational + rotational; }
 };
 
-double mean_speed(const State& s);  // m/s
+double mean_speed(const State& s, int threads = 1);  // m/s, the same for any thread count
 Energies kinetic_energy(const State& s);
 Vec2 total_momentum(const State& s);  // kg m/s
 // Total angular momentum about the origin, sum I w + m (x cross v), kg m^2/s.

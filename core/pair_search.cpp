@@ -1,5 +1,7 @@
 #include "pair_search.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +59,16 @@ void PairFinder::find(const State& s, const BoxParams& box, std::vector<PairCont
     last_method_ = PairSearch::BruteForce;
 }
 
+template <class T>
+static std::size_t bytes_of(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+
+std::size_t PairFinder::memory_bytes() const {
+    return bytes_of(cell_of_) + bytes_of(cell_start_) + bytes_of(sorted_) + bytes_of(scratch_cells_) +
+           bytes_of(candidates_) + bytes_of(built_at_);
+}
+
 void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
     const std::size_t n = s.size();
     // rebuild once a particle may have moved half the skin (then no pair can
@@ -64,11 +76,16 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     bool rebuild = !list_valid_ || built_at_.size() != n;
     if (!rebuild) {
         const double limit2 = 0.25 * skin_ * skin_;
-        for (std::size_t i = 0; i < n; ++i)
-            if (separation(built_at_[i], s.position[i], box).squaredNorm() > limit2) {
-                rebuild = true;
-                break;
-            }
+        per_worker_.resize(std::max(1, threads_));
+        std::vector<char> moved(per_worker_.size(), 0);
+        parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+            for (std::size_t i = begin; i < end; ++i)
+                if (separation(built_at_[i], s.position[i], box).squaredNorm() > limit2) {
+                    moved[w] = 1;
+                    break;
+                }
+        });
+        rebuild = std::find(moved.begin(), moved.end(), 1) != moved.end();
     }
     if (rebuild) {
         skin_ = kSkinPerRadius * *std::min_element(s.radius.begin(), s.radius.end());
@@ -86,9 +103,17 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
         list_valid_ = true;
         ++list_builds_;
     }
-    PairContact c;
-    for (const auto& candidate : candidates_)
-        if (test_pair(s, box, candidate.i, candidate.j, c)) out.push_back(c);
+    // the candidates are in (i, j) order, and so are the workers' ranges of them
+    per_worker_.resize(std::max(1, threads_));
+    parallel_ranges(candidates_.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
+        auto& found = per_worker_[w];
+        found.clear();
+        PairContact c;
+        for (std::size_t k = begin; k < end; ++k)
+            if (test_pair(s, box, candidates_[k].i, candidates_[k].j, c)) found.push_back(c);
+    });
+    for (const auto& found : per_worker_) out.insert(out.end(), found.begin(), found.end());
+    for (auto& found : per_worker_) found.clear();
 }
 
 void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
@@ -105,7 +130,7 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
     // no pair interacts farther apart than 2 r_max; in a very dilute box the
     // cells grow so that there are not many more cells than particles
-    const double max_cells = 16.0 * n + 1024.0;
+    const double max_cells = 4.0 * n + 1024.0;
     const double reach = std::max(2.0 * r_max + margin, std::sqrt(box.width * box.height / max_cells));
     const bool periodic = box.boundary == Boundary::Periodic;
     const long ncx = std::max(1L, static_cast<long>(box.width / reach));

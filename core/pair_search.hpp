@@ -36,7 +36,9 @@ public:
     PairSearch last_method() const { return last_method_; }
     // The particles were reordered, added, removed or resized: rebuild the list.
     void invalidate() { list_valid_ = false; }
+    void set_threads(int threads) { threads_ = threads; }
     std::int64_t list_builds() const { return list_builds_; }
+    std::size_t memory_bytes() const;
 
 private:
     void brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out);
@@ -50,6 +52,9 @@ private:
     std::vector<std::int32_t> cell_start_;  // (cells + 1) offsets into sorted_
     std::vector<std::int32_t> sorted_;      // (N) particle indices grouped by cell
     std::vector<std::int32_t> scratch_cells_;  // (cells) fill cursor of the counting sort
+
+    int threads_ = 1;
+    std::vector<std::vector<PairContact>> per_worker_;  // contacts found by each worker, in worker order
 
     // the neighbour list
     bool list_valid_ = false;

@@ -52,7 +52,7 @@ RunResult run_simulation(Simulation& sim, const std::function<void(const Sample&
         const double t = sim.state().time;
         // the mean speed is needed every step only until tau (and the stop) are known
         if (!tracker.reached() || stop_early) {
-            const double u = mean_speed(sim.state());
+            const double u = mean_speed(sim.state(), sim.threads());
             tracker.update(t, u);
             if (stop_early && u / tracker.u_initial() <= run.stop_at_ubar) {
                 result.stopped_at_ubar = true;

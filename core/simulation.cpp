@@ -2,6 +2,7 @@
 
 #include "collision.hpp"
 #include "init.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,12 @@ Simulation::Simulation(const Scene& scene) : Simulation(scene, make_initial_stat
 Simulation::Simulation(const Scene& scene, State state) : scene_(scene), state_(std::move(state)) {
     angle_time_ = state_.time;
     rebuild();
+}
+
+void Simulation::set_threads(int threads) {
+    threads_ = std::max(1, threads);
+    forces_.set_threads(threads_);
+    finder_.set_threads(threads_);
 }
 
 void Simulation::set_scene(const Scene& scene) {
@@ -68,6 +75,22 @@ void Simulation::sync_angles() const {
     const double elapsed = state_.time - angle_time_;
     for (std::size_t i = 0; i < state_.size(); ++i) state_.angle[i] += state_.omega[i] * elapsed;
     angle_time_ = state_.time;
+}
+
+namespace {
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t Simulation::memory_bytes() const {
+    const State& s = state_;
+    return bytes_of(s.position) + bytes_of(s.velocity) + bytes_of(s.angle) + bytes_of(s.omega) +
+           bytes_of(s.radius) + bytes_of(s.mass) + bytes_of(s.inv_mass) + bytes_of(s.inertia) +
+           bytes_of(s.inv_inertia) + bytes_of(s.id) + forces_.memory_bytes() + finder_.memory_bytes() +
+           bytes_of(pairs_) + bytes_of(walls_) + bytes_of(pair_acc_) + bytes_of(wall_acc_) +
+           bytes_of(support_order_) + bytes_of(previous_pairs_) + bytes_of(order_);
 }
 
 void Simulation::step() {
@@ -121,7 +144,7 @@ void Simulation::reorder_by_cell() {
     auto& s = state_;
     const std::size_t n = s.size();
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
-    const double cell = std::max(2.0 * r_max, std::sqrt(scene_.box.width * scene_.box.height / (16.0 * n + 1024.0)));
+    const double cell = std::max(2.0 * r_max, std::sqrt(scene_.box.width * scene_.box.height / (4.0 * n + 1024.0)));
     const long ncx = std::max(1L, static_cast<long>(scene_.box.width / cell));
     const long ncy = std::max(1L, static_cast<long>(scene_.box.height / cell));
     std::vector<std::int32_t> key(n);
@@ -149,13 +172,19 @@ void Simulation::reorder_by_cell() {
 void Simulation::drift(double h) {
     auto& s = state_;
     const std::size_t n = s.size();
-    double max_speed2 = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        s.position[i] += s.velocity[i] * h;
-        max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
-    }
-    if (rotation_active_)
-        for (std::size_t i = 0; i < n; ++i) s.angle[i] += s.omega[i] * h;
+    std::vector<double> worker_max(std::max(1, threads_), 0.0);
+    const bool rotate = rotation_active_;
+    parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+        double max_speed2 = 0.0;
+        for (std::size_t i = begin; i < end; ++i) {
+            s.position[i] += s.velocity[i] * h;
+            max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
+        }
+        if (rotate)
+            for (std::size_t i = begin; i < end; ++i) s.angle[i] += s.omega[i] * h;
+        worker_max[w] = max_speed2;
+    });
+    const double max_speed2 = *std::max_element(worker_max.begin(), worker_max.end());
     // a particle that moves more than the smallest radius in one step can pass
     // through another unseen (tunnelling): count such steps
     if (max_speed2 * h * h > min_radius_ * min_radius_) ++counters_.fast_steps;
@@ -182,16 +211,24 @@ void Simulation::find_contacts() {
         worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
     if (scene_.box.boundary == Boundary::Walls) {
         const double W = scene_.box.width, H = scene_.box.height;
-        for (std::size_t i = 0; i < s.size(); ++i) {
-            const double r = s.radius[i];
-            const Vec2& x = s.position[i];
-            const double depth[4] = {r - x.x(), x.x() - (W - r), r - x.y(), x.y() - (H - r)};
-            for (int side = 0; side < 4; ++side)
-                if (depth[side] > 0.0) {
-                    walls_.push_back({static_cast<std::int32_t>(i), side, depth[side]});
-                    worst = std::max(worst, depth[side] / r);
-                }
+        // each worker finds the wall contacts of its range; joined in range order
+        worker_walls_.resize(std::max(1, threads_));
+        parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
+            auto& found = worker_walls_[w];
+            found.clear();
+            for (std::size_t i = begin; i < end; ++i) {
+                const double r = s.radius[i];
+                const Vec2& x = s.position[i];
+                const double depth[4] = {r - x.x(), x.x() - (W - r), r - x.y(), x.y() - (H - r)};
+                for (int side = 0; side < 4; ++side)
+                    if (depth[side] > 0.0) found.push_back({static_cast<std::int32_t>(i), side, depth[side]});
+            }
+        });
+        for (auto& found : worker_walls_) {
+            walls_.insert(walls_.end(), found.begin(), found.end());
+            found.clear();
         }
+        for (const auto& w : walls_) worst = std::max(worst, w.overlap / s.radius[w.i]);
     }
     counters_.max_overlap = std::max(counters_.max_overlap, worst);
     counters_.interval_max_overlap = std::max(counters_.interval_max_overlap, worst);

@@ -77,7 +77,14 @@ public:
     const std::vector<WallContact>& wall_contacts() const { return walls_; }
 
     void set_pair_search(PairSearch method) { pair_search_ = method; }
+    // Threads for the particle loops (default 1); the result is the same bit
+    // for bit with any number.
+    void set_threads(int threads);
+    int threads() const { return threads_; }
     PairSearch last_pair_search() const { return finder_.last_method(); }
+
+    // Bytes held for the particles and the work arrays of a step (capacities).
+    std::size_t memory_bytes() const;
 
     // Potential energy of gravity, J.
     double potential_energy() const { return forces_.potential_energy(state()); }
@@ -102,6 +109,8 @@ private:
     PairSearch pair_search_ = PairSearch::Auto;
     std::vector<PairContact> pairs_;
     std::vector<WallContact> walls_;
+    std::vector<std::vector<WallContact>> worker_walls_;  // wall contacts found by each worker
+    int threads_ = 1;
     std::vector<ContactAccumulator> pair_acc_, wall_acc_;  // (contacts) impulses of this step
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)

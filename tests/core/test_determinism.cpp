@@ -114,3 +114,29 @@ TEST_CASE("determinism: pinned hash of a dense friction run (300 particles, 1 m/
     CHECK(sim.counters().collisions > 1000);
     CHECK(hex(h) == hex(kPinned));
 }
+
+TEST_CASE("determinism: 1 and 2 threads give the same run bit for bit") {
+    // The particle loops run in parallel above pb::kParallelMin particles; each
+    // writes only its own particles, and sums go over fixed chunks in order,
+    // so the thread count must not change a single bit. A gas of 20000 (above
+    // the threshold) with collisions, walls and gravity, and a periodic one.
+    for (const std::vector<std::string>& overrides :
+         {std::vector<std::string>{"particles.count=20000", "box.width=3", "box.height=3", "particles.radius=0.005",
+                                   "particles.layout=\"random\"", "particles.max_speed=1",
+                                   "forces.gravity=[0,-1]"},
+          std::vector<std::string>{"particles.count=20000", "box.width=3", "box.height=3", "particles.radius=0.005",
+                                   "particles.layout=\"random\"", "particles.max_speed=1",
+                                   "box.boundary=\"periodic\""}}) {
+        const pb::Scene s = pb::load_scene("friction", overrides);
+        pb::Simulation one(s), two(s);
+        two.set_threads(2);
+        for (int k = 0; k < 150; ++k) {
+            one.step();
+            two.step();
+        }
+        CHECK(one.counters().collisions > 50);
+        CHECK(one.counters().collisions == two.counters().collisions);
+        CHECK(pbtest::identical(one.state(), two.state()));
+        CHECK(pb::mean_speed(one.state(), 1) == pb::mean_speed(one.state(), 2));
+    }
+}

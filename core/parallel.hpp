@@ -1,0 +1,58 @@
+// Data-parallel loops over particles (OpenMP). Every loop run this way writes
+// only its own particles' entries, or partial results per fixed chunk that are
+// combined in chunk order, so the result is the same bit for bit with any
+// number of threads.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace pb {
+
+// Below this many items a loop runs on one thread: starting threads costs
+// microseconds, more than the work.
+constexpr std::size_t kParallelMin = 16384;
+
+// Threads available (all cores unless limited).
+inline int hardware_threads() {
+#ifdef _OPENMP
+    return std::max(1, omp_get_num_procs());
+#else
+    return 1;
+#endif
+}
+
+// body(begin, end, worker) on contiguous ranges covering [0, n), worker =
+// 0 .. workers-1 in range order.
+template <class Body>
+void parallel_ranges(std::size_t n, int threads, Body&& body) {
+    const int workers = n >= kParallelMin ? std::max(1, threads) : 1;
+    if (workers == 1) {
+        body(std::size_t(0), n, 0);
+        return;
+    }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(workers)
+    {
+        const int w = omp_get_thread_num();
+        const int count = omp_get_num_threads();
+        const std::size_t begin = n * w / count, end = n * (w + 1) / count;
+        body(begin, end, w);
+    }
+#else
+    body(std::size_t(0), n, 0);
+#endif
+}
+
+template <class Body>
+void parallel_for(std::size_t n, int threads, Body&& body) {
+    parallel_ranges(n, threads, [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t i = begin; i < end; ++i) body(i);
+    });
+}
+
+}  // namespace pb
