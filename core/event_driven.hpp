@@ -61,10 +61,18 @@
 //     an e = 0 impact) is not collided again at once; its next contact is when
 //     the overlap has grown by kContactSlack = 1e-9 of s12 more. This keeps
 //     zero-time event loops out.
-// Not modelled: lasting multi-particle contacts (a pile resting under gravity
-// is a sequence of tiny elastic TC bounces: correct but costly); use a
-// time-stepped integrator for resting beds (physics.md 7.3). Velocity-dependent
-// forces (drag, lift, spin drag) are rejected: no free flight.
+// Not modelled: lasting multi-particle contacts. A pile resting under gravity
+// becomes a sequence of tiny elastic TC bounces: it completes, but slowly (the
+// built-in pile scene, 1000 spheres: ~10^7 events per simulated second once the
+// bottom rows land, i.e. tens of seconds of wall time per simulated second);
+// use a time-stepped integrator for resting beds (physics.md 7.3).
+// Velocity-dependent forces (drag, lift, spin drag) are rejected: no free
+// flight. Per-particle accelerations may differ (buoyancy with unequal
+// densities): pairs then take the quartic branch.
+//
+// Speed (one core, Release, a loaded 2-core machine): elastic gases of
+// 200-20000 particles run at 0.26-0.6 million impacts/s, 0.8-1.6 million
+// events/s counting cell crossings.
 #pragma once
 
 #include "scene.hpp"

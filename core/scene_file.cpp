@@ -376,6 +376,9 @@ const std::vector<KeySpec>& key_table() {
         real_key("collision.allowed_overlap", PB_MEMBER(collision.allowed_overlap), "",
                  between("allowed_overlap", 0, 1, true),
                  "overlap left unremoved, as a fraction of the smaller radius (keeps resting contacts detected)"),
+        real_key("collision.tc_time", PB_MEMBER(collision.tc_time), "s", at_least("tc_time", 0),
+                 "event-driven only, the TC model against inelastic collapse (physics.md 7.4): a pair "
+                 "collision of a particle that collided less than this ago is elastic (e = 1, f = 0); 0 = off"),
 
         preset_key(),
         real_key("fluid.density", PB_MEMBER(fluid.density), "kg/m^3", at_least("density", 0),

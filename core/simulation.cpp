@@ -122,7 +122,7 @@ void Simulation::substep() {
             forces_.kick_midpoint(state_, 0.5 * h);
             break;
         case Integrator::SymplecticEuler:
-        case Integrator::EventDriven:  // (event-driven stepping is not implemented yet)
+        case Integrator::EventDriven:  // step() hands whole steps to the event-driven stepper
         default:
             forces_.kick(state_, h);
             drift(h);
