@@ -78,33 +78,39 @@ int bench_command(const BenchOptions& options) {
     if (options.pile_size > 0) cases.push_back(pile_case(options.pile_size));
 
     const std::string machine = machine_description();
-    std::printf("# particlebox bench on %s\n# 1 thread, median of %d repeats of ~%.2g s each\n", machine.c_str(),
+    std::printf("# particlebox bench on %s\n# median of %d repeats of ~%.2g s each\n", machine.c_str(),
                 options.repeats, options.seconds);
-    std::printf("%-16s %12s %14s %14s %10s\n", "case", "particles", "p-steps/s", "ns/p-step", "contacts");
-    std::string csv = "case,particles,particle_steps_per_second,ns_per_particle_step,repeats,machine\n";
+    std::printf("%-16s %10s %8s %14s %10s %10s %10s\n", "case", "particles", "threads", "p-steps/s", "ns/p-step",
+                "bytes/p", "contacts");
+    std::string csv =
+        "case,particles,threads,particle_steps_per_second,ns_per_particle_step,bytes_per_particle,repeats,machine\n";
     for (auto& c : cases) {
-        Simulation sim(c.scene);
-        for (int k = 0; k < c.warmup_steps; ++k) sim.step();
-        const double n = double(sim.state().size());
-        std::vector<double> rates;
-        for (int rep = 0; rep < options.repeats; ++rep) {
-            long steps = 0;
-            const auto start = Clock::now();
-            double elapsed = 0.0;
-            while (elapsed < options.seconds) {
-                sim.step();
-                ++steps;
-                if (steps % 8 == 0 || n > 50000)
-                    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+        for (int threads : options.threads) {
+            Simulation sim(c.scene);
+            sim.set_threads(threads);
+            for (int k = 0; k < c.warmup_steps; ++k) sim.step();
+            const double n = double(sim.state().size());
+            std::vector<double> rates;
+            for (int rep = 0; rep < options.repeats; ++rep) {
+                long steps = 0;
+                const auto start = Clock::now();
+                double elapsed = 0.0;
+                while (elapsed < options.seconds) {
+                    sim.step();
+                    ++steps;
+                    if (steps % 8 == 0 || n > 50000)
+                        elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+                }
+                rates.push_back(n * double(steps) / elapsed);
             }
-            rates.push_back(n * double(steps) / elapsed);
+            const double rate = median(rates);
+            const double bytes = double(sim.memory_bytes()) / n;
+            std::printf("%-16s %10.0f %8d %14.4g %10.1f %10.0f %10zu\n", c.label.c_str(), n, threads, rate,
+                        1e9 / rate, bytes, sim.pair_contacts().size());
+            std::fflush(stdout);
+            csv += format("%s,%.0f,%d,%.6g,%.3f,%.0f,%d,\"%s\"\n", c.label.c_str(), n, threads, rate, 1e9 / rate,
+                          bytes, options.repeats, machine.c_str());
         }
-        const double rate = median(rates);
-        std::printf("%-16s %12.0f %14.4g %14.1f %10zu\n", c.label.c_str(), n, rate, 1e9 / rate,
-                    sim.pair_contacts().size());
-        std::fflush(stdout);
-        csv += format("%s,%.0f,%.6g,%.3f,%d,\"%s\"\n", c.label.c_str(), n, rate, 1e9 / rate, options.repeats,
-                      machine.c_str());
     }
     if (!options.csv_path.empty()) write_file_atomic(options.csv_path, csv);
     return 0;

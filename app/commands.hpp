@@ -2,6 +2,8 @@
 // 0 success, 2 bad usage or input, 1 a failure while running.
 #pragma once
 
+#include "export.hpp"
+
 #include <string>
 #include <vector>
 
@@ -12,18 +14,37 @@ struct RunOptions {
     std::vector<std::string> overrides; // --set key=value, then --seed / --tmax
     std::string out_dir;                // empty: out/<scene name>
     bool quiet = false;
+    int threads = 0;                    // --threads (0: all cores)
+    ExportOptions exports;              // --frames, --plot, --video, --vtk (export.hpp)
 };
 
 int run_command(const RunOptions& options);
 int scenes_command();
 
 struct BenchOptions {
-    std::vector<long> sizes = {35, 1000, 10000, 100000};
+    std::vector<long> sizes = {35, 1000, 10000, 100000, 1000000};
     long pile_size = 10000;
+    std::vector<int> threads = {1, 2};  // each case with each thread count
     int repeats = 5;
     double seconds = 0.4;   // wall time aimed at per repeat
     std::string csv_path;   // also write the table as CSV
 };
 int bench_command(const BenchOptions& options);
+
+// particlebox tradeoff: accuracy against cost over a ladder of integrator
+// settings (app/tradeoff_command.cpp, docs/accuracy.md).
+struct TradeoffOptions {
+    std::string scene;                   // a .toml path or a built-in name
+    std::vector<std::string> overrides;  // --set key=value, then --tmax
+    int seeds = 4;                       // K runs per setting (particles.seed, +1, ...)
+    std::vector<double> dts;             // --dt (empty: 4e-3 down by 4x to a floor set by --budget)
+    std::vector<std::string> methods;    // --methods (empty: euler, symplectic-euler, velocity-verlet)
+    std::vector<int> iterations;         // --iterations, collision.iterations (empty: 1, 10)
+    std::string out_dir;                 // empty: out/<scene name>
+    int jobs = 0;                        // runs in parallel (0: all cores)
+    double budget = 40.0;                // s of wall time the default ladder aims at
+    std::string reference = "auto";      // auto | event-driven | finest
+};
+int tradeoff_command(const TradeoffOptions& options);
 
 }  // namespace pb

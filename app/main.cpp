@@ -1,5 +1,6 @@
 // particlebox: the command line (design.md, "The command line").
 #include "commands.hpp"
+#include "gui.hpp"
 
 #include "core/scene.hpp"
 
@@ -8,16 +9,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
-namespace {
-
+#ifndef PARTICLEBOX_HAVE_GUI
+namespace pb {
 bool display_available() {
     const char* x = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     return (x && *x) || (wayland && *wayland);
 }
-
-}  // namespace
+}  // namespace pb
+#endif
 
 int main(int argc, char** argv) {
     CLI::App app{"particlebox: particles colliding in a fluid-filled box"};
@@ -34,8 +38,48 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--seed", seed, "random seed (particles.seed)");
     run_cmd->add_option("--tmax", tmax, "simulated seconds (run.t_max)");
     run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing on success");
+    run_cmd->add_option("--threads", run.threads, "threads for the particle loops (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    auto& ex = run.exports;
+    run_cmd->add_flag("--frames", ex.frames, "write frames/frame_00000.png ... (off-screen rendering)");
+    run_cmd->add_option("--frame-every", ex.frame_every,
+                        "frame cadence: K (steps) or T with a decimal point or 's' (simulated seconds); "
+                        "default 1/30 s; rounded to a whole number of run.output_interval");
+    run_cmd->add_option("--size", ex.size, "frame size WxH (default 1280x720; 16..8192)");
+    run_cmd->add_flag("--plot", ex.plot, "write ubar.png and energy.png (1200x800)");
+    run_cmd->add_flag("--video", ex.video, "write video.mp4 through ffmpeg (needs ffmpeg on PATH)");
+    run_cmd->add_option("--video-file", ex.video_file,
+                        "video path (default video.mp4; relative to --out unless absolute); implies --video");
+    run_cmd->add_option("--fps", ex.fps, "video frames per second (default 30)");
+    run_cmd->add_flag("--vtk", ex.vtk, "write vtk/particles_00000.vtp ... and vtk/particles.pvd (ParaView)");
 
     auto* scenes_cmd = app.add_subcommand("scenes", "list the built-in scenes");
+
+    pb::GuiOptions gui;
+    std::string gui_seed;
+    std::vector<std::string> gui_shot, gui_count;
+    auto* gui_cmd = app.add_subcommand("gui", "the interactive window (SDL2 + Dear ImGui)");
+    gui_cmd->add_option("scene", gui.scene, "a .toml scene file or a built-in scene name (default: the last one, else friction)");
+    gui_cmd->add_option("--set", gui.overrides, "override a scene key: --set collision.restitution=0.9")
+        ->take_all()
+        ->allow_extra_args(false);
+    gui_cmd->add_option("--seed", gui_seed, "random seed (particles.seed)");
+    gui_cmd->add_option("--size", gui.size, "window size WxH (default: the last one, else 1280x800)");
+    gui_cmd->add_option("--speed", gui.speed, "simulated seconds per real second (0: as fast as possible)")
+        ->check(CLI::Range(0.0, 1e6));
+    gui_cmd->add_option("--max-fps", gui.max_fps, "frame-rate cap on top of vsync (0: none; default 120)")
+        ->check(CLI::Range(0.0, 10000.0));
+    gui_cmd->add_flag("--paused", gui.start_paused, "start paused");
+    gui_cmd->add_flag("--no-config", gui.no_config, "neither read nor write the remembered window settings");
+    gui_cmd->add_option("--log-events", gui.log_events, "testing: one JSON line per applied change, pause, step, reset ...");
+    gui_cmd->add_option("--exit-after-frames", gui.exit_after_frames, "testing: quit after N frames")
+        ->check(CLI::NonNegativeNumber);
+    gui_cmd->add_option("--screenshot-after", gui_shot, "testing: FRAME FILE, write the window to a PNG after that frame")
+        ->expected(2);
+    gui_cmd->add_option("--set-count-after", gui_count, "testing: FRAME N, set the particle count as the N slider does")
+        ->expected(2);
+    gui_cmd->add_option("--dump-state", gui.dump_state, "testing: write the final state (final_state.csv columns) on exit");
+    gui_cmd->add_option("--panel-layout", gui.panel_layout, "default | test (fixed 1280x800 layout, nothing remembered)");
 
     pb::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the benchmark scenes");
@@ -45,6 +89,30 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1000));
     bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")->check(CLI::Range(0.01, 600.0));
     bench_cmd->add_option("--csv", bench.csv_path, "also write the table as CSV");
+    bench_cmd->add_option("--threads", bench.threads, "thread counts to run each case with")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 1024));
+
+    pb::TradeoffOptions trade;
+    std::string trade_tmax;
+    auto* trade_cmd = app.add_subcommand("tradeoff", "accuracy against cost over dt, integrators and contact passes");
+    trade_cmd->add_option("scene", trade.scene, "a .toml scene file or a built-in scene name")->required();
+    trade_cmd->add_option("--set", trade.overrides, "override a scene key: --set collision.restitution=0.9")
+        ->take_all()
+        ->allow_extra_args(false);
+    trade_cmd->add_option("--seeds", trade.seeds, "seeds per setting (default 4)")->check(CLI::Range(1, 1000));
+    trade_cmd->add_option("--tmax", trade_tmax, "simulated seconds (run.t_max)");
+    trade_cmd->add_option("--dt", trade.dts, "dt ladder, e.g. 1e-3,2.5e-4 (default 4e-3 down by 4x within --budget)")
+        ->delimiter(',');
+    trade_cmd->add_option("--methods", trade.methods, "integrators (default euler,symplectic-euler,velocity-verlet)")
+        ->delimiter(',');
+    trade_cmd->add_option("--iterations", trade.iterations, "collision.iterations values (default 1,10)")
+        ->delimiter(',');
+    trade_cmd->add_option("--out", trade.out_dir, "output directory (default out/<scene name>)");
+    trade_cmd->add_option("--jobs", trade.jobs, "runs in parallel (default: all cores)")->check(CLI::Range(1, 1024));
+    trade_cmd->add_option("--budget", trade.budget, "wall seconds the default dt ladder aims at (default 40)")
+        ->check(CLI::Range(0.0, 1e6));
+    trade_cmd->add_option("--reference", trade.reference, "auto | event-driven | finest (default auto)");
 
     try {
         app.parse(argc, argv);
@@ -62,10 +130,46 @@ int main(int argc, char** argv) {
         if (*run_cmd) {
             if (!seed.empty()) run.overrides.push_back("particles.seed=" + seed);
             if (!tmax.empty()) run.overrides.push_back("run.t_max=" + tmax);
+            if (!run.exports.video_file.empty()) run.exports.video = true;
             return pb::run_command(run);
         }
         if (*scenes_cmd) return pb::scenes_command();
+        if (*gui_cmd) {
+            if (!gui_seed.empty()) gui.overrides.push_back("particles.seed=" + gui_seed);
+            auto frame_and = [](const std::vector<std::string>& v, const char* what, long& frame) {
+                try {
+                    std::size_t used = 0;
+                    frame = std::stol(v.at(0), &used);
+                    if (used != v[0].size() || frame < 0) throw std::invalid_argument(v[0]);
+                } catch (const std::exception&) {
+                    throw pb::SceneError(std::string(what) + ": FRAME must be a whole number >= 0, got '" + v.at(0) + "'");
+                }
+                return v.at(1);
+            };
+            if (!gui_shot.empty()) gui.screenshot_file = frame_and(gui_shot, "--screenshot-after", gui.screenshot_frame);
+            if (!gui_count.empty()) {
+                const std::string n = frame_and(gui_count, "--set-count-after", gui.set_count_frame);
+                try {
+                    std::size_t used = 0;
+                    gui.set_count_value = std::stol(n, &used);
+                    if (used != n.size() || gui.set_count_value < 1) throw std::invalid_argument(n);
+                } catch (const std::exception&) {
+                    throw pb::SceneError("--set-count-after: N must be a whole number >= 1, got '" + n + "'");
+                }
+            }
+#ifdef PARTICLEBOX_HAVE_GUI
+            return pb::gui_command(gui);
+#else
+            std::fputs("particlebox gui: this build has no window (SDL2 was not found); "
+                       "render frames off-screen with 'particlebox run --frames SCENE'\n", stderr);
+            return 2;
+#endif
+        }
         if (*bench_cmd) return pb::bench_command(bench);
+        if (*trade_cmd) {
+            if (!trade_tmax.empty()) trade.overrides.push_back("run.t_max=" + trade_tmax);
+            return pb::tradeoff_command(trade);
+        }
     } catch (const pb::SceneError& e) {
         std::fprintf(stderr, "particlebox: %s\n", e.what());
         return 2;
@@ -74,9 +178,22 @@ int main(int argc, char** argv) {
         return 1;
     }
 
-    // no subcommand: the window when there is a display (not built yet), else help
+    // no subcommand: the window when there is a display, else help
+#ifdef PARTICLEBOX_HAVE_GUI
+    if (pb::display_available()) {
+        try {
+            return pb::gui_command(pb::GuiOptions{});
+        } catch (const pb::SceneError& e) {
+            std::fprintf(stderr, "particlebox: %s\n", e.what());
+            return 2;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "particlebox: error: %s\n", e.what());
+            return 1;
+        }
+    }
+#endif
     std::fputs(app.help().c_str(), stdout);
-    if (!display_available())
+    if (!pb::display_available())
         std::fputs("\nno display: use 'particlebox run SCENE' for a headless run\n", stderr);
     return 2;
 }

@@ -1,8 +1,10 @@
 // particlebox run: a headless run writing timeseries.csv, final_state.csv and
 // summary.json (design.md, "The command line").
 #include "commands.hpp"
+#include "export.hpp"
 #include "output_files.hpp"
 
+#include "core/parallel.hpp"
 #include "core/run_loop.hpp"
 #include "core/scene_file.hpp"
 
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 
 namespace pb {
@@ -58,8 +61,12 @@ int run_command(const RunOptions& options) {
     // everything that can be wrong with the input is found before anything is written
     Scene scene = load_scene(options.scene, options.overrides);
     Simulation sim(scene);
+    sim.set_threads(options.threads > 0 ? options.threads : hardware_threads());
+    const fs::path out_planned = options.out_dir.empty() ? fs::path("out") / scene.name : fs::path(options.out_dir);
+    std::unique_ptr<Exporter> exporter;  // validates --size, --frame-every, ffmpeg before anything is written
+    if (options.exports.any()) exporter = std::make_unique<Exporter>(options.exports, scene, out_planned);
 
-    const fs::path out = options.out_dir.empty() ? fs::path("out") / scene.name : fs::path(options.out_dir);
+    const fs::path& out = out_planned;
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec || !fs::is_directory(out))
@@ -71,7 +78,12 @@ int run_command(const RunOptions& options) {
     timeseries.write("t,ubar,u_avg,ke_trans,ke_rot,ke_total,collisions,max_overlap,wall_hits,pe_gravity\n");
 
     const double energy_start = kinetic_energy(sim.state()).total() + sim.potential_energy();
-    const RunResult result = run_simulation(sim, [&](const Sample& s) { timeseries.write(timeseries_row(s)); });
+    if (exporter) exporter->start(sim);
+    const RunResult result = run_simulation(sim, [&](const Sample& s) {
+        timeseries.write(timeseries_row(s));
+        if (exporter) exporter->on_sample(sim, s);
+    });
+    if (exporter) exporter->finish(sim, result);
     const double energy_end = kinetic_energy(sim.state()).total() + sim.potential_energy();
 
     timeseries.commit();
@@ -93,8 +105,8 @@ int run_command(const RunOptions& options) {
         .add("particles", static_cast<long long>(sim.state().size()))
         .add("shape", to_string(scene.particles.shape))
         .add("integrator", to_string(scene.integrator.method))
-        .add("pair_search", sim.last_pair_search() == PairSearch::Grid ? "grid" : "brute-force")
-        .add("threads", 1)
+        .add("pair_search", to_string(sim.last_pair_search()))
+        .add("threads", sim.threads())
         .add("tau", result.tau)
         .add("u_initial", result.u_initial)
         .add("stopped_at_ubar", result.stopped_at_ubar)
@@ -130,6 +142,10 @@ int run_command(const RunOptions& options) {
                     result.stepping_seconds > 0.0 ? n * double(result.steps) / result.stepping_seconds : 0.0);
         std::printf("outputs in %s/ (timeseries.csv, final_state.csv, summary.json, scene.toml)\n",
                     out.string().c_str());
+        if (exporter) {
+            for (const auto& line : exporter->written()) std::printf("%s\n", line.c_str());
+            std::printf("export: %.3g s wall\n", exporter->seconds());
+        }
     }
     return 0;
 }

@@ -52,6 +52,20 @@ public:
     }
     double threshold() const { return threshold_; }
 
+    // Everything the tracker carries from step to step (for checkpoints).
+    struct Saved {
+        double threshold, u_initial, t_prev, ubar_prev;
+        std::optional<double> tau;
+    };
+    Saved save() const { return {threshold_, u_initial_, t_prev_, ubar_prev_, tau_}; }
+    void restore(const Saved& s) {
+        threshold_ = s.threshold;
+        u_initial_ = s.u_initial;
+        t_prev_ = s.t_prev;
+        ubar_prev_ = s.ubar_prev;
+        tau_ = s.tau;
+    }
+
 private:
     double threshold_;
     double u_initial_ = 0.0;

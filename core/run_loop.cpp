@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 namespace pb {
 
@@ -9,7 +10,7 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     const State& s = sim.state();
     Sample out;
     out.t = s.time;
-    out.u_avg = mean_speed(s);
+    out.u_avg = mean_speed(s, sim.threads());
     out.ubar = tracker.ubar(out.u_avg);
     out.kinetic = kinetic_energy(s);
     out.potential = sim.potential_energy();
@@ -19,32 +20,81 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     return out;
 }
 
+std::string find_invalid_particle(const Simulation& sim) {
+    const State& s = sim.state();
+    const BoxParams& box = sim.scene().box;
+    auto finite = [](const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); };
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const Vec2& x = s.position[i];
+        const char* what = nullptr;
+        if (!finite(x) || !finite(s.velocity[i]) || !std::isfinite(s.omega[i]) || !std::isfinite(s.angle[i]))
+            what = "a value is not finite";
+        else if (x.x() < 0.0 || x.y() < 0.0 || x.x() > box.width || x.y() > box.height)
+            what = "its centre left the box";
+        if (!what) continue;
+        std::ostringstream msg;
+        msg.precision(9);
+        msg << "particle " << s.id[i] << " at t = " << s.time << " s (step " << s.steps << "): " << what
+            << "; x = (" << x.x() << ", " << x.y() << ") m, v = (" << s.velocity[i].x() << ", "
+            << s.velocity[i].y() << ") m/s, omega = " << s.omega[i] << " rad/s, r = " << s.radius[i] << " m";
+        return msg.str();
+    }
+    return {};
+}
+
 RunResult run_simulation(Simulation& sim, const std::function<void(const Sample&)>& on_sample,
                          const std::function<bool()>& should_stop) {
+    RunHooks hooks;
+    hooks.on_sample = on_sample;
+    hooks.should_stop = should_stop;
+    return run_simulation_with_hooks(sim, hooks);
+}
+
+RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, const RunProgress* resume) {
     using Clock = std::chrono::steady_clock;
     const RunParams& run = sim.scene().run;
+    const double interval = run.output_interval;
     RunResult result;
     TauTracker tracker(run.tau_threshold);
-    tracker.start(sim.state().time, mean_speed(sim.state()));
+    RunProgress progress;
+    if (resume) {
+        progress = *resume;
+        tracker.restore(progress.tracker);
+    } else {
+        tracker.start(sim.state().time, mean_speed(sim.state(), sim.threads()));
+        progress.last_output = sim.state().time;
+        progress.next_output = sim.state().time + interval;
+    }
     result.u_initial = tracker.u_initial();
 
     auto emit = [&]() {
-        if (on_sample) on_sample(take_sample(sim, tracker));
+        if (hooks.on_sample) hooks.on_sample(take_sample(sim, tracker));
         sim.reset_interval();
     };
-    emit();
+    auto valid = [&]() {
+        result.failure = find_invalid_particle(sim);
+        return result.failure.empty();
+    };
+    if (!resume) {
+        if (!valid()) return result;
+        emit();
+    }
 
     const double dt = sim.scene().integrator.dt;
     const double t_stop = run.t_max - 0.5 * dt;  // no extra step for round-off
-    const double interval = run.output_interval;
-    double next_output = sim.state().time + interval;
-    double last_output = sim.state().time;
     const bool stop_early = run.stop_at_ubar > 0.0 && tracker.defined();
-    double stepping = 0.0;
+    // checkpoints fall due on output intervals, counted from t = 0
+    const long checkpoint_every =
+        hooks.checkpoint_interval > 0.0 && hooks.on_checkpoint
+            ? std::max(1L, std::lround(std::ceil(hooks.checkpoint_interval / interval - 1e-9)))
+            : 0;
     auto started = Clock::now();
+    auto stepping_so_far = [&]() {
+        return progress.stepping_seconds + std::chrono::duration<double>(Clock::now() - started).count();
+    };
 
     while (sim.state().time < t_stop) {
-        if (should_stop && should_stop()) {
+        if (hooks.should_stop && hooks.should_stop()) {
             result.interrupted = true;
             break;
         }
@@ -59,22 +109,30 @@ RunResult run_simulation(Simulation& sim, const std::function<void(const Sample&
                 break;
             }
         }
-        if (t >= next_output - 1e-9 * interval) {
-            const auto now = Clock::now();
-            stepping += std::chrono::duration<double>(now - started).count();
+        if (t >= progress.next_output - 1e-9 * interval) {
+            progress.stepping_seconds = stepping_so_far();
+            // the guard: nothing invalid is ever written; what was written stays
+            if (!valid()) break;
             emit();
-            last_output = t;
-            next_output = interval * (std::floor(t / interval + 1e-9) + 1.0);
+            progress.last_output = t;
+            const double k = std::floor(t / interval + 1e-9);
+            progress.next_output = interval * (k + 1.0);
+            if (checkpoint_every > 0 && std::lround(k) % checkpoint_every == 0) {
+                progress.tracker = tracker.save();
+                hooks.on_checkpoint(sim, progress);
+            }
             started = Clock::now();
         }
     }
-    stepping += std::chrono::duration<double>(Clock::now() - started).count();
-    if (sim.state().time != last_output) emit();
+    progress.stepping_seconds = stepping_so_far();
+    if (result.failure.empty() && sim.state().time != progress.last_output) {
+        if (valid()) emit();
+    }
 
     result.tau = tracker.tau();
     result.t_end = sim.state().time;
     result.steps = sim.state().steps;
-    result.stepping_seconds = stepping;
+    result.stepping_seconds = progress.stepping_seconds;
     return result;
 }
 

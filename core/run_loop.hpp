@@ -1,6 +1,7 @@
 // A headless run: step until t_max or until Ubar reaches run.stop_at_ubar,
 // tracking tau every step and handing a Sample to the caller at t = 0, every
-// output interval and at the end.
+// output interval and at the end. The loop can stop on request, checks the
+// state at every output interval, and can be saved and resumed exactly.
 #pragma once
 
 #include "metrics.hpp"
@@ -8,6 +9,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 
 namespace pb {
 
@@ -18,12 +20,38 @@ struct RunResult {
     std::int64_t steps = 0;
     bool stopped_at_ubar = false; // ended early because Ubar reached stop_at_ubar
     bool interrupted = false;     // should_stop() said so
+    std::string failure;          // non-empty: the state became invalid (NaN, outside the box); says where
     double stepping_seconds = 0.0;  // wall time inside the steps (set-up and output excluded)
+};
+
+// What the loop carries between steps, beyond the simulation itself: enough
+// to continue a run from a checkpoint as if it had never stopped.
+struct RunProgress {
+    TauTracker::Saved tracker{0.2, 0.0, 0.0, 1.0, std::nullopt};
+    double next_output = 0.0;     // s
+    double last_output = 0.0;     // s
+    double stepping_seconds = 0.0;
+};
+
+struct RunHooks {
+    std::function<void(const Sample&)> on_sample;  // t = 0, each output interval, the end
+    std::function<bool()> should_stop;             // asked before every step
+    // Called right after the sample at which a checkpoint falls due (every
+    // checkpoint_interval of simulated time, rounded up to an output interval).
+    double checkpoint_interval = 0.0;  // s; 0: never
+    std::function<void(const Simulation&, const RunProgress&)> on_checkpoint;
 };
 
 // The metrics of the current state.
 Sample take_sample(const Simulation& sim, const TauTracker& tracker);
 
+// The first particle whose state is not finite or whose centre is outside its
+// box (beyond the tolerance of the contact model), described in one line; empty
+// if all are fine.
+std::string find_invalid_particle(const Simulation& sim);
+
+// A run from the simulation's current state (resume: the progress saved with it).
+RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, const RunProgress* resume = nullptr);
 RunResult run_simulation(Simulation& sim, const std::function<void(const Sample&)>& on_sample,
                          const std::function<bool()>& should_stop = {});
 

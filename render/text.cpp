@@ -64,12 +64,16 @@ void add_text_vertical(ImDrawList* dl, float px, ImVec2 center, ImU32 color,
                        const std::string& text) {
     const ImVec2 size = text_size(px, text);
     const int first = dl->VtxBuffer.Size;
-    add_text(dl, px, ImVec2(center.x - size.x / 2, center.y - size.y / 2), color, text);
-    // rotate the new vertices by -90 degrees (screen y is down) about the centre
+    // Laid out starting at the centre, not centred on it: ImGui drops glyphs
+    // outside the clip rectangle before we rotate, and a label centred on a
+    // point near the image's left edge would start left of it.
+    add_text(dl, px, ImVec2(center.x, center.y - size.y / 2), color, text);
+    // rotate the new vertices by -90 degrees (screen y is down) about the
+    // centre, then shift by half the length so the label is centred
     for (int i = first; i < dl->VtxBuffer.Size; ++i) {
         ImVec2& p = dl->VtxBuffer[i].pos;
         const float dx = p.x - center.x, dy = p.y - center.y;
-        p = ImVec2(center.x + dy, center.y - dx);
+        p = ImVec2(center.x + dy, center.y - dx + size.x / 2);
     }
 }
 

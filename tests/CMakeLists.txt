@@ -27,3 +27,12 @@ if(PB_TEST_APP)
     "PARTICLEBOX_BIN=$<TARGET_FILE:particlebox>;PARTICLEBOX_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   add_dependencies(test_app particlebox)
 endif()
+
+# The window under Xvfb, driven by xdotool (tests/gui/test_gui.sh); gui_check
+# reads its screenshots and state dumps.
+if(TARGET pbrender AND PB_HAVE_GUI)
+  add_executable(gui_check gui/gui_check.cpp)
+  target_link_libraries(gui_check PRIVATE pbrender pbcore)
+  add_test(NAME gui COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/test_gui.sh $<TARGET_FILE:particlebox> $<TARGET_FILE:gui_check>)
+  set_tests_properties(gui PROPERTIES TIMEOUT 120)
+endif()

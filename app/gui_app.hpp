@@ -1,0 +1,169 @@
+// The window's internals, shared by gui_window.cpp (SDL, the loop, drawing,
+// input) and gui_panel.cpp (the ImGui control panel, plots and status line).
+// Private to the app: include only from app/gui*.cpp.
+#pragma once
+
+#include "gui.hpp"
+#include "gui_model.hpp"
+
+#include "core/metrics.hpp"
+#include "core/rng.hpp"
+#include "core/scene.hpp"
+#include "core/simulation.hpp"
+#include "render/gl_loader.hpp"
+#include "render/imgui_renderer.hpp"
+#include "render/particle_renderer.hpp"
+
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+struct SDL_Window;
+union SDL_Event;
+
+namespace pb::gui {
+
+using Clock = std::chrono::steady_clock;
+
+// A rectangle in window coordinates (points, y down).
+struct Rect {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    float w() const { return x1 - x0; }
+    float h() const { return y1 - y0; }
+    bool contains(float x, float y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+// Where the parts of the window go, recomputed every frame from its size.
+struct Layout {
+    Rect panel;   // controls, left
+    Rect plots;   // Ubar and energy plots, right (empty when hidden)
+    Rect status;  // status line, bottom of the middle and right columns
+    Rect box;     // the particle view, what is left
+};
+
+// Wall-time split of one frame, seconds.
+struct FrameTimes {
+    double sim = 0, ui = 0, draw = 0, swap = 0, total = 0;
+};
+
+class GuiApp {
+public:
+    explicit GuiApp(const GuiOptions& options);
+    ~GuiApp();
+    GuiApp(const GuiApp&) = delete;
+    GuiApp& operator=(const GuiApp&) = delete;
+
+    // Loads the scene (SceneError on bad input) and opens the window
+    // (std::runtime_error when no window or GL 3.3 context can be had).
+    void open();
+    int run();  // the loop; returns the exit code
+
+private:
+    // ---- gui_window.cpp ----
+    void handle_event(const SDL_Event& event);
+    void handle_key(int sym);
+    void advance_simulation(double real_dt);
+    void apply_drag(double h_s);
+    void draw_frame();
+    void take_screenshot(const std::string& path);
+    void save_on_exit();
+    Layout compute_layout(float width, float height) const;
+    render::DrawOptions draw_options() const;
+
+    // ---- gui_panel.cpp ----
+    void build_ui();
+    void build_panel();
+    void build_plots();
+    void build_status();
+    void build_box_overlay();
+    void log_widget(const char* key);  // records the last item's rect for the layout log
+
+    // ---- simulation control (gui_panel.cpp) ----
+    // Validates `edited` and applies it live (set_scene), logging `key` =
+    // value; on SceneError shows the message in red and keeps the old scene.
+    bool apply_scene(const Scene& edited, const std::string& key, const std::string& value_json,
+                     const std::string& mark_label);
+    void set_count(long n, const char* source);
+    void reset(const char* why);
+    bool load_new_scene(const std::string& name_or_path);
+    void set_paused(bool paused);
+    void single_step();
+    void restart_tracking();
+
+    GuiOptions opt_;
+    Settings settings_;
+    std::filesystem::path config_dir_;
+    std::string imgui_ini_path_;
+
+    SDL_Window* window_ = nullptr;
+    void* gl_context_ = nullptr;
+    render::GlFunctions gl_;       // straight from SDL_GL_GetProcAddress
+    render::GlFunctions box_gl_;   // the same with Viewport/Scissor offset into the box rect
+    render::ParticleRenderer particles_;
+    render::ImGuiGlRenderer imgui_renderer_;
+    bool imgui_ready_ = false;
+
+    // the simulation and what the panel edits
+    std::string scene_ref_;         // built-in name or path, as loaded
+    std::unique_ptr<Simulation> sim_;
+    Scene edit_;                    // the panel's copy (may hold an invalid edit)
+    std::string error_;             // the last SceneError, shown in red
+    std::string notice_;            // a passing message (screenshot written, ...)
+    Clock::time_point notice_until_{};
+    TauTracker tracker_;
+    History history_;
+    Rng count_rng_{1};
+    double gravity_g_ = 9.81;       // |g| used when gravity is switched on, m/s^2
+    double speed_max_ = 0.0, omega_max_ = 0.0;  // fixed colour scales, from the state at reset
+
+    // running
+    long frame_ = 0;
+    bool paused_ = false;
+    bool step_once_ = false;
+    bool quit_ = false;
+    double speed_ = 1.0;            // simulated s per real s
+    bool fast_ = false;             // as fast as possible
+    double sim_debt_ = 0.0;         // simulated seconds owed to real time
+    bool behind_ = false;           // the last frames could not keep up
+    Clock::time_point behind_until_{};
+    long resyncs_ = 0;
+    Clock::time_point last_change_{};  // of a parameter: a new plot mark after a pause in edits
+
+    // measurements (rolling, for the status line)
+    FrameTimes times_, times_avg_;
+    struct RateSample {
+        Clock::time_point when;
+        std::int64_t steps, collisions;
+        double t;
+        std::size_t n;
+    };
+    std::deque<RateSample> rate_samples_;
+    double steps_per_s_ = 0, particle_steps_per_s_ = 0, collisions_per_s_ = 0, sim_per_real_ = 0;
+
+    // mouse
+    Layout layout_;
+    float fb_scale_ = 1.0f;         // drawable pixels per window point
+    render::BoxView view_;          // in box-viewport pixels
+    std::int32_t drag_id_ = -1;
+    Vec2 drag_target_ = Vec2::Zero();
+    float mouse_x_ = -1, mouse_y_ = -1;
+    std::string pending_screenshot_;
+
+    // panel state
+    int history_choice_ = 2;
+    int color_mode_ = 1;
+    bool show_plots_ = true;
+    char open_path_[512] = {0};
+    int seed_input_ = 1;
+
+    // test hooks
+    EventLog log_;
+    std::vector<std::pair<std::string, Rect>> widget_rects_;
+    bool layout_logged_ = false;
+    int logged_w_ = 0, logged_h_ = 0;
+};
+
+}  // namespace pb::gui

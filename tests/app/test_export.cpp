@@ -1,0 +1,182 @@
+// particlebox run --frames --plot --video --vtk: the export files of design.md.
+#include "app_helpers.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <vector>
+
+using namespace pbtest;
+namespace fs = std::filesystem;
+
+namespace {
+
+// width and height from a PNG's IHDR chunk (0, 0 if not a PNG)
+std::pair<int, int> png_size(const fs::path& p) {
+    const std::string b = read_text(p);
+    if (b.size() < 24 || b.compare(1, 3, "PNG") != 0 || b.compare(12, 4, "IHDR") != 0) return {0, 0};
+    auto be32 = [&](std::size_t o) {
+        return int((unsigned char)b[o] << 24 | (unsigned char)b[o + 1] << 16 | (unsigned char)b[o + 2] << 8 |
+                   (unsigned char)b[o + 3]);
+    };
+    return {be32(16), be32(20)};
+}
+
+std::string run_shell(const std::string& cmd) {
+    std::string out;
+    if (FILE* f = ::popen(cmd.c_str(), "r")) {
+        char buf[512];
+        while (std::fgets(buf, sizeof buf, f)) out += buf;
+        ::pclose(f);
+    }
+    return out;
+}
+
+// numbers of the DataArray named `name` in a .vtp text
+std::vector<double> vtp_array(const std::string& text, const std::string& name) {
+    const std::string tag = "Name=\"" + name + "\"";
+    std::size_t at = text.find(tag);
+    if (at == std::string::npos) return {};
+    at = text.find('>', at) + 1;
+    const std::size_t end = text.find("</DataArray>", at);
+    std::istringstream in(text.substr(at, end - at));
+    std::vector<double> v;
+    for (double x; in >> x;) v.push_back(x);
+    return v;
+}
+
+std::string format_frame(int i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    return name;
+}
+
+int count_of(const std::string& s, const std::string& what) {
+    int n = 0;
+    for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("run --frames --plot --vtk --video writes frames, plots, a video and a VTK series") {
+    const auto dir = scratch_dir("export");
+    const auto r = run_particlebox(
+        "run friction --tmax 0.5 --frames --plot --vtk --video --size 320x240 --out " + dir.string(), "export");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+
+    // frames: continuous numbering from 00000, each 320x240
+    int frames = 0;
+    while (fs::exists(dir / "frames" / format_frame(frames))) ++frames;
+    CHECK(frames >= 10);
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir / "frames")) {
+        ++files;
+        CHECK(e.path().extension() == ".png");
+    }
+    CHECK(files == frames);
+    CHECK(png_size(dir / "frames" / "frame_00000.png") == std::make_pair(320, 240));
+    CHECK(png_size(dir / "frames" / format_frame(frames - 1)) == std::make_pair(320, 240));
+
+    CHECK(png_size(dir / "ubar.png") == std::make_pair(1200, 800));
+    CHECK(png_size(dir / "energy.png") == std::make_pair(1200, 800));
+
+    // video: one frame per PNG frame, at the frame size
+    REQUIRE(fs::exists(dir / "video.mp4"));
+    CHECK_FALSE(fs::exists(dir / "video.mp4.tmp.mp4"));
+    const std::string probe = run_shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                                        "stream=nb_read_frames,width,height -of csv=p=0 " +
+                                        (dir / "video.mp4").string());
+    CHECK(probe == "320,240," + std::to_string(frames) + "\n");
+
+    // VTK: one .vtp per frame, the .pvd lists each with its time
+    const std::string pvd = read_text(dir / "vtk" / "particles.pvd");
+    CHECK(count_of(pvd, "<DataSet ") == frames);
+    for (int i = 0; i < frames; ++i) {
+        char name[64];
+        std::snprintf(name, sizeof name, "particles_%05d.vtp", i);
+        CHECK_MESSAGE(fs::exists(dir / "vtk" / name), name);
+        CHECK_MESSAGE(pvd.find(std::string("file=\"") + name + "\"") != std::string::npos, name);
+    }
+    CHECK(pvd.find("timestep=\"0\"") != std::string::npos);
+
+    // the last .vtp is the final state: same positions and radii as final_state.csv
+    char last[64];
+    std::snprintf(last, sizeof last, "particles_%05d.vtp", frames - 1);
+    const std::string vtp = read_text(dir / "vtk" / last);
+    const auto points = vtp_array(vtp, "Points");
+    const auto radius = vtp_array(vtp, "radius");
+    std::istringstream fin(read_text(dir / "final_state.csv"));
+    std::string line;
+    std::getline(fin, line);  // header
+    std::size_t i = 0;
+    while (std::getline(fin, line)) {
+        double id, x, y, vx, vy, angle, omega, rad, mass;
+        REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &id, &x, &y, &vx, &vy, &angle,
+                            &omega, &rad, &mass) == 9);
+        REQUIRE(3 * i + 2 < points.size());
+        REQUIRE(i < radius.size());
+        CHECK(points[3 * i] == doctest::Approx(x).epsilon(1e-12));
+        CHECK(points[3 * i + 1] == doctest::Approx(y).epsilon(1e-12));
+        CHECK(points[3 * i + 2] == 0.0);
+        CHECK(radius[i] == doctest::Approx(rad).epsilon(1e-12));
+        ++i;
+    }
+    CHECK(i == 35);
+    CHECK(points.size() == 3 * i);
+    // and the .pvd's last time is the run's end time (0.5 s)
+    const std::size_t last_entry = pvd.rfind("timestep=\"");
+    REQUIRE(last_entry != std::string::npos);
+    CHECK(std::stod(pvd.substr(last_entry + 10)) == doctest::Approx(0.5).epsilon(1e-9));
+    for (const auto& e : fs::recursive_directory_iterator(dir)) CHECK(e.path().extension() != ".tmp");
+    fs::remove_all(dir);
+}
+
+TEST_CASE("run --video without ffmpeg on PATH exits 2 naming ffmpeg, before writing anything") {
+    const auto dir = scratch_dir("noffmpeg");
+    const std::string bin = fs::absolute(binary()).string();
+    const auto out = dir / "out";
+    const auto r = run_shell("env PATH=/nonexistent " + bin + " run friction --tmax 0.1 --video --out " +
+                             out.string() + " >/dev/null 2>" + (dir / "err").string() + "; echo $?");
+    CHECK(r == "2\n");
+    CHECK(read_text(dir / "err").find("ffmpeg") != std::string::npos);
+    CHECK_FALSE(fs::exists(out / "timeseries.csv"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("run --size and --frame-every reject bad values with exit 2") {
+    const auto dir = scratch_dir("badsize");
+    for (const char* size : {"0x0", "100000x100000", "abc", "320x", "15x100"}) {
+        const auto r = run_particlebox(std::string("run friction --tmax 0.1 --frames --size ") + size + " --out " +
+                                       dir.string());
+        CHECK_MESSAGE(r.exit_code == 2, size);
+        CHECK_MESSAGE(r.err.find("--size") != std::string::npos, size);
+    }
+    const auto odd = run_particlebox("run friction --tmax 0.1 --video --size 321x240 --out " + dir.string());
+    CHECK(odd.exit_code == 2);
+    for (const char* every : {"0", "-3", "x", "0.0s"}) {
+        const auto r = run_particlebox(std::string("run friction --tmax 0.1 --frames --frame-every=") + every +
+                                       " --out " + dir.string());
+        CHECK_MESSAGE(r.exit_code == 2, every);
+    }
+    CHECK_FALSE(fs::exists(dir / "timeseries.csv"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("run --frame-every in steps and in seconds sets the cadence") {
+    const auto dir = scratch_dir("cadence");
+    // friction: dt 1e-4 s, output_interval 0.01 s; 0.1 s every 0.05 s -> t = 0, 0.05, 0.1: 3 files
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 500 --out " + dir.string()).exit_code == 0);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 100 --out " + dir.string()).exit_code == 0);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 11);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 0.05s --out " + dir.string()).exit_code == 0);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 0.05 --out " + dir.string()).exit_code == 0);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
+    CHECK_FALSE(fs::exists(dir / "vtk" / "particles_00003.vtp"));  // an earlier run's extra files are gone
+    fs::remove_all(dir);
+}

@@ -1,0 +1,178 @@
+#!/usr/bin/env bash
+# The window's test (ctest "gui"): runs `particlebox gui` under Xvfb and drives
+# it with xdotool, then checks the event log (--log-events), a screenshot
+# (--screenshot-after) and the dumped state (--dump-state) with gui_check.
+#
+#   test_gui.sh PARTICLEBOX GUI_CHECK
+#
+# 1. no display: `gui` exits 2 and points to `run --frames`
+# 2. interactive: space (pause), S (single step), space (resume), drag the
+#    restitution slider (its rect comes from the log's "widget" events),
+#    click Reset, P (screenshot), Esc (quit); the log must show each, frames
+#    advancing, and the new e applied
+# 3. N changed through the slider's code path (--set-count-after), up and
+#    down: every particle inside the box, none overlapping, ids 0..N-1
+# 4. remembered settings: window size and scene written to
+#    $XDG_CONFIG_HOME/particlebox and used by the next run
+set -euo pipefail
+
+PB=${1:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
+CHECK=${2:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
+PB=$(readlink -f "$PB")
+CHECK=$(readlink -f "$CHECK")
+
+if [ "${3:-}" != "--inside-xvfb" ]; then
+    for tool in xvfb-run xdotool; do
+        command -v "$tool" >/dev/null || { echo "test_gui: $tool not found (scripts/install-deps)"; exit 1; }
+    done
+    work=$(mktemp -d)
+    trap 'rm -rf "$work"' EXIT
+    cd "$work"
+
+    # 1. no display
+    set +e
+    env -u DISPLAY -u WAYLAND_DISPLAY "$PB" gui >out.txt 2>err.txt
+    rc=$?
+    set -e
+    [ "$rc" -eq 2 ] || { echo "FAIL: gui without a display exited $rc, expected 2"; cat err.txt; exit 1; }
+    grep -q "run --frames" err.txt || { echo "FAIL: no 'run --frames' hint:"; cat err.txt; exit 1; }
+    echo "ok: no display -> exit 2: $(cat err.txt)"
+
+    # the rest inside a virtual X server
+    export XDG_CONFIG_HOME="$work/config"
+    exec timeout 90 xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$PB" "$CHECK" --inside-xvfb "$work"
+fi
+
+work=$4
+cd "$work"
+export XDG_CONFIG_HOME="$work/config"
+
+fail() {
+    echo "FAIL: $*"
+    [ -f ev.jsonl ] && { echo "--- event log:"; tail -n 40 ev.jsonl; }
+    exit 1
+}
+
+# waits up to $2 s for a line matching $1 (grep -E) in file $3
+wait_for() {
+    local pattern=$1 seconds=$2 file=${3:-ev.jsonl}
+    local tries=$((seconds * 10))
+    for ((i = 0; i < tries; ++i)); do
+        grep -qE "$pattern" "$file" 2>/dev/null && return 0
+        sleep 0.1
+    done
+    fail "no line matching '$pattern' in $file after ${seconds}s"
+}
+
+# prints "x0 y0 x1 y1" of a widget from the layout log
+widget() {
+    grep "\"event\":\"widget\",\"key\":\"$1\"" ev.jsonl | tail -n 1 |
+        sed -E 's/.*"x0":([-0-9.]+),"y0":([-0-9.]+),"x1":([-0-9.]+),"y1":([-0-9.]+).*/\1 \2 \3 \4/'
+}
+
+# ---- 2. interactive --------------------------------------------------------------
+"$PB" gui friction --panel-layout test --log-events ev.jsonl --exit-after-frames 4000 --max-fps 60 \
+    --screenshot-after 20 shot.png --dump-state state_interactive.csv >app.out 2>app.err &
+app=$!
+wait_for '"event":"layout"' 20
+read -r ex0 ey0 ex1 ey1 <<<"$(widget collision.restitution)"
+read -r rx0 ry0 rx1 ry1 <<<"$(widget button.reset)"
+read -r bx0 by0 bx1 by1 <<<"$(grep '"event":"layout"' ev.jsonl | head -n 1 |
+    sed -E 's/.*"box":\[([-0-9.]+),([-0-9.]+),([-0-9.]+),([-0-9.]+)\].*/\1 \2 \3 \4/')"
+interior() {  # the box interior "x0 y0 x1 y1" from a log's first layout event
+    grep '"event":"layout"' "$1" | head -n 1 | sed -E 's/.*"interior":\[([-0-9.]+),([-0-9.]+),([-0-9.]+),([-0-9.]+)\].*/\1 \2 \3 \4/'
+}
+[ -n "${ex0:-}" ] && [ -n "${rx0:-}" ] && [ -n "${bx0:-}" ] || fail "widget rects missing from the log"
+# arithmetic through awk: px EXPR rounds to a whole pixel, is EXPR is a test
+px() { awk "BEGIN { printf \"%.0f\", $1 }"; }
+is() { awk "BEGIN { exit !($1) }"; }
+# no window manager under Xvfb: give the window the input focus ourselves
+# (ImGui's SDL backend follows the mouse during a drag only in a focused window)
+xdotool search --sync --name '^particlebox' windowfocus --sync
+# the pointer over the box
+xdotool mousemove "$(px "($bx0 + $bx1) / 2")" "$(px "$by1 - 5")"
+sleep 0.3
+
+xdotool key space
+wait_for '"event":"pause"' 5
+xdotool key s
+wait_for '"event":"step"' 5
+xdotool key space
+wait_for '"event":"resume"' 5
+echo "ok: space pauses, S steps, space resumes"
+
+# drag the e slider from 80 % to 30 % of its width (e = 0.8 -> about 0.3)
+sy=$(px "($ey0 + $ey1) / 2")
+xa=$(px "$ex0 + 0.8 * ($ex1 - $ex0)")
+xb=$(px "$ex0 + 0.3 * ($ex1 - $ex0)")
+xdotool mousemove "$xa" "$sy"
+sleep 0.2
+xdotool mousedown 1
+sleep 0.2
+for f in 0.7 0.6 0.5 0.4; do
+    xdotool mousemove "$(px "$ex0 + $f * ($ex1 - $ex0)")" "$sy"
+    sleep 0.1
+done
+xdotool mousemove "$xb" "$sy"
+sleep 0.2
+xdotool mouseup 1
+wait_for '"key":"collision.restitution"' 5
+e_last=$(grep '"key":"collision.restitution"' ev.jsonl | tail -n 1 | sed -E 's/.*"value":([-0-9.eE+]+).*/\1/')
+is "$e_last > 0.2 && $e_last < 0.45" || fail "e after the drag is $e_last, expected about 0.3"
+echo "ok: slider drag applied collision.restitution = $e_last"
+
+xdotool mousemove "$(px "($rx0 + $rx1) / 2")" "$(px "($ry0 + $ry1) / 2")"
+sleep 0.2
+xdotool click 1
+wait_for '"event":"reset"' 5
+echo "ok: Reset button"
+
+xdotool mousemove "$(px "($bx0 + $bx1) / 2")" "$(px "$by1 - 5")"
+sleep 0.2
+xdotool key p
+wait_for '"event":"screenshot".*particlebox-friction' 5
+sleep 0.5
+xdotool key Escape
+wait "$app" || fail "the window exited with status $?"
+grep -q '"event":"exit"' ev.jsonl || fail "no exit event"
+frames=$(grep '"event":"exit"' ev.jsonl | sed -E 's/.*"frames":([0-9]+).*/\1/')
+[ "$frames" -gt 30 ] || fail "only $frames frames"
+last_t=$(grep '"event":"exit"' ev.jsonl | sed -E 's/.*"t":([-0-9.eE+]+).*/\1/')
+is "$last_t > 0" || fail "simulated time did not advance after the reset (t = $last_t)"
+# the value after the reset stays applied (reset rebuilds from the edited scene)
+echo "ok: Esc quits after $frames frames (t = $last_t s after the reset)"
+# particles visible: saturated (coloured) pixels inside the box interior
+# shot.png: 35 disks of r = 0.02 m at 500 px/m, about 35 * 300 px
+"$CHECK" png shot.png 200 3000 $(interior ev.jsonl) || fail "screenshot shot.png"
+ls particlebox-friction-*.png >/dev/null || fail "P wrote no screenshot"
+"$CHECK" png "$(ls particlebox-friction-*.png | head -n 1)" 200 3000 $(interior ev.jsonl) || fail "P screenshot"
+"$CHECK" state state_interactive.csv 0.8 0.8 35 || fail "state after the interactive run"
+
+# ---- 3. N changed live -------------------------------------------------------------
+# gas: 3.5449 m box; 500 -> 1500 particles at frame 10
+L=3.5449077018110318
+"$PB" gui gas --set particles.count=500 --panel-layout test --log-events ev_up.jsonl --exit-after-frames 40 \
+    --set-count-after 10 1500 --screenshot-after 35 shot_gas.png --dump-state state_up.csv >app.out 2>app.err ||
+    fail "gas run failed: $(cat app.err)"
+grep -q '"event":"count","from":500,"to":1500' ev_up.jsonl || fail "no 500 -> 1500 count event"
+"$CHECK" state state_up.csv "$L" "$L" 1500 || fail "state after adding particles"
+"$CHECK" png shot_gas.png 200 5000 $(interior ev_up.jsonl) || fail "screenshot shot_gas.png"
+# friction: 35 -> 12
+"$PB" gui friction --panel-layout test --log-events ev_down.jsonl --exit-after-frames 30 \
+    --set-count-after 5 12 --dump-state state_down.csv >app.out 2>app.err || fail "friction run failed: $(cat app.err)"
+grep -q '"event":"count","from":35,"to":12' ev_down.jsonl || fail "no 35 -> 12 count event"
+"$CHECK" state state_down.csv 0.8 0.8 12 || fail "state after removing particles"
+echo "ok: N changed live, up and down"
+
+# ---- 4. remembered settings ------------------------------------------------------------
+"$PB" gui haff --size 1000x700 --exit-after-frames 5 >app.out 2>app.err || fail "settings run 1: $(cat app.err)"
+grep -q '^window_w = 1000$' config/particlebox/gui.ini || fail "window size not remembered: $(cat config/particlebox/gui.ini)"
+grep -q '^scene = haff$' config/particlebox/gui.ini || fail "scene not remembered"
+[ -f config/particlebox/imgui.ini ] || fail "no imgui.ini in the config dir"
+"$PB" gui --exit-after-frames 5 --log-events ev_again.jsonl >app.out 2>app.err || fail "settings run 2: $(cat app.err)"
+grep -q '"event":"start","scene":"haff"' ev_again.jsonl || fail "last scene not reopened"
+grep -q '"event":"layout","width":1000,"height":700' ev_again.jsonl || fail "window size not reused"
+[ ! -e gui.ini ] && [ ! -e imgui.ini ] || fail "settings written to the working directory"
+echo "ok: window size and scene remembered in \$XDG_CONFIG_HOME/particlebox"
+
+echo "gui test: all passed"
