@@ -93,27 +93,6 @@ int main(int argc, char** argv) {
         ->delimiter(',')
         ->check(CLI::Range(1, 1024));
 
-    pb::TradeoffOptions trade;
-    std::string trade_tmax;
-    auto* trade_cmd = app.add_subcommand("tradeoff", "accuracy against cost over dt, integrators and contact passes");
-    trade_cmd->add_option("scene", trade.scene, "a .toml scene file or a built-in scene name")->required();
-    trade_cmd->add_option("--set", trade.overrides, "override a scene key: --set collision.restitution=0.9")
-        ->take_all()
-        ->allow_extra_args(false);
-    trade_cmd->add_option("--seeds", trade.seeds, "seeds per setting (default 4)")->check(CLI::Range(1, 1000));
-    trade_cmd->add_option("--tmax", trade_tmax, "simulated seconds (run.t_max)");
-    trade_cmd->add_option("--dt", trade.dts, "dt ladder, e.g. 1e-3,2.5e-4 (default 4e-3 down by 4x within --budget)")
-        ->delimiter(',');
-    trade_cmd->add_option("--methods", trade.methods, "integrators (default euler,symplectic-euler,velocity-verlet)")
-        ->delimiter(',');
-    trade_cmd->add_option("--iterations", trade.iterations, "collision.iterations values (default 1,10)")
-        ->delimiter(',');
-    trade_cmd->add_option("--out", trade.out_dir, "output directory (default out/<scene name>)");
-    trade_cmd->add_option("--jobs", trade.jobs, "runs in parallel (default: all cores)")->check(CLI::Range(1, 1024));
-    trade_cmd->add_option("--budget", trade.budget, "wall seconds the default dt ladder aims at (default 40)")
-        ->check(CLI::Range(0.0, 1e6));
-    trade_cmd->add_option("--reference", trade.reference, "auto | event-driven | finest (default auto)");
-
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -166,10 +145,6 @@ int main(int argc, char** argv) {
 #endif
         }
         if (*bench_cmd) return pb::bench_command(bench);
-        if (*trade_cmd) {
-            if (!trade_tmax.empty()) trade.overrides.push_back("run.t_max=" + trade_tmax);
-            return pb::tradeoff_command(trade);
-        }
     } catch (const pb::SceneError& e) {
         std::fprintf(stderr, "particlebox: %s\n", e.what());
         return 2;
