@@ -15,6 +15,9 @@ struct RunOptions {
     std::string out_dir;                // empty: out/<scene name>
     bool quiet = false;
     int threads = 0;                    // --threads (0: all cores)
+    bool force = false;                 // --force: write into a non-empty --out
+    double checkpoint_every = 0.0;      // --checkpoint-every DT (s of simulated time; 0: only on interruption)
+    std::string resume_dir;             // --resume DIR: continue the run saved there
     ExportOptions exports;              // --frames, --plot, --video, --vtk (export.hpp)
 };
 
@@ -31,6 +34,24 @@ struct BenchOptions {
 };
 int bench_command(const BenchOptions& options);
 
+// particlebox sweep (app/sweep_command.cpp): a grid of --vary values times K
+// seeds, each run through run_command into OUT/runs/<id>/, then OUT/runs.csv,
+// tau.csv, ubar.png, tau.png. README.md "Sweeps".
+struct SweepOptions {
+    std::string scene;                   // a .toml path or a built-in name
+    std::vector<std::string> vary;       // KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included)
+    int seeds = 1;                       // seeds 1..K (particles.seed)
+    int jobs = 0;                        // parallel runs (0: all cores), each single-threaded
+    std::string out_dir;                 // empty: out/sweep-<scene name>
+    std::vector<std::string> overrides;  // --set key=value
+    std::string tmax;                    // --tmax (run.t_max), empty: the scene's
+    bool resume = false;                 // skip runs whose summary.json exists
+    bool quiet = false;                  // nothing on stdout
+    std::string emit_jobs;               // FILE: write one `particlebox run` command per run instead
+    std::string collect;                 // DIR: the tables and figures from a sweep's run directories
+};
+int sweep_command(const SweepOptions& options);
+
 // particlebox tradeoff: accuracy against cost over a ladder of integrator
 // settings (app/tradeoff_command.cpp, docs/accuracy.md).
 struct TradeoffOptions {
@@ -44,6 +65,7 @@ struct TradeoffOptions {
     int jobs = 0;                        // runs in parallel (0: all cores)
     double budget = 40.0;                // s of wall time the default ladder aims at
     std::string reference = "auto";      // auto | event-driven | finest
+    int reference_seeds = 0;             // event-driven reference runs (0: 4 x seeds)
 };
 int tradeoff_command(const TradeoffOptions& options);
 

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     pb::RunOptions run;
     std::string seed, tmax;
     auto* run_cmd = app.add_subcommand("run", "a headless run of a scene");
-    run_cmd->add_option("scene", run.scene, "a .toml scene file or a built-in scene name")->required();
+    run_cmd->add_option("scene", run.scene, "a .toml scene file or a built-in scene name");
     run_cmd->add_option("--out", run.out_dir, "output directory (default out/<scene name>)");
     run_cmd->add_option("--set", run.overrides, "override a scene key: --set collision.restitution=0.9")
         ->take_all()
@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--seed", seed, "random seed (particles.seed)");
     run_cmd->add_option("--tmax", tmax, "simulated seconds (run.t_max)");
     run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing on success");
+    run_cmd->add_flag("--force", run.force, "write into a non-empty --out directory");
+    run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
+                        "write checkpoint.txt every DT of simulated time (also written on SIGINT/SIGTERM)")
+        ->check(CLI::PositiveNumber);
+    run_cmd->add_option("--resume", run.resume_dir, "continue the run saved in DIR (its scene.toml and checkpoint.txt)");
     run_cmd->add_option("--threads", run.threads, "threads for the particle loops (default: all cores)")
         ->check(CLI::Range(1, 1024));
     auto& ex = run.exports;
@@ -107,6 +112,10 @@ int main(int argc, char** argv) {
 
     try {
         if (*run_cmd) {
+            if (run.scene.empty() == run.resume_dir.empty())
+                throw pb::SceneError("run: a scene is required: SCENE (a .toml file or a built-in name), or --resume DIR");
+            if (!run.resume_dir.empty() && !run.out_dir.empty())
+                throw pb::SceneError("run: --resume DIR writes into DIR; --out is not accepted with it");
             if (!seed.empty()) run.overrides.push_back("particles.seed=" + seed);
             if (!tmax.empty()) run.overrides.push_back("run.t_max=" + tmax);
             if (!run.exports.video_file.empty()) run.exports.video = true;

@@ -23,6 +23,11 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::write(const std::string& text) { std::fwrite(text.data(), 1, text.size(), file_); }
 
+long AtomicFile::flushed_size() {
+    std::fflush(file_);
+    return std::ftell(file_);
+}
+
 void AtomicFile::commit() {
     const bool failed = std::ferror(file_) != 0;
     const bool closed = std::fclose(file_) == 0;

@@ -20,6 +20,8 @@ public:
 
     std::FILE* handle() { return file_; }
     void write(const std::string& text);
+    // Bytes written so far, all of them flushed to the temporary file.
+    long flushed_size();
     void commit();  // throws std::runtime_error on an I/O error
     const std::string& path() const { return path_; }
 

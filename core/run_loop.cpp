@@ -125,10 +125,14 @@ RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, cons
         }
     }
     progress.stepping_seconds = stepping_so_far();
-    if (result.failure.empty() && sim.state().time != progress.last_output) {
+    // the last row of a finished run; an interrupted one continues later from
+    // its last output interval, so as not to write a row twice
+    if (!result.interrupted && result.failure.empty() && sim.state().time != progress.last_output) {
         if (valid()) emit();
     }
 
+    progress.tracker = tracker.save();
+    result.progress = progress;
     result.tau = tracker.tau();
     result.t_end = sim.state().time;
     result.steps = sim.state().steps;

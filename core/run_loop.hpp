@@ -13,6 +13,16 @@
 
 namespace pb {
 
+// What the loop carries between steps, beyond the simulation itself: enough
+// to continue a run from a checkpoint as if it had never stopped.
+struct RunProgress {
+    TauTracker::Saved tracker{0.2, 0.0, 0.0, 1.0, std::nullopt};
+    double next_output = 0.0;     // s
+    double last_output = 0.0;     // s
+    double stepping_seconds = 0.0;
+    double initial_energy = 0.0;  // J, KE + PE at t = 0 (kept for energy_drift)
+};
+
 struct RunResult {
     std::optional<double> tau;    // s; empty if Ubar never reached the threshold (or is undefined)
     double u_initial = 0.0;       // m/s
@@ -22,15 +32,7 @@ struct RunResult {
     bool interrupted = false;     // should_stop() said so
     std::string failure;          // non-empty: the state became invalid (NaN, outside the box); says where
     double stepping_seconds = 0.0;  // wall time inside the steps (set-up and output excluded)
-};
-
-// What the loop carries between steps, beyond the simulation itself: enough
-// to continue a run from a checkpoint as if it had never stopped.
-struct RunProgress {
-    TauTracker::Saved tracker{0.2, 0.0, 0.0, 1.0, std::nullopt};
-    double next_output = 0.0;     // s
-    double last_output = 0.0;     // s
-    double stepping_seconds = 0.0;
+    RunProgress progress;         // where the loop stopped (to checkpoint an interrupted run)
 };
 
 struct RunHooks {

@@ -1057,13 +1057,19 @@ Scene load_scene_file(const std::string& path, const std::vector<std::string>& o
 }
 
 Scene load_scene(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+    // A path (it has a '/' or ends in .toml) is a file; a bare word is a
+    // built-in name first, so a stray file or folder called "pile" in the
+    // working directory does not shadow the built-in scene.
     std::error_code ec;
-    if (std::filesystem::exists(name_or_path, ec)) return load_scene_file(name_or_path, overrides);
+    const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
+                                 std::filesystem::path(name_or_path).extension() == ".toml";
+    if (looks_like_path) return load_scene_file(name_or_path, overrides);
     std::vector<std::string> names;
     for (const auto& b : builtin_scenes()) {
         if (b.name == name_or_path) return parse_impl(b.toml, "builtin:" + b.name, overrides, b.name);
         names.push_back(b.name);
     }
+    if (std::filesystem::is_regular_file(name_or_path, ec)) return load_scene_file(name_or_path, overrides);
     const std::string guess = nearest(name_or_path, names);
     throw SceneError("scene '" + name_or_path + "' not found: not a file, and not a built-in scene (" +
                      join(names, ", ") + ")" + (guess.empty() ? "" : "; did you mean '" + guess + "'?"));

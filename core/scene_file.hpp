@@ -35,9 +35,10 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
 // A file without a `name` key is named after the file's stem.
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// SCENE on the command line: a path to an existing file, else the name of a
-// built-in scene (builtin_scenes.hpp). Neither: SceneError listing the
-// built-in names. A built-in scene's source is "builtin:<name>".
+// SCENE on the command line: a path (with a '/' or ending in .toml) is a file;
+// a bare word is the name of a built-in scene (builtin_scenes.hpp), else a file
+// of that name. Neither: SceneError listing the built-in names. A built-in
+// scene's source is "builtin:<name>".
 Scene load_scene(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
 
 // Checks ranges and consistency (also after GUI edits). Throws SceneError;

@@ -53,6 +53,15 @@ void Simulation::state_changed() {
     rebuild();
 }
 
+void Simulation::restore(State state, double angle_time, const Counters& counters,
+                         std::vector<std::uint64_t> report_contacts) {
+    state_ = std::move(state);
+    rebuild();
+    angle_time_ = angle_time;
+    counters_ = counters;
+    previous_pairs_ = std::move(report_contacts);
+}
+
 void Simulation::rebuild() {
     forces_.build(scene_, state_);
     finder_.invalidate();

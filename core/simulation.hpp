@@ -71,11 +71,13 @@ public:
     void state_changed();
 
     const Counters& counters() const { return counters_; }
-    // Continues from a checkpoint: the counters, and the report-original
-    // model's memory of the pairs in contact.
-    void restore_counters(const Counters& counters) { counters_ = counters; }
+    // For checkpoints: the state as stored (angles not brought up to date),
+    // the time the stored angles belong to, and the report-original model's
+    // memory of the pairs in contact. restore() puts all of it back.
+    const State& stored_state() const { return state_; }
+    double angle_time() const { return angle_time_; }
     const std::vector<std::uint64_t>& report_contacts() const { return previous_pairs_; }
-    void restore_report_contacts(std::vector<std::uint64_t> keys) { previous_pairs_ = std::move(keys); }
+    void restore(State state, double angle_time, const Counters& counters, std::vector<std::uint64_t> report_contacts);
     void reset_interval() { counters_.interval_max_overlap = 0.0; }
     const ForceModel& forces() const { return forces_; }
     const std::vector<PairContact>& pair_contacts() const { return pairs_; }

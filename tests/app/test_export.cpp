@@ -169,13 +169,13 @@ TEST_CASE("run --size and --frame-every reject bad values with exit 2") {
 TEST_CASE("run --frame-every in steps and in seconds sets the cadence") {
     const auto dir = scratch_dir("cadence");
     // friction: dt 1e-4 s, output_interval 0.01 s; 0.1 s every 0.05 s -> t = 0, 0.05, 0.1: 3 files
-    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 500 --out " + dir.string()).exit_code == 0);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 500 --out " + dir.string()).exit_code == 0);
     CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
-    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 100 --out " + dir.string()).exit_code == 0);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 100 --out " + dir.string()).exit_code == 0);
     CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 11);
-    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 0.05s --out " + dir.string()).exit_code == 0);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 0.05s --out " + dir.string()).exit_code == 0);
     CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
-    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --frame-every 0.05 --out " + dir.string()).exit_code == 0);
+    REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 0.05 --out " + dir.string()).exit_code == 0);
     CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
     CHECK_FALSE(fs::exists(dir / "vtk" / "particles_00003.vtp"));  // an earlier run's extra files are gone
     fs::remove_all(dir);
