@@ -60,6 +60,26 @@ int main(int argc, char** argv) {
 
     auto* scenes_cmd = app.add_subcommand("scenes", "list the built-in scenes");
 
+    pb::SweepOptions sweep;  // app/sweep_command.cpp, README.md "Sweeps"
+    auto* sweep_cmd = app.add_subcommand("sweep", "many headless runs: a grid of --vary values x K seeds, in parallel");
+    sweep_cmd->add_option("scene", sweep.scene, "a .toml scene file or a built-in scene name");
+    sweep_cmd->add_option("--vary", sweep.vary, "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable")
+        ->take_all()
+        ->allow_extra_args(false);
+    sweep_cmd->add_option("--seeds", sweep.seeds, "seeds 1..K per combination (particles.seed; default 1)")
+        ->check(CLI::Range(1, 1000000));
+    sweep_cmd->add_option("--jobs,-j", sweep.jobs, "runs at a time (default: all cores)")->check(CLI::Range(1, 4096));
+    sweep_cmd->add_option("--out", sweep.out_dir, "sweep directory (default out/sweep-<scene name>)");
+    sweep_cmd->add_option("--set", sweep.overrides, "override a scene key for every run")
+        ->take_all()
+        ->allow_extra_args(false);
+    sweep_cmd->add_option("--tmax", sweep.tmax, "simulated seconds per run (run.t_max)");
+    sweep_cmd->add_flag("--resume", sweep.resume, "continue the sweep in --out: runs with a summary.json are kept");
+    sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "print nothing on stdout");
+    sweep_cmd->add_option("--emit-jobs", sweep.emit_jobs,
+                          "write one 'particlebox run ...' command per run to FILE (and --out/sweep.json) instead of running");
+    sweep_cmd->add_option("--collect", sweep.collect, "build the tables and figures of the sweep in DIR from its run directories");
+
     pb::GuiOptions gui;
     std::string gui_seed;
     std::vector<std::string> gui_shot, gui_count;
@@ -98,6 +118,29 @@ int main(int argc, char** argv) {
         ->delimiter(',')
         ->check(CLI::Range(1, 1024));
 
+    pb::TradeoffOptions trade;
+    std::string trade_tmax;
+    auto* trade_cmd = app.add_subcommand("tradeoff", "accuracy against cost over dt, integrators and contact passes");
+    trade_cmd->add_option("scene", trade.scene, "a .toml scene file or a built-in scene name")->required();
+    trade_cmd->add_option("--set", trade.overrides, "override a scene key: --set collision.restitution=0.9")
+        ->take_all()
+        ->allow_extra_args(false);
+    trade_cmd->add_option("--seeds", trade.seeds, "seeds per setting (default 4)")->check(CLI::Range(1, 1000));
+    trade_cmd->add_option("--tmax", trade_tmax, "simulated seconds (run.t_max)");
+    trade_cmd->add_option("--dt", trade.dts, "dt ladder, e.g. 1e-3,2.5e-4 (default 4e-3 down by 4x within --budget)")
+        ->delimiter(',');
+    trade_cmd->add_option("--methods", trade.methods, "integrators (default euler,symplectic-euler,velocity-verlet)")
+        ->delimiter(',');
+    trade_cmd->add_option("--iterations", trade.iterations, "collision.iterations values (default 1,10)")
+        ->delimiter(',');
+    trade_cmd->add_option("--out", trade.out_dir, "output directory (default out/<scene name>)");
+    trade_cmd->add_option("--jobs", trade.jobs, "runs in parallel (default: all cores)")->check(CLI::Range(1, 1024));
+    trade_cmd->add_option("--budget", trade.budget, "wall seconds the default dt ladder aims at (default 40)")
+        ->check(CLI::Range(0.0, 1e6));
+    trade_cmd->add_option("--reference", trade.reference, "auto | event-driven | finest (default auto)");
+    trade_cmd->add_option("--reference-seeds", trade.reference_seeds, "seeds of an event-driven reference (default 4 x --seeds)")
+        ->check(CLI::Range(1, 100000));
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -122,6 +165,7 @@ int main(int argc, char** argv) {
             return pb::run_command(run);
         }
         if (*scenes_cmd) return pb::scenes_command();
+        if (*sweep_cmd) return pb::sweep_command(sweep);
         if (*gui_cmd) {
             if (!gui_seed.empty()) gui.overrides.push_back("particles.seed=" + gui_seed);
             auto frame_and = [](const std::vector<std::string>& v, const char* what, long& frame) {
@@ -154,6 +198,10 @@ int main(int argc, char** argv) {
 #endif
         }
         if (*bench_cmd) return pb::bench_command(bench);
+        if (*trade_cmd) {
+            if (!trade_tmax.empty()) trade.overrides.push_back("run.t_max=" + trade_tmax);
+            return pb::tradeoff_command(trade);
+        }
     } catch (const pb::SceneError& e) {
         std::fprintf(stderr, "particlebox: %s\n", e.what());
         return 2;

@@ -98,7 +98,7 @@ std::size_t Simulation::memory_bytes() const {
     return bytes_of(s.position) + bytes_of(s.velocity) + bytes_of(s.angle) + bytes_of(s.omega) +
            bytes_of(s.radius) + bytes_of(s.mass) + bytes_of(s.inv_mass) + bytes_of(s.inertia) +
            bytes_of(s.inv_inertia) + bytes_of(s.id) + forces_.memory_bytes() + finder_.memory_bytes() +
-           bytes_of(pairs_) + bytes_of(walls_) + bytes_of(pair_acc_) + bytes_of(wall_acc_) +
+           bytes_of(pairs_) + bytes_of(walls_) + bytes_of(pair_impact_) + bytes_of(wall_impact_) +
            bytes_of(support_order_) + bytes_of(previous_pairs_) + bytes_of(order_);
 }
 
@@ -260,32 +260,16 @@ void Simulation::resolve_velocities() {
     }
     const std::size_t n_pairs = crowe_pairs ? pairs_.size() : 0;
     const std::size_t n_walls = report_walls ? 0 : walls_.size();
-    pair_acc_.assign(n_pairs, ContactAccumulator{});
-    wall_acc_.assign(n_walls, ContactAccumulator{});
+    pair_impact_.assign(n_pairs, 0);
+    wall_impact_.assign(n_walls, 0);
 
-    // Targets come from the approach speeds at the start of the solve, before
-    // any impulse: a bounce computed from a velocity that another contact's
-    // impulse produced mid-solve could feed energy into a resting bed.
-    auto classify = [&](double approach, double restitution, ContactAccumulator& acc) {
-        if (!(approach > 0.0)) return;
-        acc.impact = approach >= rest_velocity;
-        acc.target = acc.impact ? -restitution * approach : 0.0;
-    };
-    for (std::size_t k = 0; k < n_pairs; ++k) {
-        const auto& p = pairs_[k];
-        classify(p.normal.dot(s.velocity[p.i] - s.velocity[p.j]), c.restitution, pair_acc_[k]);
-    }
-    for (std::size_t k = 0; k < n_walls; ++k)
-        classify(wall_normal(walls_[k].side).dot(s.velocity[walls_[k].i]), c.wall_restitution, wall_acc_[k]);
-    // A contact first driven together during the solve (a chain hit at one
-    // end) bounces with e, as a sequence of binary collisions would; under
-    // gravity it is inelastic, for the reason above.
-    const bool gravity = rest_velocity > 0.0;
-    const double pair_e = gravity ? 0.0 : c.restitution;
-    const double wall_e = gravity ? 0.0 : c.wall_restitution;
-
-    // Gauss-Seidel passes until no impulse changes (to a velocity change of
-    // 1e-9 of the rest velocity) or the pass limit
+    // Gauss-Seidel passes of binary collisions: whenever a contact is found
+    // approaching, it gets a fresh Crowe collision (e for an impact at least
+    // the rest velocity, 0 below), and nothing else -- no impulse is ever
+    // carried over or taken back. Each collision can only lose energy, so the
+    // passes together can only lose energy, and a chain hit at one end hands
+    // the blow on as a sequence of binary collisions would (Newton's cradle).
+    // Passes stop when nothing approaches (to 1e-9 of the rest velocity).
     const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
     bool changed = true;
     for (int pass = 0; pass < std::max(1, c.iterations) && changed; ++pass) {
@@ -293,24 +277,28 @@ void Simulation::resolve_velocities() {
         for (std::size_t k = 0; k < n_pairs; ++k) {
             const auto& p = pairs_[k];
             const int i = p.i, j = p.j;
+            ContactAccumulator collision;
             const double d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal,
                                            s.radius[i], s.radius[j], s.inv_mass[i], s.inv_mass[j],
-                                           s.inv_inertia[i], s.inv_inertia[j], pair_e, c.friction,
-                                           rest_velocity, pair_acc_[k]);
+                                           s.inv_inertia[i], s.inv_inertia[j], c.restitution, c.friction,
+                                           rest_velocity, collision);
+            pair_impact_[k] |= collision.impact;
             changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
         }
         for (std::size_t k = 0; k < n_walls; ++k) {
             const auto& w = walls_[k];
+            ContactAccumulator collision;
             const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, wall_normal(w.side),
                                            s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
-                                           wall_e, c.wall_friction, rest_velocity, wall_acc_[k]);
+                                           c.wall_restitution, c.wall_friction, rest_velocity, collision);
+            wall_impact_[k] |= collision.impact;
             changed |= d * s.inv_mass[w.i] > velocity_tolerance;
         }
     }
-    if (gravity && changed) propagate_support();
+    if (rest_velocity > 0.0 && changed) propagate_support();
 
-    for (const auto& acc : pair_acc_) counters_.collisions += acc.impact;
-    for (const auto& acc : wall_acc_) counters_.wall_hits += acc.impact;
+    for (char impact : pair_impact_) counters_.collisions += impact;
+    for (char impact : wall_impact_) counters_.wall_hits += impact;
 }
 
 void Simulation::propagate_support() {

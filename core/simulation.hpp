@@ -4,12 +4,12 @@
 //
 // Contacts in a time-stepped hard-sphere code (physics.md 7.3). After the
 // particles move, every overlapping pair and wall is a contact. Velocities:
-// sequential impulses (Gauss-Seidel) over the contacts, each applied only while
-// the contact approaches, repeated until none approaches or the pass limit is
-// reached -- so a pair never sticks or vibrates, and a column of particles
-// carries its weight down to the floor within the step. Impacts slower than
-// the rest velocity (a few |g| dt) are perfectly inelastic, so resting beds go
-// quiet instead of jittering. Positions: the overlap beyond a tiny allowance is
+// sequential binary collisions (Gauss-Seidel) over the contacts, each applied
+// only while the contact approaches, repeated until none approaches or the
+// pass limit is reached -- so a pair never sticks or vibrates. Impacts slower
+// than the rest velocity (a few |g| dt) are perfectly inelastic, and under
+// gravity a last pass from the floor up (propagate_support) removes what
+// approach the passes left, so a column comes to rest within the step. Positions: the overlap beyond a tiny allowance is
 // removed by moving the pair apart along n (mass-weighted), and wall
 // penetration by moving the particle back to contact; velocities are not
 // touched, so no kinetic energy is injected. The allowance keeps a resting
@@ -118,7 +118,7 @@ private:
     std::vector<WallContact> walls_;
     std::vector<std::vector<WallContact>> worker_walls_;  // wall contacts found by each worker
     int threads_ = 1;
-    std::vector<ContactAccumulator> pair_acc_, wall_acc_;  // (contacts) impulses of this step
+    std::vector<char> pair_impact_, wall_impact_;  // (contacts) got an impact this step
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     Counters counters_;

@@ -50,6 +50,8 @@ void axis_limits(const PlotSpec& spec, double& x0, double& x1, double& y0, doubl
             ly.add(ay);
             if (i < c.lower.size()) ly.add(to_axis(c.lower[i], spec.y.log));
             if (i < c.upper.size()) ly.add(to_axis(c.upper[i], spec.y.log));
+            if (i < c.err_low.size()) ly.add(to_axis(c.err_low[i], spec.y.log));
+            if (i < c.err_high.size()) ly.add(to_axis(c.err_high[i], spec.y.log));
         }
     }
     for (const auto& r : spec.ref_lines) ly.add(to_axis(r.y, spec.y.log));
@@ -110,8 +112,23 @@ float estimate_width(const std::string& s, float px) { return 0.64f * px * s.siz
 struct Layout {
     PlotTransform transform;
     std::vector<double> xticks, yticks;
+    std::vector<std::string> xlabels, ylabels;
     float px = 13;
 };
+
+// The axis's given ticks inside [lo, hi] (data units) with their labels.
+void custom_ticks(const PlotTicks& given, bool log, double lo, double hi, std::vector<double>& ticks,
+                  std::vector<std::string>& labels) {
+    ticks.clear();
+    labels.clear();
+    const double eps = (hi - lo) * 1e-9;
+    for (std::size_t i = 0; i < given.at.size(); ++i) {
+        const double v = given.at[i];
+        if (!std::isfinite(v) || v < lo - eps || v > hi + eps) continue;
+        ticks.push_back(v);
+        labels.push_back(i < given.labels.size() ? given.labels[i] : tick_labels({v}, log).front());
+    }
+}
 
 Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
     Layout L;
@@ -132,18 +149,30 @@ Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
     if (T.area.y1 <= T.area.y0) T.area.y1 = T.area.y0 + 1;
 
     const int ytarget = std::max(2, static_cast<int>(T.area.height() / (px * 2.6f)));
-    L.yticks = nice_ticks(T.log_y ? std::pow(10.0, ay0) : ay0, T.log_y ? std::pow(10.0, ay1) : ay1,
-                          ytarget, T.log_y);
+    if (spec.y_ticks.at.empty()) {
+        L.yticks = nice_ticks(T.log_y ? std::pow(10.0, ay0) : ay0, T.log_y ? std::pow(10.0, ay1) : ay1,
+                              ytarget, T.log_y);
+        L.ylabels = tick_labels(L.yticks, T.log_y);
+    } else {
+        custom_ticks(spec.y_ticks, T.log_y, T.log_y ? std::pow(10.0, ay0) : ay0, T.log_y ? std::pow(10.0, ay1) : ay1, L.yticks,
+                     L.ylabels);
+    }
     float ylabel_w = 0;
-    for (const auto& s : tick_labels(L.yticks, T.log_y)) ylabel_w = std::max(ylabel_w, estimate_width(s, px));
+    for (const auto& s : L.ylabels) ylabel_w = std::max(ylabel_w, estimate_width(s, px));
     const float left = pad + (spec.y.label.empty() ? 0.0f : px * 1.5f) + ylabel_w + tick + px * 0.3f;
     const float right = pad + px * 1.2f;
     T.area.x0 = std::round(rect.x0 + left);
     T.area.x1 = std::round(rect.x1 - right);
     if (T.area.x1 <= T.area.x0) T.area.x1 = T.area.x0 + 1;
     const int xtarget = std::max(2, static_cast<int>(T.area.width() / (px * 6.0f)));
-    L.xticks = nice_ticks(T.log_x ? std::pow(10.0, ax0) : ax0, T.log_x ? std::pow(10.0, ax1) : ax1,
-                          xtarget, T.log_x);
+    if (spec.x_ticks.at.empty()) {
+        L.xticks = nice_ticks(T.log_x ? std::pow(10.0, ax0) : ax0, T.log_x ? std::pow(10.0, ax1) : ax1,
+                              xtarget, T.log_x);
+        L.xlabels = tick_labels(L.xticks, T.log_x);
+    } else {
+        custom_ticks(spec.x_ticks, T.log_x, T.log_x ? std::pow(10.0, ax0) : ax0, T.log_x ? std::pow(10.0, ax1) : ax1, L.xticks,
+                     L.xlabels);
+    }
 
     T.x0 = T.log_x ? std::pow(10.0, ax0) : ax0;
     T.x1 = T.log_x ? std::pow(10.0, ax1) : ax1;
@@ -248,7 +277,7 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
                 if (v > T.x0 && v < T.x1) line(dl, ImVec2(snap(T.pixel_x(v)), A.y0), ImVec2(snap(T.pixel_x(v)), A.y1), kMinorGrid);
             }
     const float tick = std::round(px * 0.35f);
-    const auto ylabels = tick_labels(L.yticks, T.log_y);
+    const auto& ylabels = L.ylabels;
     for (std::size_t i = 0; i < L.yticks.size(); ++i) {
         const float y = snap(T.pixel_y(L.yticks[i]));
         line(dl, ImVec2(A.x0, y), ImVec2(A.x1, y), kGrid);
@@ -256,7 +285,7 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
         const ImVec2 s = text_size(px, ylabels[i]);
         add_text(dl, px, ImVec2(A.x0 - tick - px * 0.25f - s.x, y - s.y / 2), kInk, ylabels[i]);
     }
-    const auto xlabels = tick_labels(L.xticks, T.log_x);
+    const auto& xlabels = L.xlabels;
     for (std::size_t i = 0; i < L.xticks.size(); ++i) {
         const float x = snap(T.pixel_x(L.xticks[i]));
         line(dl, ImVec2(x, A.y0), ImVec2(x, A.y1), kGrid);
@@ -287,10 +316,30 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
         }
         dl->Flags = flags;
     }
+    // error bars: a vertical segment with caps at each point
+    for (std::size_t ci = 0; ci < spec.curves.size(); ++ci) {
+        const PlotCurve& c = spec.curves[ci];
+        const std::size_t n = std::min({c.x.size(), c.err_low.size(), c.err_high.size()});
+        const float cap = std::round(px * 0.45f);
+        const float th = std::max(1.5f, c.thickness * 0.75f);
+        for (std::size_t i = 0; i < n; ++i) {
+            const ImVec2 a = T.to_pixel(c.x[i], c.err_low[i]), b = T.to_pixel(c.x[i], c.err_high[i]);
+            if (!std::isfinite(a.x + a.y + b.x + b.y)) continue;
+            line(dl, a, b, colors[ci], th);
+            line(dl, ImVec2(a.x - cap, a.y), ImVec2(a.x + cap, a.y), colors[ci], th);
+            line(dl, ImVec2(b.x - cap, b.y), ImVec2(b.x + cap, b.y), colors[ci], th);
+        }
+    }
     std::vector<ImVec2> pts;
     for (std::size_t ci = 0; ci < spec.curves.size(); ++ci) {
         const PlotCurve& c = spec.curves[ci];
         const std::size_t n = std::min(c.x.size(), c.y.size());
+        if (c.point_radius > 0.0f)
+            for (std::size_t i = 0; i < n; ++i) {
+                const ImVec2 p = T.to_pixel(c.x[i], c.y[i]);
+                if (std::isfinite(p.x) && std::isfinite(p.y)) dl->AddCircleFilled(p, c.point_radius, colors[ci], 16);
+            }
+        if (!c.line) continue;
         auto flush = [&] {
             if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), colors[ci], 0, c.thickness);
             pts.clear();
@@ -396,7 +445,10 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
                 const PlotCurve& c = spec.curves[shown[k]];
                 const float ty = y0 + pad + row * k;
                 const float ly = std::round(ty + small * 0.55f) + 0.5f;
-                line(dl, ImVec2(x0 + pad, ly), ImVec2(x0 + pad + sample, ly), colors[shown[k]], c.thickness);
+                if (c.line)
+                    line(dl, ImVec2(x0 + pad, ly), ImVec2(x0 + pad + sample, ly), colors[shown[k]], c.thickness);
+                if (c.point_radius > 0.0f)
+                    dl->AddCircleFilled(ImVec2(x0 + pad + sample / 2, ly), c.point_radius, colors[shown[k]], 16);
                 add_text(dl, small, ImVec2(x0 + pad * 2 + sample, ty), kInk, c.name);
             }
         }

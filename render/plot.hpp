@@ -1,7 +1,8 @@
 // 2D line plots drawn through an ImGui draw list: axes with nice ticks
-// (1/2/5 x 10^k, or decades on log axes), grid, labelled axes with units,
-// curves with optional shaded spread bands, a legend, dashed horizontal
-// reference lines and labelled vertical markers. The same code draws PNG
+// (1/2/5 x 10^k, or decades on log axes) or given ticks with labels
+// (categories), grid, labelled axes with units, curves with optional shaded
+// spread bands, error bars and dots, a legend, dashed horizontal reference
+// lines and labelled vertical markers. The same code draws PNG
 // plots off-screen and live plots in the window.
 #pragma once
 
@@ -25,12 +26,24 @@ struct PlotAxis {
     double min = NAN, max = NAN;  // NaN: from the data
 };
 
+// Given ticks (e.g. categories at 0 .. n-1) instead of nice ones; those inside
+// the axis range are drawn. Labels: same length as `at`, or empty (numbers).
+struct PlotTicks {
+    std::vector<double> at;
+    std::vector<std::string> labels;
+};
+
 struct PlotCurve {
     std::string name;            // legend entry ("" : not in the legend)
     std::vector<double> x, y;    // same length; non-finite y breaks the line
     std::vector<double> lower, upper;  // optional spread band (both or neither, same length as x)
     ImU32 color = 0;             // 0: the next palette colour
     float thickness = 2.0f;      // px
+    // Optional error bars (both or neither, same length as x): a vertical
+    // segment from err_low[i] to err_high[i] at x[i], with short caps.
+    std::vector<double> err_low, err_high;
+    float point_radius = 0.0f;   // px; > 0: a filled dot at every point
+    bool line = true;            // false: no line through the points (dots and bars only)
 };
 
 struct PlotRefLine {  // horizontal, dashed, across the plot
@@ -53,6 +66,7 @@ struct PlotSpec {
     std::vector<PlotMarker> markers;
     bool legend = true;
     bool background = true;   // fill the rect white first
+    PlotTicks x_ticks, y_ticks;  // empty: nice ticks
 };
 
 // The data -> pixel mapping of one drawn plot.

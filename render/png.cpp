@@ -25,9 +25,24 @@ void write_png(const std::string& path, int width, int height,
     if (width <= 0 || height <= 0 || !rgba_top_first)
         throw PngError(what + "empty image");
 
+    // An opaque image (every frame and plot) is written as RGB, and with the
+    // "sub" row filter instead of stb's trial of all five per row: 5x faster
+    // (a 1280x720 frame: ~40 ms instead of ~230 ms here) for files ~25 % larger.
+    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    bool opaque = true;
+    for (std::size_t i = 0; i < pixels && opaque; ++i) opaque = rgba_top_first[4 * i + 3] == 255;
+    std::vector<unsigned char> rgb;
+    if (opaque) {
+        rgb.resize(pixels * 3);
+        for (std::size_t i = 0; i < pixels; ++i)
+            for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgba_top_first[4 * i + c];
+    }
+    stbi_write_force_png_filter = 1;
     // encode in memory first so that file errors come with errno
     std::vector<unsigned char> encoded;
-    if (!stbi_write_png_to_func(append, &encoded, width, height, 4, rgba_top_first, width * 4))
+    const int channels = opaque ? 3 : 4;
+    if (!stbi_write_png_to_func(append, &encoded, width, height, channels, opaque ? rgb.data() : rgba_top_first,
+                                width * channels))
         throw PngError(what + "PNG encoding failed");
 
     const std::string tmp = path + ".tmp";

@@ -6,6 +6,7 @@ include(doctest)
 file(GLOB PB_TEST_CORE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(test_core main.cpp ${PB_TEST_CORE})
 target_link_libraries(test_core PRIVATE pbcore doctest::doctest)
+target_compile_definitions(test_core PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME core COMMAND test_core)
 
 if(TARGET pbrender)

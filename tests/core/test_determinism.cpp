@@ -83,7 +83,7 @@ TEST_CASE("determinism: pinned hash of the friction scene after 20000 steps") {
     // x86-64 or ARM64 compiler that honours IEEE double arithmetic (std::cos,
     // std::sin and std::log of the initial velocities aside: a different libm
     // could change it too).
-    constexpr std::uint64_t kPinned = 0xf684524b6709b989ull;  // pinned 2026-12 (accumulated impulses + support pass)
+    constexpr std::uint64_t kPinned = 0x72c0d7e210bb7543ull;  // pinned 2026-12 (fresh binary collisions per pass + support pass)
     const pb::Scene s = pb::load_scene("friction");
     REQUIRE(s.integrator.dt == 1e-4);
     REQUIRE(s.particles.count == 35);
@@ -103,7 +103,7 @@ TEST_CASE("determinism: pinned hash of a dense friction run (300 particles, 1 m/
     // variant pins the contact solver under load: ~10 impacts per particle,
     // many simultaneous contacts, friction and walls. Same rules as above for
     // changing the value.
-    constexpr std::uint64_t kPinned = 0x68940d20d07b9a74ull;  // pinned 2026-12, with the one above
+    constexpr std::uint64_t kPinned = 0x296a9c8a690dd4e0ull;  // pinned 2026-12, with the one above
     const pb::Scene s = pb::load_scene("friction", {"particles.count=300", "particles.max_speed=1"});
     pb::Simulation sim(s);
     for (int k = 0; k < 3000; ++k) sim.step();
