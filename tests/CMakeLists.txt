@@ -8,6 +8,10 @@ add_executable(test_core main.cpp ${PB_TEST_CORE})
 target_link_libraries(test_core PRIVATE pbcore doctest::doctest)
 target_compile_definitions(test_core PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME core COMMAND test_core)
+# the soak test: random scenes for PB_SOAK_PARTICLE_STEPS particle-steps; not in
+# the default suite (scripts/test runs ctest -LE soak), CI runs it small
+add_test(NAME soak COMMAND test_core -tc=soak* --no-skip)
+set_tests_properties(soak PROPERTIES LABELS soak)
 
 if(TARGET pbrender)
   file(GLOB PB_TEST_RENDER CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
