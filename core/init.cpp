@@ -24,16 +24,20 @@ struct GridShape {
 GridShape grid_shape(const Scene& scene, double r) {
     GridShape g;
     const double pitch = 2.0 * r * (1.0 + kGridGap);
+    // counts are capped (a box 1e308 m wide would overflow a long): no scene
+    // has more than 2^31 particles, so 2^31 rows or columns are as good as more
+    const double cap = 2147483648.0;
+    auto count = [&](double span) { return static_cast<long>(std::min(std::floor(span / pitch), cap)); };
     if (scene.box.boundary == Boundary::Periodic) {
-        g.max_cols = static_cast<long>(std::floor(scene.box.width / pitch));
-        g.max_rows = static_cast<long>(std::floor(scene.box.height / pitch));
+        g.max_cols = count(scene.box.width);
+        g.max_rows = count(scene.box.height);
     } else {
         g.margin = 2.0 * r;
         const double aw = scene.box.width - 2.0 * g.margin;
         const double ah = scene.box.height - 2.0 * g.margin;
-        if (aw < 0.0 || ah < 0.0) return g;
-        g.max_cols = static_cast<long>(std::floor(aw / pitch)) + 1;
-        g.max_rows = static_cast<long>(std::floor(ah / pitch)) + 1;
+        if (!(aw >= 0.0 && ah >= 0.0)) return g;
+        g.max_cols = count(aw) + 1;
+        g.max_rows = count(ah) + 1;
     }
     return g;
 }
@@ -78,9 +82,11 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
     const double W = scene.box.width, H = scene.box.height;
     const bool periodic = scene.box.boundary == Boundary::Periodic;
     const double r_max = *std::max_element(radii.begin(), radii.end());
-    const double cell = 2.0 * r_max;
-    const long ncx = std::max(1L, static_cast<long>(W / cell));
-    const long ncy = std::max(1L, static_cast<long>(H / cell));
+    // cells of at least a diameter, and not many more cells than particles
+    // (a huge box must not mean a huge array)
+    const double cell = std::max(2.0 * r_max, std::sqrt(W * H / (4.0 * double(radii.size()) + 1024.0)));
+    const long ncx = std::max(1L, static_cast<long>(std::min(W / cell, 1e9)));
+    const long ncy = std::max(1L, static_cast<long>(std::min(H / cell, 1e9)));
     // cells as linked lists in flat arrays: head of each cell, next of each particle
     std::vector<std::int32_t> head(static_cast<std::size_t>(ncx * ncy), -1);
     std::vector<std::int32_t> next;
@@ -142,6 +148,20 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
     return out;
 }
 
+// Masses and moments of inertia must be ordinary positive numbers: a radius
+// of 1e-300 m makes a mass of 0 kg and an infinite inverse mass.
+void check_masses(const Scene& scene, const State& s, const char* keys) {
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (!(std::isnormal(s.mass[i]) && std::isnormal(s.inertia[i]) && std::isfinite(s.inv_mass[i]) &&
+              std::isfinite(s.inv_inertia[i]))) {
+            std::ostringstream msg;
+            msg << scene.source << ": " << keys << " give particle " << i << " a mass of " << s.mass[i]
+                << " kg and a moment of inertia of " << s.inertia[i]
+                << " kg m^2: accepted values whose mass and inertia are positive normal numbers";
+            throw SceneError(msg.str());
+        }
+}
+
 }  // namespace
 
 double particle_mass(const Scene& scene, double radius, double density) {
@@ -163,6 +183,7 @@ State make_initial_state(const Scene& scene) {
             const double m = p.mass > 0.0 ? p.mass : particle_mass(scene, r, rho);
             s.add(Vec2(p.x, p.y), Vec2(p.vx, p.vy), r, m, kappa, p.angle, p.omega);
         }
+        check_masses(scene, s, "[[particle]] radius, density and mass");
         return s;
     }
 
@@ -217,6 +238,7 @@ State make_initial_state(const Scene& scene) {
     for (long i = 0; i < n; ++i)
         s.add(positions[i], velocities[i], radii[i], particle_mass(scene, radii[i], pp.density), kappa,
               0.0, spins[i]);
+    check_masses(scene, s, "particles.radius and particles.density");
     return s;
 }
 

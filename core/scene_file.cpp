@@ -410,7 +410,7 @@ const std::vector<KeySpec>& key_table() {
         enum_key<Integrator>("integrator.method", PB_MEMBER(integrator.method),
                              "time stepping (physics.md 7); event-driven needs free flight between events: no "
                              "drag, lift or spin drag"),
-        real_key("integrator.dt", PB_MEMBER(integrator.dt), "s", above("dt", 0), "time step"),
+        real_key("integrator.dt", PB_MEMBER(integrator.dt), "s", at_least("dt", 1e-12), "time step"),
         integer_key<int>("integrator.substeps", PB_MEMBER(integrator.substeps), between("substeps", 1, INT_MAX),
                          "steps of dt/substeps per step"),
 
@@ -838,6 +838,11 @@ void validate_impl(const Scene& s, const Origins& o) {
                               (pp.radius_min > 0.0 ? "particles.radius_max" : "particles.radius_min") +
                               ": accepted both > 0 (a uniform spread of radii) or neither");
     }
+    // a run must end: at most 1e12 steps (a year of a fast machine)
+    if (s.run.t_max / s.integrator.dt > 1e12)
+        fail(o.at_any({"run.t_max", "integrator.dt"}), "run.t_max / integrator.dt = " +
+                                                           format_number(s.run.t_max / s.integrator.dt) +
+                                                           " steps: accepted at most 1e12");
     if (spread && pp.radius_min > pp.radius_max)
         fail(o.at_any({"particles.radius_min", "particles.radius_max"}), "particles.radius_min = " + format_number(pp.radius_min) +
                                                " is larger than particles.radius_max = " +

@@ -492,7 +492,7 @@ TEST_CASE("out-of-range values are rejected with what is accepted") {
         {"[particles]\nmax_speed = -1", "particles.max_speed", "max_speed >= 0"},
         {"[box]\nwidth = 0", "box.width", "width > 0"},
         {"[box]\nheight = -1", "box.height", "height > 0"},
-        {"[integrator]\ndt = 0", "integrator.dt", "dt > 0"},
+        {"[integrator]\ndt = 0", "integrator.dt", "dt >= 1e-12"},
         {"[integrator]\nsubsteps = 0", "integrator.substeps", "substeps >= 1"},
         {"[run]\noutput_interval = 0", "run.output_interval", "output_interval > 0"},
         {"[run]\nt_max = 0", "run.t_max", "t_max > 0"},
