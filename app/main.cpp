@@ -23,6 +23,25 @@ bool display_available() {
 }  // namespace pb
 #endif
 
+namespace {
+
+// Runs a command and maps what it throws to the exit codes of the contract:
+// bad input (SceneError) 2, anything else that fails while running 1.
+template <class Command>
+int exit_code_of(Command&& command) {
+    try {
+        return command();
+    } catch (const pb::SceneError& e) {
+        std::fprintf(stderr, "particlebox: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "particlebox: error: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"particlebox: particles colliding in a fluid-filled box"};
     app.require_subcommand(0, 1);
@@ -153,7 +172,7 @@ int main(int argc, char** argv) {
         return 2;
     }
 
-    try {
+    const int code = exit_code_of([&]() -> int {
         if (*run_cmd) {
             if (run.scene.empty() == run.resume_dir.empty())
                 throw pb::SceneError("run: a scene is required: SCENE (a .toml file or a built-in name), or --resume DIR");
@@ -202,26 +221,14 @@ int main(int argc, char** argv) {
             if (!trade_tmax.empty()) trade.overrides.push_back("run.t_max=" + trade_tmax);
             return pb::tradeoff_command(trade);
         }
-    } catch (const pb::SceneError& e) {
-        std::fprintf(stderr, "particlebox: %s\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "particlebox: error: %s\n", e.what());
-        return 1;
-    }
+        return -1;  // no subcommand
+    });
+    if (code >= 0) return code;
 
     // no subcommand: the window when there is a display, else help
 #ifdef PARTICLEBOX_HAVE_GUI
     if (pb::display_available()) {
-        try {
-            return pb::gui_command(pb::GuiOptions{});
-        } catch (const pb::SceneError& e) {
-            std::fprintf(stderr, "particlebox: %s\n", e.what());
-            return 2;
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "particlebox: error: %s\n", e.what());
-            return 1;
-        }
+        return exit_code_of([] { return pb::gui_command(pb::GuiOptions{}); });
     }
 #endif
     std::fputs(app.help().c_str(), stdout);

@@ -1,5 +1,7 @@
 #include "output_files.hpp"
 
+#include "core/scene_file.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdarg>
@@ -66,22 +68,7 @@ std::string json_number(double v) {
 
 std::string json_number(std::optional<double> v) { return v ? json_number(*v) : "null"; }
 
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (unsigned char c : s) {
-        switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            case '\r': out += "\\r"; break;
-            default:
-                if (c < 0x20) out += format("\\u%04x", c);
-                else out += static_cast<char>(c);
-        }
-    }
-    return out + "\"";
-}
+std::string json_string(const std::string& s) { return quoted_string(s); }
 
 JsonObject& JsonObject::raw(const std::string& key, const std::string& json_value) {
     fields_.emplace_back(key, json_value);

@@ -69,8 +69,11 @@ std::string format_float(double v) {
     return s;
 }
 
-// A double-quoted string with the escapes TOML and JSON share.
-std::string quote(const std::string& s) {
+std::string quote(const std::string& s) { return quoted_string(s); }
+
+}  // namespace
+
+std::string quoted_string(const std::string& s) {
     std::string out = "\"";
     for (const char c : s) {
         switch (c) {
@@ -93,6 +96,8 @@ std::string quote(const std::string& s) {
     }
     return out + "\"";
 }
+
+namespace {
 
 std::string join(const std::vector<std::string>& items, const char* sep) {
     std::string out;
