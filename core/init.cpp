@@ -1,5 +1,6 @@
 #include "init.hpp"
 
+#include "pair_search.hpp"
 #include "rng.hpp"
 
 #include <algorithm>
@@ -52,8 +53,9 @@ std::vector<Vec2> grid_positions(const Scene& scene, long n, double r) {
         throw SceneError(msg.str());
     }
     const double W = scene.box.width, H = scene.box.height;
-    long cols = static_cast<long>(std::ceil(std::sqrt(double(n) * W / H)));
-    cols = std::clamp(cols, 1L, g.max_cols);
+    // clamped as a double first: n W / H can overflow (found by the fuzzer)
+    const double ideal_cols = std::ceil(std::sqrt(double(n) * (W / H)));
+    long cols = static_cast<long>(std::clamp(ideal_cols, 1.0, double(std::max(1L, g.max_cols))));
     long rows = (n + cols - 1) / cols;
     if (rows > g.max_rows) {
         rows = g.max_rows;
@@ -69,8 +71,9 @@ std::vector<Vec2> grid_positions(const Scene& scene, long n, double r) {
             y = (row + 0.5) * H / rows;
         } else {
             const double aw = W - 2.0 * g.margin, ah = H - 2.0 * g.margin;
-            x = cols > 1 ? g.margin + aw * col / double(cols - 1) : 0.5 * W;
-            y = rows > 1 ? g.margin + ah * row / double(rows - 1) : 0.5 * H;
+            // the fraction first: aw * col overflows in a 1e308 m box (fuzzer)
+            x = cols > 1 ? g.margin + aw * (col / double(cols - 1)) : 0.5 * W;
+            y = rows > 1 ? g.margin + ah * (row / double(rows - 1)) : 0.5 * H;
         }
         out.emplace_back(x, y);
     }
@@ -84,9 +87,8 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
     const double r_max = *std::max_element(radii.begin(), radii.end());
     // cells of at least a diameter, and not many more cells than particles
     // (a huge box must not mean a huge array)
-    const double cell = std::max(2.0 * r_max, std::sqrt(W * H / (4.0 * double(radii.size()) + 1024.0)));
-    const long ncx = std::max(1L, static_cast<long>(std::min(W / cell, 1e9)));
-    const long ncy = std::max(1L, static_cast<long>(std::min(H / cell, 1e9)));
+    const GridDimensions dims = grid_dimensions(W, H, 2.0 * r_max, radii.size());
+    const long ncx = dims.nx, ncy = dims.ny;
     // cells as linked lists in flat arrays: head of each cell, next of each particle
     std::vector<std::int32_t> head(static_cast<std::size_t>(ncx * ncy), -1);
     std::vector<std::int32_t> next;
@@ -94,7 +96,7 @@ std::vector<Vec2> random_positions(const Scene& scene, const std::vector<double>
     std::vector<Vec2> out;
     out.reserve(radii.size());
     auto cell_of = [&](double v, double L, long nc) {
-        return std::clamp(static_cast<long>(v / L * nc), 0L, nc - 1);
+        return cell_index(v / L * nc, nc);
     };
     const long attempts_per_particle = 20000;
     for (std::size_t i = 0; i < radii.size(); ++i) {

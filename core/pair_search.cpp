@@ -29,6 +29,15 @@ inline bool test_pair(const State& s, const BoxParams& box, std::int32_t i, std:
 }
 }  // namespace
 
+GridDimensions grid_dimensions(double width, double height, double min_cell, std::size_t particles) {
+    const double max_cells = 4.0 * double(particles) + 1024.0;
+    const double cell = std::max(min_cell, std::sqrt(width * height / max_cells));
+    GridDimensions g;
+    g.nx = static_cast<long>(std::clamp(std::floor(width / cell), 1.0, max_cells));
+    g.ny = static_cast<long>(std::clamp(std::floor(height / cell), 1.0, std::max(1.0, std::floor(max_cells / g.nx))));
+    return g;
+}
+
 const char* to_string(PairSearch method) {
     switch (method) {
         case PairSearch::BruteForce: return "brute-force";
@@ -128,13 +137,10 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     const auto n = static_cast<std::int32_t>(s.size());
     if (n == 0) return true;
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
-    // no pair interacts farther apart than 2 r_max; in a very dilute box the
-    // cells grow so that there are not many more cells than particles
-    const double max_cells = 4.0 * n + 1024.0;
-    const double reach = std::max(2.0 * r_max + margin, std::sqrt(box.width * box.height / max_cells));
+    // no pair interacts farther apart than 2 r_max + margin
+    const GridDimensions dims = grid_dimensions(box.width, box.height, 2.0 * r_max + margin, s.size());
     const bool periodic = box.boundary == Boundary::Periodic;
-    const long ncx = std::max(1L, static_cast<long>(box.width / reach));
-    const long ncy = std::max(1L, static_cast<long>(box.height / reach));
+    const long ncx = dims.nx, ncy = dims.ny;
     // a periodic grid needs 3 cells a side, else a neighbour cell repeats
     if (periodic && (ncx < 3 || ncy < 3)) return false;
     const double inv_cw = ncx / box.width, inv_ch = ncy / box.height;
@@ -144,8 +150,8 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     cell_of_.resize(n);
     cell_start_.assign(cells + 1, 0);
     for (std::int32_t i = 0; i < n; ++i) {
-        const long cx = std::clamp(static_cast<long>(s.position[i].x() * inv_cw), 0L, ncx - 1);
-        const long cy = std::clamp(static_cast<long>(s.position[i].y() * inv_ch), 0L, ncy - 1);
+        const long cx = cell_index(s.position[i].x() * inv_cw, ncx);
+        const long cy = cell_index(s.position[i].y() * inv_ch, ncy);
         cell_of_[i] = static_cast<std::int32_t>(cy * ncx + cx);
         ++cell_start_[cell_of_[i] + 1];
     }

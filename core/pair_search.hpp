@@ -64,6 +64,22 @@ private:
     std::int64_t list_builds_ = 0;
 };
 
+// Cells of a uniform grid over a box: cells at least min_cell wide, and not
+// many more of them than 4 per particle (a dilute or oddly shaped box grows its
+// cells instead), the counts capped so that no extreme box overflows them.
+struct GridDimensions {
+    long nx = 1, ny = 1;
+};
+GridDimensions grid_dimensions(double width, double height, double min_cell, std::size_t particles);
+
+// The cell of a coordinate already scaled to cells (x / cell width), in
+// [0, cells - 1] whatever the value -- NaN and infinity included.
+inline long cell_index(double scaled, long cells) {
+    if (!(scaled > 0.0)) return 0;
+    if (scaled >= double(cells - 1)) return cells - 1;
+    return static_cast<long>(scaled);
+}
+
 // Separation x_j - x_i, through the nearest periodic image when the box is periodic.
 inline Vec2 separation(const Vec2& xi, const Vec2& xj, const BoxParams& box) {
     Vec2 d = xj - xi;

@@ -153,14 +153,13 @@ void Simulation::reorder_by_cell() {
     auto& s = state_;
     const std::size_t n = s.size();
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
-    const double cell = std::max(2.0 * r_max, std::sqrt(scene_.box.width * scene_.box.height / (4.0 * n + 1024.0)));
-    const long ncx = std::max(1L, static_cast<long>(scene_.box.width / cell));
-    const long ncy = std::max(1L, static_cast<long>(scene_.box.height / cell));
+    const GridDimensions dims = grid_dimensions(scene_.box.width, scene_.box.height, 2.0 * r_max, n);
+    const long ncx = dims.nx, ncy = dims.ny;
     std::vector<std::int32_t> key(n);
     std::vector<std::int32_t> start(ncx * ncy + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        const long cx = std::clamp(static_cast<long>(s.position[i].x() / scene_.box.width * ncx), 0L, ncx - 1);
-        const long cy = std::clamp(static_cast<long>(s.position[i].y() / scene_.box.height * ncy), 0L, ncy - 1);
+        const long cx = cell_index(s.position[i].x() / scene_.box.width * ncx, ncx);
+        const long cy = cell_index(s.position[i].y() / scene_.box.height * ncy, ncy);
         key[i] = static_cast<std::int32_t>(cy * ncx + cx);
         ++start[key[i] + 1];
     }
