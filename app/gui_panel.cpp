@@ -4,6 +4,7 @@
 // Simulation::set_scene) and is logged.
 #include "gui_app.hpp"
 
+#include "core/parallel.hpp"
 #include "core/builtin_scenes.hpp"
 #include "core/init.hpp"
 #include "core/scene_file.hpp"
@@ -138,6 +139,7 @@ void GuiApp::reset(const char* why) {
         validate_scene(scene);
         State s = make_initial_state(scene);
         sim_ = std::make_unique<Simulation>(scene, std::move(s));
+        sim_->set_threads(hardware_threads());
     } catch (const SceneError& e) {
         error_ = std::string("reset: ") + e.what();
         return;
@@ -154,6 +156,7 @@ bool GuiApp::load_new_scene(const std::string& name_or_path) {
     try {
         scene = load_scene(name_or_path);
         sim_ = std::make_unique<Simulation>(scene);
+        sim_->set_threads(hardware_threads());
     } catch (const SceneError& e) {
         error_ = e.what();
         return false;

@@ -6,6 +6,7 @@
 // ParticleRenderer into its rect -> ImGui drawn by ImGuiGlRenderer -> swap.
 #include "gui_app.hpp"
 
+#include "core/parallel.hpp"
 #include "core/init.hpp"
 #include "core/scene_file.hpp"
 #include "render/png.hpp"
@@ -114,6 +115,7 @@ void GuiApp::open() {
         scene = load_scene(scene_ref_, opt_.overrides);
     }
     sim_ = std::make_unique<Simulation>(scene);
+    sim_->set_threads(hardware_threads());  // the particle loops on all cores
     edit_ = scene;
     seed_input_ = static_cast<int>(scene.particles.seed);
     count_rng_ = Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL);
