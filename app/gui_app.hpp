@@ -11,7 +11,7 @@
 #include "core/scene.hpp"
 #include "core/simulation.hpp"
 #include "render/gl_loader.hpp"
-#include "render/imgui_renderer.hpp"
+#include "render/draw_data_renderer.hpp"
 #include "render/particle_renderer.hpp"
 
 #include <chrono>

@@ -7,7 +7,7 @@
 // (SDL_GL_MakeCurrent) before drawing.
 #pragma once
 
-#include "imgui_renderer.hpp"
+#include "draw_data_renderer.hpp"
 #include "offscreen_context.hpp"
 #include "overlay.hpp"
 #include "particle_renderer.hpp"

@@ -1,4 +1,4 @@
-#include "imgui_renderer.hpp"
+#include "draw_data_renderer.hpp"
 
 #include <cstddef>
 #include <cstdint>
