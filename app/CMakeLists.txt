@@ -1,15 +1,17 @@
 # The particlebox program: command line, headless runs, sweeps, benchmarks and
 # (when SDL2 is found) the window.
-file(GLOB PB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# app/cli: option parsing and printing of every subcommand; app/gui: the window.
+file(GLOB PB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+file(GLOB PB_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 
-# The window (app/gui*.cpp): SDL2 (pkg-config sdl2) + Dear ImGui (libimgui's
+# The window (app/gui/): SDL2 (pkg-config sdl2) + Dear ImGui (libimgui's
 # SDL2 platform backend, reached through pbrender's imgui) + pbrender.
 pkg_check_modules(PB_SDL2 IMPORTED_TARGET sdl2)
 set(PB_HAVE_GUI OFF)
 if(TARGET pbrender AND PB_SDL2_FOUND)
   set(PB_HAVE_GUI ON)
+  list(APPEND PB_APP_SOURCES ${PB_GUI_SOURCES})
 else()
-  list(FILTER PB_APP_SOURCES EXCLUDE REGEX "/gui[^/]*\\.cpp$")
   message(STATUS "particlebox: building without the window (needs SDL2 and the renderer)")
 endif()
 

@@ -1,5 +1,7 @@
 #include "checkpoint.hpp"
 
+#include "format.hpp"
+
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -11,11 +13,7 @@ namespace {
 
 constexpr const char* kMagic = "particlebox-checkpoint 1";
 
-std::string hex(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%a", v);
-    return buf;
-}
+std::string hex(double v) { return hex_double(v); }
 
 // Reads whitespace-separated fields line by line; any error names the line.
 class Reader {

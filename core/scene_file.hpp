@@ -8,6 +8,7 @@
 // accepted.
 #pragma once
 
+#include "format.hpp"  // quoted_string, for callers that quote scene values
 #include "scene.hpp"
 
 #include <string>
@@ -49,10 +50,6 @@ void validate_scene(const Scene& scene);
 // explicit, every [[particle]] field explicit. parse_scene of it gives the
 // same Scene (source aside).
 std::string scene_to_toml(const Scene& scene);
-
-// A double-quoted string with the escapes TOML and JSON share (\" \\ \n \t
-// \r \b \f, other control characters as \u00XX): valid in both.
-std::string quoted_string(const std::string& s);
 
 // The same as a JSON object (for summary.json).
 std::string scene_to_json(const Scene& scene);

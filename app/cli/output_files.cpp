@@ -48,28 +48,6 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     f.commit();
 }
 
-std::string format(const char* fmt, ...) {
-    va_list args;
-    va_start(args, fmt);
-    va_list copy;
-    va_copy(copy, args);
-    const int n = std::vsnprintf(nullptr, 0, fmt, copy);
-    va_end(copy);
-    std::string out(n > 0 ? n : 0, '\0');
-    if (n > 0) std::vsnprintf(out.data(), n + 1, fmt, args);
-    va_end(args);
-    return out;
-}
-
-std::string json_number(double v) {
-    if (!std::isfinite(v)) return "null";
-    return format("%.17g", v);
-}
-
-std::string json_number(std::optional<double> v) { return v ? json_number(*v) : "null"; }
-
-std::string json_string(const std::string& s) { return quoted_string(s); }
-
 JsonObject& JsonObject::raw(const std::string& key, const std::string& json_value) {
     fields_.emplace_back(key, json_value);
     return *this;

@@ -3,7 +3,7 @@
 // settings. The window (gui_window.cpp) and panel (gui_panel.cpp) call these.
 #pragma once
 
-#include "output_files.hpp"  // json_string
+#include "app/cli/output_files.hpp"  // json_string
 
 #include "core/rng.hpp"
 #include "core/scene.hpp"

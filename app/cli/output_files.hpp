@@ -2,6 +2,8 @@
 // when complete, so no reader ever sees a half-written file.
 #pragma once
 
+#include "core/format.hpp"
+
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -33,12 +35,7 @@ private:
 // Writes the whole text atomically.
 void write_file_atomic(const std::string& path, const std::string& text);
 
-// Minimal JSON building: numbers print with full precision, and NaN, inf or
-// an empty optional print as null.
-std::string json_number(double v);
-std::string json_number(std::optional<double> v);
-std::string json_string(const std::string& s);
-
+// Minimal JSON building (numbers and strings: core/format.hpp).
 class JsonObject {
 public:
     JsonObject& add(const std::string& key, double v) { return raw(key, json_number(v)); }
@@ -54,8 +51,5 @@ public:
 private:
     std::vector<std::pair<std::string, std::string>> fields_;
 };
-
-// printf-style formatting into a std::string.
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
 }  // namespace pb

@@ -1,6 +1,6 @@
 // particlebox: the command line (design.md, "The command line").
 #include "commands.hpp"
-#include "gui.hpp"
+#include "app/gui/gui.hpp"
 
 #include "core/scene.hpp"
 

@@ -1,6 +1,6 @@
 #include "gui_model.hpp"
 
-#include "output_files.hpp"
+#include "app/cli/output_files.hpp"
 
 #include "core/init.hpp"
 

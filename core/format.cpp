@@ -1,0 +1,100 @@
+#include "format.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace pb {
+
+// Shortest text that reads back to the same double; exponent without "+" or
+// leading zeros ("1e-4", not "1e-04").
+std::string format_number(double v) {
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    std::string s(buf, res.ptr);
+    const auto e = s.find('e');
+    if (e != std::string::npos) {
+        std::string mantissa = s.substr(0, e);
+        std::string exponent = s.substr(e + 1);
+        bool negative = false;
+        if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
+            negative = exponent[0] == '-';
+            exponent.erase(0, 1);
+        }
+        exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+        s = mantissa + "e" + (negative ? "-" : "") + exponent;
+    }
+    return s;
+}
+
+// A computed quantity in a message: 6 significant digits.
+std::string format_rounded(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+// A float literal for TOML/JSON: always has a '.' or an exponent.
+std::string format_float(double v) {
+    std::string s = format_number(v);
+    if (std::isfinite(v) && s.find_first_of(".e") == std::string::npos) s += ".0";
+    return s;
+}
+
+std::string quoted_string(const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) {
+        switch (c) {
+            case '"': out += "\\\""; break;
+            case '\\': out += "\\\\"; break;
+            case '\n': out += "\\n"; break;
+            case '\t': out += "\\t"; break;
+            case '\r': out += "\\r"; break;
+            case '\b': out += "\\b"; break;
+            case '\f': out += "\\f"; break;
+            default:
+                if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+                    char buf[8];
+                    std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+                    out += buf;
+                } else {
+                    out += c;
+                }
+        }
+    }
+    return out + "\"";
+}
+
+std::string format(const char* fmt, ...) {
+    va_list args;
+    va_start(args, fmt);
+    va_list copy;
+    va_copy(copy, args);
+    const int n = std::vsnprintf(nullptr, 0, fmt, copy);
+    va_end(copy);
+    std::string out(n > 0 ? n : 0, '\0');
+    if (n > 0) std::vsnprintf(out.data(), n + 1, fmt, args);
+    va_end(args);
+    return out;
+}
+
+std::string json_number(double v) {
+    if (!std::isfinite(v)) return "null";
+    return format("%.17g", v);
+}
+
+std::string json_number(std::optional<double> v) { return v ? json_number(*v) : "null"; }
+
+std::string json_string(const std::string& s) { return quoted_string(s); }
+
+std::string hex_double(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%a", v);
+    return buf;
+}
+
+}  // namespace pb
