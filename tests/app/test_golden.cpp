@@ -1,0 +1,105 @@
+// Golden outputs: every built-in scene, run briefly through the real binary,
+// gives the same final_state.csv and timeseries.csv, byte for byte, as the
+// build these hashes were pinned on. A refactor that changes any bit of any
+// result (the order of a sum, a pass, a random draw) fails here; a change
+// that means to alter results re-pins them, and says so in its commit.
+//
+// Re-pin: PB_GOLDEN_PRINT=1 build/tests/test_app -tc='golden*' prints the table.
+
+#include "app_helpers.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+
+// FNV-1a, 64 bits: enough to tell two files apart, and stable everywhere.
+std::uint64_t fnv1a(const std::string& bytes) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+struct GoldenCase {
+    const char* label;
+    const char* args;              // after `run`, before --out
+    std::uint64_t final_state;     // fnv1a of final_state.csv
+    std::uint64_t timeseries;      // fnv1a of timeseries.csv
+};
+
+// Each built-in scene for 1 s on one thread, and the integrators, boundaries
+// and models the built-in scenes do not exercise on their own.
+const std::vector<GoldenCase>& golden_cases() {
+    static const std::vector<GoldenCase> cases = {
+        {"friction", "friction --tmax 1 --threads 1",
+         0x2189782843c3f663ull, 0xfc5ccf9d6a3e090aull},
+        {"restitution", "restitution --tmax 1 --threads 1",
+         0x0badab6bc2bf60b7ull, 0xe79e06a67c745f6full},
+        {"report-original", "report-original --tmax 1 --threads 1",
+         0x581fedc86aa86843ull, 0xce82612167646ba1ull},
+        {"passive-forces", "passive-forces --tmax 1 --threads 1",
+         0x76d56a724dc00ce3ull, 0x6fa1ed9c693d5066ull},
+        {"particle-count", "particle-count --tmax 1 --threads 1",
+         0x2189782843c3f663ull, 0xfc5ccf9d6a3e090aull},
+        {"fluid", "fluid --tmax 1 --threads 1",
+         0x633f957adb920509ull, 0x65ca82f25fd6529cull},
+        {"haff", "haff --tmax 1 --threads 1",
+         0x06ed8d6438f63990ull, 0xadbf735806711167ull},
+        {"gas", "gas --tmax 1 --threads 1",
+         0xcf7abc96aefd0d54ull, 0x3ef1f98329bf9ceaull},
+        {"pile", "pile --tmax 1 --threads 1",
+         0xa8799a0f00776766ull, 0x03e519bfc29083fdull},
+        {"bounce", "bounce --tmax 1 --threads 1",
+         0x762dd381302839bfull, 0xebd9999faf419610ull},
+        {"friction-event-driven",
+         "friction --tmax 2 --set integrator.method=\\\"event-driven\\\" --set integrator.dt=0.01 --threads 1",
+         0xa2dceadee7b5c847ull, 0xc8ebfc8c0413d73cull},
+        {"haff-event-driven", "haff --tmax 0.5 --set integrator.method=\\\"event-driven\\\" --threads 1",
+         0xdf5beed13f59e874ull, 0xefa07a811d99bbefull},
+        {"bounce-event-driven", "bounce --tmax 2 --set integrator.method=\\\"event-driven\\\" --threads 1",
+         0xe72608e6f4f51462ull, 0x438d1454e7992139ull},
+        {"gas-20000-two-threads",
+         "gas --tmax 0.2 --set particles.count=20000 --set particles.radius=0.005 --threads 2",
+         0xb1f88178ef8d2900ull, 0x29ca4d4905134005ull},
+        {"friction-verlet", "friction --tmax 2 --set integrator.method=\\\"velocity-verlet\\\" --threads 1",
+         0x8a572b1a3a995fdcull, 0xb6d1ada37ce2e84eull},
+        {"friction-periodic", "friction --tmax 2 --set box.boundary=\\\"periodic\\\" --threads 1",
+         0x87e88ef64f9da2cdull, 0x8c902d227eaceacbull},
+        {"friction-report-walls", "friction --tmax 2 --set box.wall_model=\\\"report\\\" --threads 1",
+         0x3ed2058e386b9df3ull, 0x1782868d01bd3721ull},
+        {"fluid-glycerol", "fluid --tmax 1 --set fluid.preset=\\\"glycerol\\\" --threads 1",
+         0x201ff2078b2c6eccull, 0x76ebda23999a1fc6ull},
+    };
+    return cases;
+}
+
+}  // namespace
+
+TEST_CASE("golden: the built-in scenes give the pinned results, byte for byte") {
+    const bool print = std::getenv("PB_GOLDEN_PRINT") != nullptr;
+    const auto dir = pbtest::scratch_dir("golden");
+    for (const auto& c : golden_cases()) {
+        CAPTURE(c.label);
+        const auto out = dir / c.label;
+        const auto r = pbtest::run_particlebox(std::string("run ") + c.args + " --quiet --out " + out.string(), c.label);
+        REQUIRE(r.exit_code == 0);
+        const std::uint64_t fs = fnv1a(pbtest::read_text(out / "final_state.csv"));
+        const std::uint64_t ts = fnv1a(pbtest::read_text(out / "timeseries.csv"));
+        if (print) {
+            std::printf("        {\"%s\", \"...\", 0x%016llxull, 0x%016llxull},\n", c.label,
+                        static_cast<unsigned long long>(fs), static_cast<unsigned long long>(ts));
+            continue;
+        }
+        CHECK(fs == c.final_state);
+        CHECK(ts == c.timeseries);
+    }
+    std::filesystem::remove_all(dir);
+}
