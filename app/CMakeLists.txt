@@ -1,6 +1,7 @@
 # The particlebox program: command line, headless runs, sweeps, benchmarks and
 # (when SDL2 is found) the window.
-# app/cli: option parsing and printing of every subcommand; app/gui: the window.
+# app/cli: option parsing and printing of every subcommand, and the study figures;
+# app/gui: the window. Runs, sweeps and the trade-off are in studies/ (pbstudies).
 file(GLOB PB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 file(GLOB PB_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 
@@ -16,7 +17,7 @@ else()
 endif()
 
 add_executable(particlebox ${PB_APP_SOURCES})
-target_link_libraries(particlebox PRIVATE pbcore CLI11::CLI11)
+target_link_libraries(particlebox PRIVATE pbstudies pbcore CLI11::CLI11)
 if(TARGET pbrender)
   target_link_libraries(particlebox PRIVATE pbrender)
   target_compile_definitions(particlebox PRIVATE PARTICLEBOX_HAVE_RENDER=1)

@@ -1,6 +1,7 @@
 #include "gui_model.hpp"
 
 #include "app/cli/output_files.hpp"
+#include "studies/run_directory.hpp"
 
 #include "core/init.hpp"
 
@@ -322,19 +323,6 @@ void save_settings(const std::filesystem::path& file, const Settings& s) {
 
 // ---- state dump --------------------------------------------------------------------
 
-void write_state_csv(const std::string& path, const State& state) {
-    std::vector<std::size_t> order(state.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return state.id[a] < state.id[b]; });
-    std::string text = "id,x,y,vx,vy,angle,omega,radius,mass\n";
-    char buf[512];
-    for (std::size_t i : order) {
-        std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", state.id[i],
-                      state.position[i].x(), state.position[i].y(), state.velocity[i].x(), state.velocity[i].y(),
-                      state.angle[i], state.omega[i], state.radius[i], state.mass[i]);
-        text += buf;
-    }
-    write_file_atomic(path, text);
-}
+void write_state_csv(const std::string& path, const State& state) { studies::write_final_state(path, state); }
 
 }  // namespace pb::gui

@@ -1,4 +1,4 @@
-#include "output_files.hpp"
+#include "studies/output_files.hpp"
 
 #include "core/scene_file.hpp"
 
@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace pb {
@@ -46,6 +48,14 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     AtomicFile f(path);
     f.write(text);
     f.commit();
+}
+
+std::optional<std::string> read_text_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
 }
 
 JsonObject& JsonObject::raw(const std::string& key, const std::string& json_value) {

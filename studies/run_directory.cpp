@@ -1,0 +1,181 @@
+#include "studies/run_directory.hpp"
+
+#include "studies/output_files.hpp"
+#include "studies/run.hpp"
+
+#include "core/scene_file.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <numeric>
+
+namespace pb::studies {
+
+namespace fs = std::filesystem;
+
+const char* const kCheckpointFile = "checkpoint.txt";
+const char* const kTimeseriesHeader =
+    "t,ubar,u_avg,ke_trans,ke_rot,ke_total,collisions,max_overlap,wall_hits,pe_gravity\n";
+
+std::string timeseries_row(const Sample& s) {
+    // Ubar's column is empty when U(0) = 0 (design.md)
+    const std::string ubar = s.ubar ? format("%.9g", *s.ubar) : "";
+    return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g\n", s.t, ubar.c_str(), s.u_avg,
+                  s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
+                  static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
+                  s.potential);
+}
+
+namespace {
+
+// The one read of a particle's angle (the state's accessor may change).
+double angle_of(const State& s, std::size_t i) { return s.angle[i]; }
+
+std::string read_or_throw(const fs::path& p) {
+    auto text = read_text_file(p.string());
+    if (!text) throw SceneError(p.string() + ": cannot read it");
+    return *text;
+}
+
+}  // namespace
+
+std::string final_state_csv(const State& s) {
+    std::vector<std::size_t> order(s.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
+    std::string out = "id,x,y,vx,vy,angle,omega,radius,mass\n";
+    for (std::size_t i : order)
+        out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.id[i], s.position[i].x(),
+                      s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), angle_of(s, i), s.omega[i],
+                      s.radius[i], s.mass[i]);
+    return out;
+}
+
+void write_final_state(const std::string& path, const State& s) { write_file_atomic(path, final_state_csv(s)); }
+
+SavedRun load_saved_run(const fs::path& dir) {
+    if (!fs::exists(dir / kCheckpointFile))
+        throw SceneError("--resume " + dir.string() + ": no " + kCheckpointFile +
+                         " there (a run writes one with --checkpoint-every, or when interrupted)");
+    SavedRun saved;
+    saved.scene = load_scene_file((dir / "scene.toml").string());
+    saved.checkpoint =
+        checkpoint_from_text(read_or_throw(dir / kCheckpointFile), (dir / kCheckpointFile).string());
+    return saved;
+}
+
+namespace {
+
+// Both entry points: a fresh run (no checkpoint) or a resumed one.
+RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkpoint, const fs::path& out,
+                            const RunDirectoryOptions& options) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    Simulation sim = checkpoint ? Simulation(scene, checkpoint->state) : Simulation(scene);
+    sim.set_threads(options.threads);
+
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec || !fs::is_directory(out))
+        throw SceneError("--out " + out.string() + ": cannot create the output directory (" + ec.message() + ")");
+    // summary.json marks a complete run: an old one must not vouch for this run's files
+    fs::remove(out / "summary.json", ec);
+
+    AtomicFile timeseries((out / "timeseries.csv").string());
+    RunProgress* resume_progress = nullptr;
+    if (checkpoint) {
+        // the rows up to the checkpoint, from the file as it was left
+        const fs::path previous = fs::exists(out / "timeseries.csv") ? out / "timeseries.csv"
+                                                                      : out / "timeseries.csv.tmp";
+        const std::string rows = read_or_throw(previous);
+        if (static_cast<std::int64_t>(rows.size()) < checkpoint->timeseries_bytes)
+            throw SceneError(previous.string() + ": shorter than the checkpoint says; cannot resume");
+        timeseries.write(rows.substr(0, checkpoint->timeseries_bytes));
+        restore_checkpoint(sim, *checkpoint);
+        resume_progress = &checkpoint->progress;
+    } else {
+        timeseries.write(kTimeseriesHeader);
+        write_file_atomic((out / "scene.toml").string(), scene_to_toml(scene));
+    }
+
+    const double energy_start = checkpoint ? checkpoint->progress.initial_energy : mechanical_energy(sim);
+    auto save_checkpoint = [&](const Simulation& s, RunProgress progress) {
+        progress.initial_energy = energy_start;
+        write_file_atomic((out / kCheckpointFile).string(),
+                          checkpoint_to_text(s, progress, timeseries.flushed_size()));
+    };
+
+    RunHooks hooks;
+    hooks.on_sample = [&](const Sample& s) {
+        timeseries.write(timeseries_row(s));
+        if (options.on_sample) options.on_sample(sim, s);
+    };
+    const Cancellation* cancel = options.cancel;
+    hooks.should_stop = [cancel] { return cancel && cancel->cancelled(); };
+    hooks.checkpoint_interval = options.checkpoint_every;
+    hooks.on_checkpoint = save_checkpoint;
+
+    if (options.on_start) options.on_start(sim);
+    RunDirectoryResult out_result;
+    const RunResult result = run_simulation_with_hooks(sim, hooks, resume_progress);
+    const bool complete = !result.interrupted && result.failure.empty();
+    if (complete && options.on_complete) options.on_complete(sim, result);
+    const double energy_end = mechanical_energy(sim);
+
+    // what was written stays; the state is written only if it is valid
+    if (result.interrupted) save_checkpoint(sim, result.progress);
+    timeseries.commit();
+    if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state());
+    if (complete) fs::remove(out / kCheckpointFile, ec);
+
+    const Counters& counters = sim.counters();
+    const double n = double(sim.state().size());
+    out_result.result = result;
+    out_result.counters = counters;
+    out_result.particles = sim.state().size();
+    out_result.threads = sim.threads();
+    out_result.complete = complete;
+    out_result.energy_drift = energy_drift(scene, energy_start, energy_end);
+    out_result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+    JsonObject summary;
+    summary.add("scene", scene.name).add("description", scene.description).add("complete", complete);
+    if (result.interrupted)
+        summary.add("interrupted_by", cancel && cancel->reason() == SIGTERM ? "SIGTERM" : "SIGINT")
+            .add("resume", "particlebox run --resume " + out.string());
+    if (!result.failure.empty()) summary.add("error", result.failure);
+    summary.add("particles", static_cast<long long>(sim.state().size()))
+        .add("shape", to_string(scene.particles.shape))
+        .add("integrator", to_string(scene.integrator.method))
+        .add("pair_search", to_string(sim.last_pair_search()))
+        .add("threads", sim.threads())
+        .add("tau", result.tau)
+        .add("u_initial", result.u_initial)
+        .add("stopped_at_ubar", result.stopped_at_ubar)
+        .add("t_end", result.t_end)
+        .add("steps", static_cast<long long>(result.steps))
+        .add("wall_seconds", out_result.wall_seconds)
+        .add("stepping_seconds", result.stepping_seconds)
+        .add("particle_steps_per_second",
+             result.stepping_seconds > 0.0 ? n * double(result.steps) / result.stepping_seconds : 0.0)
+        .add("collisions", static_cast<long long>(counters.collisions))
+        .add("wall_hits", static_cast<long long>(counters.wall_hits))
+        .add("max_overlap", counters.max_overlap)
+        .add("fast_steps", static_cast<long long>(counters.fast_steps))
+        .add("energy_drift", out_result.energy_drift)
+        .raw("parameters", scene_to_json(scene));
+    write_file_atomic((out / "summary.json").string(), summary.str() + "\n");
+    return out_result;
+}
+
+}  // namespace
+
+RunDirectoryResult write_run_directory(const Scene& scene, const fs::path& dir, const RunDirectoryOptions& options) {
+    return run_into(scene, std::nullopt, dir, options);
+}
+
+RunDirectoryResult resume_run_directory(SavedRun saved, const fs::path& dir, const RunDirectoryOptions& options) {
+    return run_into(saved.scene, std::move(saved.checkpoint), dir, options);
+}
+
+}  // namespace pb::studies

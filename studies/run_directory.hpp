@@ -1,0 +1,65 @@
+// The run directory, as `particlebox run` writes it (design.md, "The command
+// line"): timeseries.csv, summary.json, final_state.csv, scene.toml, and
+// checkpoint.txt while a run is unfinished. Every file is written atomically;
+// summary.json last, and "complete": true only for a run that reached its end.
+#pragma once
+
+#include "studies/executor.hpp"
+
+#include "core/checkpoint.hpp"
+#include "core/run_loop.hpp"
+#include "core/scene.hpp"
+#include "core/simulation.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace pb::studies {
+
+extern const char* const kCheckpointFile;  // "checkpoint.txt"
+
+// One row of timeseries.csv, and its header.
+extern const char* const kTimeseriesHeader;
+std::string timeseries_row(const Sample& s);
+// final_state.csv: one row per particle in id order, every double exact (%.17g).
+std::string final_state_csv(const State& s);
+void write_final_state(const std::string& path, const State& s);
+
+struct RunDirectoryOptions {
+    int threads = 1;
+    double checkpoint_every = 0.0;         // s of simulated time; 0: only when stopped
+    const Cancellation* cancel = nullptr;  // stops the run at a step boundary: checkpointed, resumable
+    // extra outputs driven by the run (the command line's exports); all optional
+    std::function<void(const Simulation&)> on_start;                     // before the first step
+    std::function<void(const Simulation&, const Sample&)> on_sample;     // each row as it is written
+    std::function<void(const Simulation&, const RunResult&)> on_complete;  // only for a complete run
+};
+
+struct RunDirectoryResult {
+    RunResult result;
+    Counters counters;
+    std::size_t particles = 0;
+    int threads = 1;
+    double wall_seconds = 0.0;
+    std::optional<double> energy_drift;
+    bool complete = false;
+};
+
+// A run saved with a checkpoint: its scene.toml and checkpoint.txt.
+struct SavedRun {
+    Scene scene;
+    Checkpoint checkpoint;
+};
+// Throws SceneError naming the file when either is missing or malformed.
+SavedRun load_saved_run(const std::filesystem::path& dir);
+
+// A fresh run into `dir` (created; its files are replaced).
+RunDirectoryResult write_run_directory(const Scene& scene, const std::filesystem::path& dir,
+                                       const RunDirectoryOptions& options = {});
+// Continues the run saved in `dir` to the same bytes as an uninterrupted run.
+RunDirectoryResult resume_run_directory(SavedRun saved, const std::filesystem::path& dir,
+                                        const RunDirectoryOptions& options = {});
+
+}  // namespace pb::studies
