@@ -34,8 +34,8 @@ struct BenchOptions {
 };
 int bench_command(const BenchOptions& options);
 
-// particlebox sweep (app/sweep_command.cpp): a grid of --vary values times K
-// seeds, each run through run_command into OUT/runs/<id>/, then OUT/runs.csv,
+// particlebox sweep (app/cli/sweep_command.cpp, studies/sweep_run.hpp): a grid of
+// --vary values times K seeds, each run into OUT/runs/<id>/, then OUT/runs.csv,
 // tau.csv, ubar.png, tau.png. README.md "Sweeps".
 struct SweepOptions {
     std::string scene;                   // a .toml path or a built-in name

@@ -1,0 +1,158 @@
+// The figures of the studies, drawn with render/ from the library's result
+// structs: a sweep's ubar.png and tau.png, the trade-off's tradeoff.png.
+#include "study_figures.hpp"
+
+#include "core/format.hpp"
+
+#ifdef PARTICLEBOX_HAVE_RENDER
+#include "render/offscreen_renderer.hpp"
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+
+namespace pb {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+#ifdef PARTICLEBOX_HAVE_RENDER
+// matplotlib's tab10, as the plots use
+constexpr ImU32 kColors[] = {
+    IM_COL32(31, 119, 180, 255), IM_COL32(255, 127, 14, 255), IM_COL32(44, 160, 44, 255),
+    IM_COL32(214, 39, 40, 255),  IM_COL32(148, 103, 189, 255), IM_COL32(140, 86, 75, 255),
+    IM_COL32(227, 119, 194, 255), IM_COL32(127, 127, 127, 255), IM_COL32(188, 189, 34, 255),
+    IM_COL32(23, 190, 207, 255)};
+#endif
+
+}  // namespace
+
+std::vector<std::string> write_sweep_figures(const studies::Sweep& sw, const studies::SweepTables& tables,
+                                             const std::vector<studies::MeanCurve>& curves, const fs::path& dir) {
+    std::vector<std::string> written;
+#ifdef PARTICLEBOX_HAVE_RENDER
+    std::unique_ptr<render::OffscreenRenderer> renderer;
+    try {
+        renderer = std::make_unique<render::OffscreenRenderer>(1200, 800);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "particlebox sweep: no figures (%s)\n", e.what());
+        return written;
+    }
+    const int pw = 1200, ph = 800;
+    const std::string thr = format("Ubar = %g", sw.tau_threshold);
+    {
+        render::PlotSpec spec;
+        spec.title = sw.scene_name + format(": mean Ubar over %d seed%s (band: +-1 sd)", sw.seeds, sw.seeds > 1 ? "s" : "");
+        spec.x.label = "t (s)";
+        spec.y.label = "Ubar";
+        spec.y.min = 0.0;
+        double t_last = 0.0;
+        for (std::size_t c = 0; c < sw.combos(); ++c) {
+            const studies::MeanCurve& m = curves.at(c);
+            if (!m.t.empty()) t_last = std::max(t_last, m.t.back());
+            render::PlotCurve curve;
+            curve.name = sw.axes.empty() ? "mean" : sw.combo_label(sw.combo_values(c));
+            curve.color = kColors[c % 10];
+            curve.x = m.t;
+            curve.y = m.mean;
+            if (sw.seeds > 1) curve.lower = m.lo, curve.upper = m.hi;
+            spec.curves.push_back(std::move(curve));
+        }
+        if (t_last > 0.0) spec.x.min = 0.0, spec.x.max = 1.05 * t_last;
+        spec.ref_lines.push_back({sw.tau_threshold, thr, 0});
+        renderer->render_plot_png(spec, pw, ph, (dir / "ubar.png").string());
+        written.push_back("ubar.png");
+    }
+    {
+        // x: the first varied key (categories at 0..n-1 unless every value is a number);
+        // one curve per combination of the other keys
+        render::PlotSpec spec;
+        spec.title = sw.scene_name + ": tau (mean +- 1 sd over seeds; small dots: single runs)";
+        spec.y.label = "tau (s)";
+        spec.y.min = 0.0;
+        const std::vector<std::string> xs = sw.axes.empty() ? std::vector<std::string>{"all"} : sw.axes[0].values;
+        std::vector<double> xv(xs.size());
+        bool numeric = !sw.axes.empty();
+        for (std::size_t i = 0; i < xs.size(); ++i) numeric = numeric && studies::number_from_text(xs[i], xv[i]);
+        if (!numeric)
+            for (std::size_t i = 0; i < xs.size(); ++i) xv[i] = double(i);
+        const double xmin = *std::min_element(xv.begin(), xv.end()), xmax = *std::max_element(xv.begin(), xv.end());
+        const bool logx = numeric && xmin > 0 && xmax / xmin >= 20.0;
+        spec.x.label = sw.axes.empty() ? "" : sw.axes[0].key;
+        spec.x.log = logx;
+        if (!numeric) {
+            spec.x_ticks.at = xv;
+            spec.x_ticks.labels = xs;
+            spec.x.min = -0.5;
+            spec.x.max = double(xs.size()) - 0.5;
+        } else if (xs.size() == 1) {
+            spec.x.min = xv[0] - 1.0, spec.x.max = xv[0] + 1.0;
+        } else if (logx) {
+            spec.x.min = xmin / std::pow(xmax / xmin, 0.04), spec.x.max = xmax * std::pow(xmax / xmin, 0.04);
+        } else {
+            spec.x.min = xmin - 0.04 * (xmax - xmin), spec.x.max = xmax + 0.04 * (xmax - xmin);
+        }
+        {  // means spanning a factor of 100 or more: a log axis
+            double lo = kNaN, hi = kNaN;
+            for (const auto& x : tables.combos)
+                if (x.tau.n > 0 && x.tau.mean > 0)
+                    lo = std::isfinite(lo) ? std::min(lo, x.tau.min) : x.tau.min,
+                    hi = std::isfinite(hi) ? std::max(hi, x.tau.max) : x.tau.max;
+            if (std::isfinite(lo) && lo > 0 && hi / lo >= 100.0) spec.y.log = true, spec.y.min = NAN;
+        }
+        const std::size_t per_x = xs.size();
+        const std::size_t groups = sw.combos() / std::max<std::size_t>(1, per_x);
+        int not_reached_combos = 0;
+        for (std::size_t g = 0; g < groups; ++g) {
+            // a small sideways offset per group keeps the bars apart
+            const double off = groups > 1 ? (double(g) - 0.5 * double(groups - 1)) * 0.1 / double(groups) : 0.0;
+            auto shifted = [&](double x) {
+                if (!numeric) return x + off * 2.0;
+                if (logx) return x * std::pow(xmax / xmin, off * 0.15);
+                return x + off * 0.3 * (xs.size() > 1 ? (xmax - xmin) / double(xs.size() - 1) : 1.0);
+            };
+            render::PlotCurve mean, dots;
+            mean.color = kColors[g % 10];
+            dots.color = (mean.color & ~IM_COL32_A_MASK) | (IM_COL32(0, 0, 0, 110) & IM_COL32_A_MASK);
+            mean.point_radius = 6.0f;
+            mean.line = numeric;
+            dots.point_radius = 3.0f;
+            dots.line = false;
+            if (sw.axes.size() > 1) mean.name = sw.combo_label(sw.combo_values(g), 1);
+            else mean.name = "mean +- 1 sd";
+            for (std::size_t i = 0; i < per_x; ++i) {
+                const std::size_t c = i * groups + g;  // first axis outermost
+                const studies::ComboStats& s = tables.combos[c];
+                if (s.tau.n == 0) {
+                    ++not_reached_combos;
+                    continue;
+                }
+                const double x = shifted(xv[i]);
+                mean.x.push_back(x);
+                mean.y.push_back(s.tau.mean);
+                mean.err_low.push_back(s.tau.n >= 2 ? s.tau.mean - s.tau.sd : kNaN);
+                mean.err_high.push_back(s.tau.n >= 2 ? s.tau.mean + s.tau.sd : kNaN);
+                for (double t : s.taus) dots.x.push_back(x), dots.y.push_back(t);
+            }
+            spec.curves.push_back(std::move(dots));
+            spec.curves.push_back(std::move(mean));
+        }
+        if (not_reached_combos > 0)
+            spec.title += format(" [%d combination%s without tau]", not_reached_combos, not_reached_combos > 1 ? "s" : "");
+        renderer->render_plot_png(spec, pw, ph, (dir / "tau.png").string());
+        written.push_back("tau.png");
+    }
+#else
+    (void)sw, (void)tables, (void)curves, (void)dir, (void)kNaN;
+#endif
+    return written;
+}
+
+}  // namespace pb
