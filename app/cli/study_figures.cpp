@@ -155,4 +155,120 @@ std::vector<std::string> write_sweep_figures(const studies::Sweep& sw, const stu
     return written;
 }
 
+void write_tradeoff_figure(const studies::TradeoffStudy& study, double ref_se, const std::string& title,
+                           const fs::path& path, std::vector<std::string>& notes) {
+    const auto& rows = study.rows;
+    const bool use_tau = study.use_tau;
+#ifdef PARTICLEBOX_HAVE_RENDER
+    using render::PlotCurve;
+    auto err_of = [&](const studies::TradeoffRow& r) { return std::abs(use_tau ? r.tau_err : r.loss_err) * 100.0; };
+    // error 0 cannot be shown on a log axis: floor at 1e-3 %
+    auto y_of = [&](const studies::TradeoffRow& r) { return std::max(err_of(r), 1e-3); };
+    double x0 = std::numeric_limits<double>::infinity(), x1 = 0.0, y0 = x0, y1 = 0.0;
+    for (const studies::TradeoffRow& r : rows) {
+        if (r.reference || !std::isfinite(err_of(r)) || !(r.cpu > 0.0)) continue;
+        x0 = std::min(x0, r.cpu), x1 = std::max(x1, r.cpu);
+        y0 = std::min(y0, y_of(r)), y1 = std::max(y1, y_of(r));
+    }
+    if (!(x1 > 0.0)) {
+        notes.push_back("tradeoff.png not written: no setting has both a cost and an error");
+        return;
+    }
+    y0 = std::min(y0, 0.5), y1 = std::max(y1, 10.0);  // keep the 1 % and 5 % lines in view
+    if (std::isfinite(ref_se) && ref_se > 0.0) y0 = std::min(y0, 0.5 * ref_se * 100.0);
+    render::PlotSpec spec;
+    spec.title = title;
+    spec.x.label = "cost: CPU seconds per run";
+    spec.x.log = true;
+    spec.x.min = x0 / 1.6, spec.x.max = x1 * 1.6;
+    spec.y.label = use_tau ? "|error of mean tau| (%)" : "|error of mean energy lost by t_fix| (%)";
+    spec.y.log = true;
+    spec.y.min = y0 / 1.6, spec.y.max = y1 * 1.6;
+    // a cross at each point; glyph half-size ~7 px of a 1200 x 800 image
+    const double gx = std::pow(spec.x.max / spec.x.min, 7.0 / 1000.0);
+    const double gy = std::pow(spec.y.max / spec.y.min, 7.0 / 650.0);
+    auto add_glyph = [&](PlotCurve& c, double x, double y, bool square) {
+        if (square) {
+            const double xs[] = {x / gx, x * gx, x * gx, x / gx, x / gx};
+            const double ys[] = {y / gy, y / gy, y * gy, y * gy, y / gy};
+            for (int k = 0; k < 5; ++k) c.x.push_back(xs[k]), c.y.push_back(ys[k]);
+        } else {
+            c.x.insert(c.x.end(), {x / gx, x * gx, kNaN, x / gx, x * gx});
+            c.y.insert(c.y.end(), {y / gy, y * gy, kNaN, y * gy, y / gy});
+        }
+        c.x.push_back(x), c.y.push_back(kNaN);
+    };
+    const std::map<std::string, ImU32> base_colour = {{"euler", IM_COL32(214, 39, 40, 255)},
+                                                      {"symplectic-euler", IM_COL32(31, 119, 180, 255)},
+                                                      {"velocity-verlet", IM_COL32(44, 160, 44, 255)}};
+    // one curve per (method, iterations), through its dt ladder; fewer iterations lighter
+    std::map<std::pair<std::string, int>, std::vector<const studies::TradeoffRow*>> groups;
+    std::vector<int> iteration_values;
+    for (const studies::TradeoffRow& r : rows)
+        if (!r.reference && r.time_stepped) {
+            groups[{r.method, r.iterations}].push_back(&r);
+            if (std::find(iteration_values.begin(), iteration_values.end(), r.iterations) == iteration_values.end())
+                iteration_values.push_back(r.iterations);
+        }
+    std::sort(iteration_values.begin(), iteration_values.end());
+    for (auto& [key, members] : groups) {
+        std::sort(members.begin(), members.end(), [](const studies::TradeoffRow* a, const studies::TradeoffRow* b) { return a->dt > b->dt; });
+        ImU32 col = base_colour.count(key.first) ? base_colour.at(key.first) : IM_COL32(100, 100, 100, 255);
+        const std::size_t rank = std::find(iteration_values.begin(), iteration_values.end(), key.second) -
+                                 iteration_values.begin();
+        if (iteration_values.size() > 1 && rank + 1 < iteration_values.size()) {
+            // lighten: blend towards white
+            const double w = 0.45;
+            auto ch = [&](int shift) {
+                const int v = int((col >> shift) & 0xFF);
+                return int(v + w * (255 - v));
+            };
+            col = IM_COL32(ch(IM_COL32_R_SHIFT), ch(IM_COL32_G_SHIFT), ch(IM_COL32_B_SHIFT), 255);
+        }
+        PlotCurve line, glyphs;
+        line.name = format("%s, iterations %d", key.first.c_str(), key.second);
+        line.color = glyphs.color = col;
+        glyphs.thickness = 1.5f;
+        for (const studies::TradeoffRow* r : members) {
+            if (!std::isfinite(err_of(*r)) || !(r->cpu > 0.0)) continue;
+            line.x.push_back(r->cpu);
+            line.y.push_back(y_of(*r));
+            add_glyph(glyphs, r->cpu, y_of(*r), false);
+        }
+        spec.curves.push_back(std::move(line));
+        spec.curves.push_back(std::move(glyphs));
+    }
+    PlotCurve front, front_marks;
+    front.name = "Pareto front";
+    front.color = front_marks.color = IM_COL32(20, 20, 20, 255);
+    front.thickness = 3.0f;
+    front_marks.thickness = 2.0f;
+    std::vector<const studies::TradeoffRow*> fr;
+    for (const studies::TradeoffRow& r : rows)
+        if (r.pareto) fr.push_back(&r);
+    std::sort(fr.begin(), fr.end(), [](const studies::TradeoffRow* a, const studies::TradeoffRow* b) { return a->cpu < b->cpu; });
+    for (const studies::TradeoffRow* r : fr) {
+        front.x.push_back(r->cpu);
+        front.y.push_back(y_of(*r));
+        add_glyph(front_marks, r->cpu, y_of(*r), true);
+    }
+    spec.curves.push_back(std::move(front));
+    spec.curves.push_back(std::move(front_marks));
+    spec.ref_lines.push_back({1.0, "1 %", 0});
+    spec.ref_lines.push_back({5.0, "5 %", 0});
+    if (std::isfinite(ref_se) && ref_se > 0.0)
+        spec.ref_lines.push_back({ref_se * 100.0, "reference SE", IM_COL32(150, 60, 150, 255)});
+    try {
+        render::OffscreenRenderer renderer(1200, 800);
+        renderer.render_plot_png(spec, 1200, 800, path.string());
+        notes.push_back(path.string());
+    } catch (const std::exception& e) {
+        notes.push_back(std::string("tradeoff.png not written: ") + e.what());
+    }
+#else
+    (void)rows, (void)use_tau, (void)kNaN, (void)ref_se, (void)title, (void)path;
+    notes.push_back("tradeoff.png not written: this build has no renderer");
+#endif
+}
+
 }  // namespace pb

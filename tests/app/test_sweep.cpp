@@ -195,7 +195,7 @@ TEST_CASE("sweep: --emit-jobs writes runnable commands; --collect of their runs 
     fs::remove_all(emitted);
 }
 
-TEST_CASE("sweep: SIGINT stops cleanly (exit 130), --resume completes with the tables of an uninterrupted sweep") {
+TEST_CASE("sweep: SIGINT stops the runs in flight (exit 130), --resume completes with the tables of an uninterrupted sweep") {
     const auto a = scratch_dir("sweep_int"), b = scratch_dir("sweep_plain");
     // 48 runs of ~0.1 s each on 2 jobs
     const std::string big = "sweep friction --vary collision.restitution=0.5:0.8:0.1 --vary collision.friction=0,0.25,0.5 "
@@ -221,17 +221,30 @@ TEST_CASE("sweep: SIGINT stops cleanly (exit 130), --resume completes with the t
     CHECK(WEXITSTATUS(status) == 130);
     const std::string err = read_text(a / "stderr");
     CHECK(err.find("interrupted") != std::string::npos);
-    // the tables cover the finished runs; the others are marked unfinished
+    // the tables cover the finished runs; the others are marked unfinished.
+    // The runs in flight stopped at a step boundary: each has a checkpoint and
+    // a summary saying "complete": false, as an interrupted `run` leaves it.
     const auto rows = read_csv(a / "sw" / "runs.csv");
     REQUIRE(rows.size() == 49);
-    int finished = 0;
+    int finished = 0, stopped = 0;
     for (std::size_t i = 1; i < rows.size(); ++i) {
         const bool done = rows[i].back() == "1";
+        const fs::path run = a / "sw" / "runs" / rows[i][0];
         finished += done;
-        CHECK(done == fs::exists(a / "sw" / "runs" / rows[i][0] / "summary.json"));
+        const std::string summary = read_text(run / "summary.json");
+        CHECK(done == (summary.find("\"complete\": true") != std::string::npos));
+        if (!done && fs::exists(run / "summary.json")) {
+            ++stopped;
+            CHECK(summary.find("\"complete\": false") != std::string::npos);
+            CHECK(summary.find("\"interrupted_by\": \"SIGINT\"") != std::string::npos);
+            CHECK(fs::exists(run / "checkpoint.txt"));
+        }
     }
     CHECK(finished >= 1);
     CHECK(finished < 48);
+    CHECK(stopped >= 1);  // both jobs were busy when the signal came
+    CHECK(stopped <= 2);  // at most one per job
+    CHECK(err.find("stopping the runs in flight") != std::string::npos);
 
     const auto res = run_particlebox(big + " --resume --out " + q(a / "sw"), "sweep_int_resume");
     REQUIRE_MESSAGE(res.exit_code == 0, res.err);
