@@ -13,6 +13,12 @@ add_test(NAME core COMMAND test_core)
 add_test(NAME soak COMMAND test_core -tc=soak* --no-skip)
 set_tests_properties(soak PROPERTIES LABELS soak)
 
+# The studies library in process: axes, statistics, sweeps, cancellation.
+file(GLOB PB_TEST_STUDIES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
+add_executable(test_studies main.cpp ${PB_TEST_STUDIES})
+target_link_libraries(test_studies PRIVATE pbstudies pbcore doctest::doctest)
+add_test(NAME studies COMMAND test_studies)
+
 if(TARGET pbrender)
   file(GLOB PB_TEST_RENDER CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
   if(PB_TEST_RENDER)

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
 
     auto* scenes_cmd = app.add_subcommand("scenes", "list the built-in scenes");
 
-    pb::SweepOptions sweep;  // app/sweep_command.cpp, README.md "Sweeps"
+    pb::SweepOptions sweep;  // app/cli/sweep_command.cpp, README.md "Sweeps"
     auto* sweep_cmd = app.add_subcommand("sweep", "many headless runs: a grid of --vary values x K seeds, in parallel");
     sweep_cmd->add_option("scene", sweep.scene, "a .toml scene file or a built-in scene name");
     sweep_cmd->add_option("--vary", sweep.vary, "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable")

@@ -1,8 +1,6 @@
 // particlebox tradeoff: the options and the printing around the studies
 // library's trade-off (studies/tradeoff.hpp, docs/accuracy.md): the table,
 // the notes, tradeoff.csv, tradeoff.png and the recommendation.
-#include "tradeoff_command.hpp"
-
 #include "commands.hpp"
 #include "signals.hpp"
 #include "study_figures.hpp"
