@@ -5,7 +5,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace pb {
 
@@ -34,6 +38,38 @@ public:
     }
 
     std::mt19937_64& engine() { return engine_; }
+
+    // The whole state as text (the engine's words, then the normal value kept
+    // for the next call, bit for bit), for checkpoints: restore_state of it
+    // continues the very same sequence.
+    std::string save_state() const {
+        std::uint64_t spare_bits = 0;
+        std::memcpy(&spare_bits, &spare_, sizeof spare_bits);
+        std::ostringstream out;
+        out << engine_ << ' ' << (has_spare_ ? 1 : 0) << ' ' << spare_bits;
+        return out.str();
+    }
+    // Throws std::invalid_argument (and keeps the old state) when the text is
+    // not one that save_state wrote.
+    void restore_state(const std::string& text) {
+        std::istringstream in(text);
+        std::mt19937_64 engine;
+        int has_spare = -1;
+        std::uint64_t spare_bits = 0;
+        std::string rest;
+        in >> engine >> has_spare >> spare_bits;
+        if (in.fail() || (has_spare != 0 && has_spare != 1) || (in >> rest))
+            throw std::invalid_argument("not a random-number state written by Rng::save_state");
+        engine_ = engine;
+        has_spare_ = has_spare == 1;
+        std::memcpy(&spare_, &spare_bits, sizeof spare_);
+    }
+
+    bool operator==(const Rng& other) const {
+        return engine_ == other.engine_ && has_spare_ == other.has_spare_ &&
+               std::memcmp(&spare_, &other.spare_, sizeof spare_) == 0;
+    }
+    bool operator!=(const Rng& other) const { return !(*this == other); }
 
 private:
     std::mt19937_64 engine_;

@@ -1,0 +1,243 @@
+#include "generator.hpp"
+
+#include "pair_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pb {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+// Neighbours keep this much gap (relative), so no pair starts touching.
+constexpr double kPlacementGap = 1e-6;
+
+struct GridShape {
+    long max_cols = 0, max_rows = 0;
+    double margin = 0.0;  // centre distance kept from the walls, m
+};
+
+GridShape grid_shape(const BoxParams& box, double r) {
+    GridShape g;
+    const double pitch = 2.0 * r * (1.0 + kPlacementGap);
+    // counts are capped (a box 1e308 m wide would overflow a long): no scene
+    // has more than 2^31 particles, so 2^31 rows or columns are as good as more
+    const double cap = 2147483648.0;
+    auto count = [&](double span) { return static_cast<long>(std::min(std::floor(span / pitch), cap)); };
+    if (box.boundary == Boundary::Periodic) {
+        g.max_cols = count(box.width);
+        g.max_rows = count(box.height);
+    } else {
+        g.margin = 2.0 * r;
+        const double aw = box.width - 2.0 * g.margin;
+        const double ah = box.height - 2.0 * g.margin;
+        if (!(aw >= 0.0 && ah >= 0.0)) return g;
+        g.max_cols = count(aw) + 1;
+        g.max_rows = count(ah) + 1;
+    }
+    return g;
+}
+
+// The range of centres along one axis of the box (length L) for a disk of
+// radius r in [lo, hi]: inside, or anywhere when the axis is periodic and
+// the region spans it whole. Empty (lo > hi) when the disk does not fit.
+struct Span {
+    double lo, hi;
+};
+Span centre_span(double lo, double hi, double L, bool periodic, double r) {
+    lo = std::max(lo, 0.0);
+    hi = std::min(hi, L);
+    if (periodic && lo == 0.0 && hi == L) return {0.0, L};
+    return {lo + r, hi - r};
+}
+
+}  // namespace
+
+Region whole_box(const BoxParams& box) { return {Vec2(0.0, 0.0), Vec2(box.width, box.height)}; }
+
+// ---- occupancy ----------------------------------------------------------------
+
+Occupancy::Occupancy(const BoxParams& box, double max_radius, std::size_t expected_count)
+    : box_(box), max_radius_(max_radius) {
+    // cells of at least a diameter, and not many more cells than particles
+    // (a huge box must not mean a huge array)
+    const GridDimensions dims = grid_dimensions(box.width, box.height, 2.0 * max_radius, expected_count);
+    nx_ = dims.nx;
+    ny_ = dims.ny;
+    head_.assign(static_cast<std::size_t>(nx_ * ny_), -1);
+    next_.reserve(expected_count);
+    centres_.reserve(expected_count);
+    radii_.reserve(expected_count);
+}
+
+long Occupancy::cell_of(const Vec2& x) const {
+    const long cx = cell_index(x.x() / box_.width * nx_, nx_);
+    const long cy = cell_index(x.y() / box_.height * ny_, ny_);
+    return cy * nx_ + cx;
+}
+
+void Occupancy::add(const Vec2& centre, double radius) {
+    const long cell = cell_of(centre);
+    next_.push_back(head_[cell]);
+    head_[cell] = static_cast<std::int32_t>(centres_.size());
+    centres_.push_back(centre);
+    radii_.push_back(radius);
+    // a larger disk than the cells were made for: queries scan everything
+    max_radius_ = std::max(max_radius_, radius);
+}
+
+void Occupancy::add_all(const State& state) {
+    for (std::size_t i = 0; i < state.size(); ++i) add(state.position[i], state.radius[i]);
+}
+
+bool Occupancy::overlaps(const Vec2& centre, double radius) const {
+    const double W = box_.width, H = box_.height;
+    const bool periodic = box_.boundary == Boundary::Periodic;
+    auto touches = [&](std::int32_t j) {
+        Vec2 d = centres_[j] - centre;
+        if (periodic) {
+            d.x() -= W * std::round(d.x() / W);
+            d.y() -= H * std::round(d.y() / H);
+        }
+        const double sigma = radius + radii_[j];
+        return d.squaredNorm() < sigma * sigma * (1.0 + kPlacementGap);
+    };
+    // the 3 x 3 neighbour cells hold every disk within reach only while no
+    // radius exceeds the one the cells were sized for
+    const double cell_width = std::min(W / nx_, H / ny_);
+    if (radius + max_radius_ > cell_width) {
+        for (std::int32_t j = 0; j < static_cast<std::int32_t>(centres_.size()); ++j)
+            if (touches(j)) return true;
+        return false;
+    }
+    const long cell = cell_of(centre);
+    const long cx = cell % nx_, cy = cell / nx_;
+    for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+            long ix = cx + dx, iy = cy + dy;
+            if (periodic) {
+                ix = (ix + nx_) % nx_;
+                iy = (iy + ny_) % ny_;
+            } else if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) {
+                continue;
+            }
+            for (std::int32_t j = head_[iy * nx_ + ix]; j >= 0; j = next_[j])
+                if (touches(j)) return true;
+        }
+    return false;
+}
+
+// ---- the generator -----------------------------------------------------------------
+
+ParticleGenerator::ParticleGenerator(const Scene& scene) : ParticleGenerator(scene, scene.particles.seed) {}
+
+ParticleGenerator::ParticleGenerator(const Scene& scene, std::uint64_t seed)
+    : ParticleGenerator(scene, Rng(seed)) {}
+
+ParticleGenerator::ParticleGenerator(const Scene& scene, const Rng& rng)
+    : box_(scene.box), particles_(scene.particles), rng_(rng) {}
+
+double ParticleGenerator::draw_radius() {
+    const auto& pp = particles_;
+    if (pp.radius_min > 0.0 && pp.radius_max > 0.0) return rng_.uniform(pp.radius_min, pp.radius_max);
+    return pp.radius;
+}
+
+std::optional<Vec2> ParticleGenerator::place_in_region(const Region& region, double radius, Occupancy& occupied,
+                                                       long max_tries) {
+    const bool periodic = box_.boundary == Boundary::Periodic;
+    const Span sx = centre_span(region.lo.x(), region.hi.x(), box_.width, periodic, radius);
+    const Span sy = centre_span(region.lo.y(), region.hi.y(), box_.height, periodic, radius);
+    if (!(sx.lo <= sx.hi && sy.lo <= sy.hi)) return std::nullopt;
+    for (long attempt = 0; attempt < max_tries; ++attempt) {
+        // y is drawn before x: the order in which the first versions' compiler
+        // evaluated Vec2(draw, draw), kept so that initial states stay the same
+        const double y = rng_.uniform(sy.lo, sy.hi);
+        const double x = rng_.uniform(sx.lo, sx.hi);
+        const Vec2 centre(x, y);
+        if (occupied.overlaps(centre, radius)) continue;
+        occupied.add(centre, radius);
+        return centre;
+    }
+    return std::nullopt;
+}
+
+std::vector<Motion> ParticleGenerator::draw_motions(const std::vector<double>& masses) {
+    const auto& pp = particles_;
+    const std::size_t n = masses.size();
+    std::vector<Motion> out(n);
+    if (n == 0) return out;
+    if (pp.velocity_distribution == VelocityDistribution::Uniform) {
+        // the report's start: speed uniform in [0, max], direction uniform
+        for (auto& m : out) {
+            const double speed = rng_.uniform(0.0, pp.max_speed);
+            const double theta = rng_.uniform(0.0, kTwoPi);
+            m.velocity = speed * Vec2(std::cos(theta), std::sin(theta));
+            m.omega = rng_.uniform(-pp.max_omega, pp.max_omega);
+        }
+        return out;
+    }
+    // Maxwellian components, zero total momentum, scaled to the asked mean speed
+    for (auto& m : out) {
+        const double vx = rng_.normal();
+        const double vy = rng_.normal();
+        m.velocity = Vec2(vx, vy);
+        m.omega = rng_.uniform(-pp.max_omega, pp.max_omega);
+    }
+    if (n >= 2) {
+        Vec2 momentum = Vec2::Zero();
+        double total_mass = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            momentum += masses[i] * out[i].velocity;
+            total_mass += masses[i];
+        }
+        const Vec2 drift = momentum / total_mass;
+        for (auto& m : out) m.velocity -= drift;
+    }
+    double mean_speed = 0.0;
+    for (const auto& m : out) mean_speed += m.velocity.norm();
+    mean_speed /= double(n);
+    const double scale = mean_speed > 0.0 ? pp.max_speed / mean_speed : 0.0;
+    for (auto& m : out) m.velocity *= scale;
+    return out;
+}
+
+// ---- the grid layout ----------------------------------------------------------------
+
+long grid_capacity(const BoxParams& box, double radius) {
+    const GridShape g = grid_shape(box, radius);
+    return g.max_cols * g.max_rows;
+}
+
+std::vector<Vec2> grid_positions(const BoxParams& box, long n, double radius) {
+    const GridShape g = grid_shape(box, radius);
+    const double W = box.width, H = box.height;
+    // clamped as a double first: n W / H can overflow (found by the fuzzer)
+    const double ideal_cols = std::ceil(std::sqrt(double(n) * (W / H)));
+    long cols = static_cast<long>(std::clamp(ideal_cols, 1.0, double(std::max(1L, g.max_cols))));
+    long rows = (n + cols - 1) / cols;
+    if (rows > g.max_rows) {
+        rows = g.max_rows;
+        cols = (n + rows - 1) / rows;
+    }
+    std::vector<Vec2> out;
+    out.reserve(n);
+    for (long k = 0; k < n; ++k) {
+        const long col = k % cols, row = k / cols;
+        double x, y;
+        if (box.boundary == Boundary::Periodic) {
+            x = (col + 0.5) * W / cols;
+            y = (row + 0.5) * H / rows;
+        } else {
+            const double aw = W - 2.0 * g.margin, ah = H - 2.0 * g.margin;
+            // the fraction first: aw * col overflows in a 1e308 m box (fuzzer)
+            x = cols > 1 ? g.margin + aw * (col / double(cols - 1)) : 0.5 * W;
+            y = rows > 1 ? g.margin + ah * (row / double(rows - 1)) : 0.5 * H;
+        }
+        out.emplace_back(x, y);
+    }
+    return out;
+}
+
+}  // namespace pb
