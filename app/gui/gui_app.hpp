@@ -86,6 +86,8 @@ private:
     // value; on SceneError shows the message in red and keeps the old scene.
     bool apply_scene(const Scene& edited, const std::string& key, const std::string& value_json,
                      const std::string& mark_label);
+    // A plot mark at the current time; edits in quick succession share one.
+    void mark_change(const std::string& label);
     void set_count(long n, const char* source);
     void reset(const char* why);
     bool load_new_scene(const std::string& name_or_path);

@@ -2,14 +2,15 @@
 
 #include "app/cli/output_files.hpp"
 
+#include "core/generator.hpp"
 #include "core/init.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
-#include <unordered_map>
 
 namespace pb::gui {
 
@@ -60,70 +61,7 @@ void EventLog::set_bool(const std::string& key, bool value) {
 
 // ---- particle count ---------------------------------------------------------------
 
-namespace {
-
-// A hash grid of disks for "does a new disk overlap anything" queries. Cells
-// are at least one largest diameter wide, so any overlapping pair lies in
-// neighbouring cells.
-class FreeSpace {
-public:
-    FreeSpace(const Scene& scene, const State& state, double max_radius)
-        : W_(scene.box.width), H_(scene.box.height),
-          periodic_(scene.box.boundary == Boundary::Periodic) {
-        cell_ = std::max(2.0 * max_radius, 1e-9);
-        nx_ = std::max(1L, static_cast<long>(W_ / cell_));
-        ny_ = std::max(1L, static_cast<long>(H_ / cell_));
-        // cells may be a little wider than cell_ (a whole number fill the box)
-        cw_ = W_ / nx_;
-        ch_ = H_ / ny_;
-        for (std::size_t i = 0; i < state.size(); ++i) insert(state.position[i], state.radius[i]);
-    }
-
-    bool free(const Vec2& x, double r) const {
-        const long cx = cell_x(x.x()), cy = cell_y(x.y());
-        for (long dy = -1; dy <= 1; ++dy) {
-            for (long dx = -1; dx <= 1; ++dx) {
-                long ix = cx + dx, iy = cy + dy;
-                if (periodic_) {
-                    ix = (ix + nx_) % nx_;
-                    iy = (iy + ny_) % ny_;
-                } else if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) {
-                    continue;
-                }
-                auto it = cells_.find(ix + iy * nx_);
-                if (it == cells_.end()) continue;
-                for (const auto& d : it->second) {
-                    double ddx = d.x.x() - x.x(), ddy = d.x.y() - x.y();
-                    if (periodic_) {
-                        ddx -= W_ * std::round(ddx / W_);
-                        ddy -= H_ * std::round(ddy / H_);
-                    }
-                    const double reach = d.r + r;
-                    if (ddx * ddx + ddy * ddy < reach * reach) return false;
-                }
-            }
-        }
-        return true;
-    }
-
-    void insert(const Vec2& x, double r) { cells_[cell_x(x.x()) + cell_y(x.y()) * nx_].push_back({x, r}); }
-
-private:
-    struct Disk {
-        Vec2 x;
-        double r;
-    };
-    long cell_x(double x) const { return std::clamp(static_cast<long>(std::floor(x / cw_)), 0L, nx_ - 1); }
-    long cell_y(double y) const { return std::clamp(static_cast<long>(std::floor(y / ch_)), 0L, ny_ - 1); }
-
-    double W_, H_;
-    bool periodic_;
-    double cell_ = 1.0, cw_ = 1.0, ch_ = 1.0;
-    long nx_ = 1, ny_ = 1;
-    std::unordered_map<long, std::vector<Disk>> cells_;
-};
-
-}  // namespace
+Rng count_rng_for(const Scene& scene) { return Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL); }
 
 long count_capacity(const Scene& scene) {
     const auto& p = scene.particles;
@@ -149,44 +87,36 @@ CountChange set_particle_count(Simulation& sim, std::size_t target, Rng& rng) {
         std::sort(doomed.rbegin(), doomed.rend());
         for (std::size_t i : doomed) s.remove_swap(i);
     } else if (target > s.size()) {
+        // the scene's generator, continuing the slider's own random stream
+        ParticleGenerator generator(scene, rng);
         const bool spread = pp.radius_min > 0 && pp.radius_max > 0;
         double max_r = spread ? pp.radius_max : pp.radius;
         for (double r : s.radius) max_r = std::max(max_r, r);
-        FreeSpace space(scene, s, max_r);
-        const double W = scene.box.width, H = scene.box.height;
-        const bool periodic = scene.box.boundary == Boundary::Periodic;
-        // State::add numbers the new particle by size: ids stay 0..N-1 because
-        // removals always take the highest ids
-        constexpr int kAttempts = 4000;
-        while (s.size() < target) {
-            const double r = spread ? rng.uniform(pp.radius_min, pp.radius_max) : pp.radius;
-            bool placed = false;
-            for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
-                Vec2 x = periodic ? Vec2(rng.uniform(0.0, W), rng.uniform(0.0, H))
-                                  : Vec2(rng.uniform(r, W - r), rng.uniform(r, H - r));
-                if (!periodic && (W < 2 * r || H < 2 * r)) break;
-                if (!space.free(x, r)) continue;
-                // speed and spin as the scene's generator draws them
-                Vec2 v;
-                if (pp.velocity_distribution == VelocityDistribution::Maxwell) {
-                    // 2D Maxwell: mean speed = sigma sqrt(pi/2)
-                    const double sigma = pp.max_speed / std::sqrt(kPi / 2.0);
-                    v = Vec2(sigma * rng.normal(), sigma * rng.normal());
-                } else {
-                    const double speed = rng.uniform(0.0, pp.max_speed);
-                    const double theta = rng.uniform(0.0, 2.0 * kPi);
-                    v = Vec2(speed * std::cos(theta), speed * std::sin(theta));
-                }
-                const double omega = rng.uniform(-pp.max_omega, pp.max_omega);
-                s.add(x, v, r, particle_mass(scene, r, pp.density), scene.inertia_factor(), 0.0, omega);
-                space.insert(x, r);
-                placed = true;
-            }
-            if (!placed) {
+        Occupancy occupied(scene.box, max_r, target);
+        occupied.add_all(s);
+        const Region box = whole_box(scene.box);
+        // fewer tries than a scene start: the window must not stall on a full box
+        constexpr long kTries = 4000;
+        std::vector<Vec2> centres;
+        std::vector<double> radii, masses;
+        while (s.size() + centres.size() < target) {
+            const double r = generator.draw_radius();
+            const std::optional<Vec2> centre = generator.place_in_region(box, r, occupied, kTries);
+            if (!centre) {
                 change.fitted = false;
                 break;
             }
+            centres.push_back(*centre);
+            radii.push_back(r);
+            masses.push_back(particle_mass(scene, r, pp.density));
         }
+        // the new ones move as a scene's generated particles start
+        const std::vector<Motion> motions = generator.draw_motions(masses);
+        // State::add numbers the new particle by size: ids stay 0..N-1 because
+        // removals always take the highest ids
+        for (std::size_t k = 0; k < centres.size(); ++k)
+            s.add(centres[k], motions[k].velocity, radii[k], masses[k], scene.inertia_factor(), 0.0, motions[k].omega);
+        rng = generator.rng();
     }
     change.after = s.size();
     sim.state_changed();

@@ -61,10 +61,16 @@ struct CountChange {
 // Makes the state hold `target` particles without restarting: removes those
 // with the highest ids (the last ones added), or adds new ones at random
 // places where they overlap nothing (walls: fully inside), with radius,
-// density, speed and spin drawn as the scene's generator would. Ids stay
-// 0..N-1. Calls sim.state_changed(). The scene's particles.count is not
-// touched (the caller keeps it in step).
+// density, speed and spin drawn by the scene's generator (core/generator.hpp)
+// from `rng`, which is advanced: the new ones as a batch move as a scene's
+// generated particles start (maxwell: zero momentum, mean speed max_speed).
+// Ids stay 0..N-1. Calls sim.state_changed(). The scene's particles.count is
+// not touched (the caller keeps it in step).
 CountChange set_particle_count(Simulation& sim, std::size_t target, Rng& rng);
+
+// The N slider's random stream for a scene: from its seed, but not the
+// stream of its initial state.
+Rng count_rng_for(const Scene& scene);
 
 // The most particles that random placement can reasonably reach in the
 // scene's box (area fraction about 0.5 of the mean radius).

@@ -70,6 +70,15 @@ bool enum_combo(const char* label, E* value) {
     return changed;
 }
 
+// A window fixed at R, without title or decorations; `extra` adds flags.
+void begin_fixed_window(const char* name, const Rect& R, ImGuiWindowFlags extra) {
+    ImGui::SetNextWindowPos(ImVec2(R.x0, R.y0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(R.w(), R.h()), ImGuiCond_Always);
+    ImGui::Begin(name, nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoBringToFrontOnFocus | extra);
+}
+
 void help_marker(const char* text) {
     ImGui::SameLine();
     ImGui::TextDisabled("(?)");
@@ -91,15 +100,18 @@ bool GuiApp::apply_scene(const Scene& edited, const std::string& key, const std:
     error_.clear();
     sim_->set_scene(edited);
     log_.event("set", "\"key\":" + json_string(key) + ",\"value\":" + value_json);
+    mark_change(mark_label);
+    return true;
+}
+
+void GuiApp::mark_change(const std::string& label) {
     // one plot mark per burst of edits (a slider drag makes many)
     const auto now = Clock::now();
-    const double t = sim_->state().time;
     if (history_.marks.empty() || now - last_change_ > std::chrono::milliseconds(700))
-        history_.marks.push_back({t, mark_label});
+        history_.marks.push_back({sim_->state().time, label});
     else
-        history_.marks.back().label = mark_label;
+        history_.marks.back().label = label;
     last_change_ = now;
-    return true;
 }
 
 void GuiApp::set_count(long n, const char* source) {
@@ -123,12 +135,7 @@ void GuiApp::set_count(long n, const char* source) {
     if (c.after != c.before) {
         log_.event("count", "\"from\":" + std::to_string(c.before) + ",\"to\":" + std::to_string(c.after) +
                                 ",\"requested\":" + std::to_string(n) + ",\"source\":" + json_string(source));
-        const auto now = Clock::now();
-        if (history_.marks.empty() || now - last_change_ > std::chrono::milliseconds(700))
-            history_.marks.push_back({sim_->state().time, "N = " + std::to_string(c.after)});
-        else
-            history_.marks.back().label = "N = " + std::to_string(c.after);
-        last_change_ = now;
+        mark_change("N = " + std::to_string(c.after));
     }
 }
 
@@ -145,7 +152,7 @@ void GuiApp::reset(const char* why) {
         return;
     }
     error_.clear();
-    count_rng_ = Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL);
+    count_rng_ = count_rng_for(scene);
     restart_tracking();
     log_.set_clock(frame_, sim_->state().time);
     log_.event("reset", "\"why\":" + json_string(why) + ",\"particles\":" + std::to_string(sim_->state().size()));
@@ -165,7 +172,7 @@ bool GuiApp::load_new_scene(const std::string& name_or_path) {
     scene_ref_ = name_or_path;
     edit_ = scene;
     seed_input_ = static_cast<int>(scene.particles.seed);
-    count_rng_ = Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL);
+    count_rng_ = count_rng_for(scene);
     gravity_g_ = scene.forces.gravity.norm() > 0 ? scene.forces.gravity.norm() : 9.81;
     restart_tracking();
     SDL_SetWindowTitle(window_, ("particlebox - " + scene.name).c_str());
@@ -215,12 +222,7 @@ void GuiApp::build_ui() {
 }
 
 void GuiApp::build_panel() {
-    const Rect& P = layout_.panel;
-    ImGui::SetNextWindowPos(ImVec2(P.x0, P.y0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(P.w(), P.h()), ImGuiCond_Always);
-    ImGui::Begin("Controls", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoBringToFrontOnFocus);
+    begin_fixed_window("Controls", layout_.panel, ImGuiWindowFlags_None);
     ImGui::PushItemWidth(-ImGui::GetFontSize() * 7.5f);
     const bool test = opt_.panel_layout == "test";
     const ImGuiCond open_cond = test ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
@@ -417,14 +419,8 @@ void GuiApp::build_panel() {
 }
 
 void GuiApp::build_plots() {
-    const Rect& R = layout_.plots;
-    ImGui::SetNextWindowPos(ImVec2(R.x0, R.y0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(R.w(), R.h()), ImGuiCond_Always);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(6, 6));
-    ImGui::Begin("Plots", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar |
-                     ImGuiWindowFlags_NoBringToFrontOnFocus);
+    begin_fixed_window("Plots", layout_.plots, ImGuiWindowFlags_NoScrollbar);
     ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8);
     history_choice_ = std::clamp(history_choice_, 0, kHistoryCount - 1);
     if (ImGui::BeginCombo("history", kHistory[history_choice_].label)) {
@@ -497,15 +493,9 @@ void GuiApp::build_plots() {
 }
 
 void GuiApp::build_status() {
-    const Rect& R = layout_.status;
-    ImGui::SetNextWindowPos(ImVec2(R.x0, R.y0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(R.w(), R.h()), ImGuiCond_Always);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(10, 5));
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(8, 3));
-    ImGui::Begin("Status", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar |
-                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoInputs);
+    begin_fixed_window("Status", layout_.status, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoInputs);
     const State& s = sim_->state();
     const auto& c = sim_->counters();
     const double u = mean_speed(s);

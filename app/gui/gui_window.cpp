@@ -118,7 +118,7 @@ void GuiApp::open() {
     sim_->set_threads(hardware_threads());  // the particle loops on all cores
     edit_ = scene;
     seed_input_ = static_cast<int>(scene.particles.seed);
-    count_rng_ = Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL);
+    count_rng_ = count_rng_for(scene);
     restart_tracking();
     if (!opt_.log_events.empty()) log_.open(opt_.log_events);
 
