@@ -39,59 +39,47 @@ std::optional<FluidPreset> find_fluid_preset(const std::string& name) {
     return std::nullopt;
 }
 
-template <>
-const std::vector<EnumName<Boundary>>& enum_names<Boundary>() {
-    static const std::vector<EnumName<Boundary>> t = {{"walls", Boundary::Walls},
-                                                      {"periodic", Boundary::Periodic}};
-    return t;
+namespace {
+
+// The names of each enum as scene files write them, in the key reference's order.
+using std::vector;
+vector<EnumName<Boundary>> names_of(Boundary) { return {{"walls", Boundary::Walls}, {"periodic", Boundary::Periodic}}; }
+vector<EnumName<WallModel>> names_of(WallModel) { return {{"crowe", WallModel::Crowe}, {"report", WallModel::Report}}; }
+vector<EnumName<Shape>> names_of(Shape) { return {{"sphere", Shape::Sphere}, {"disk", Shape::Disk}}; }
+vector<EnumName<Layout>> names_of(Layout) { return {{"grid", Layout::Grid}, {"random", Layout::Random}}; }
+vector<EnumName<VelocityDistribution>> names_of(VelocityDistribution) {
+    return {{"uniform", VelocityDistribution::Uniform}, {"maxwell", VelocityDistribution::Maxwell}};
 }
-template <>
-const std::vector<EnumName<WallModel>>& enum_names<WallModel>() {
-    static const std::vector<EnumName<WallModel>> t = {{"crowe", WallModel::Crowe},
-                                                       {"report", WallModel::Report}};
-    return t;
+vector<EnumName<CollisionModel>> names_of(CollisionModel) {
+    return {{"crowe", CollisionModel::Crowe}, {"report-original", CollisionModel::ReportOriginal}};
 }
-template <>
-const std::vector<EnumName<Shape>>& enum_names<Shape>() {
-    static const std::vector<EnumName<Shape>> t = {{"sphere", Shape::Sphere}, {"disk", Shape::Disk}};
-    return t;
+vector<EnumName<DragModel>> names_of(DragModel) {
+    return {{"off", DragModel::Off}, {"quadratic", DragModel::Quadratic},
+            {"schiller-naumann", DragModel::SchillerNaumann}};
 }
-template <>
-const std::vector<EnumName<Layout>>& enum_names<Layout>() {
-    static const std::vector<EnumName<Layout>> t = {{"grid", Layout::Grid}, {"random", Layout::Random}};
-    return t;
+vector<EnumName<LiftModel>> names_of(LiftModel) { return {{"off", LiftModel::Off}, {"magnus", LiftModel::Magnus}}; }
+vector<EnumName<Integrator>> names_of(Integrator) {
+    return {{"euler", Integrator::Euler}, {"symplectic-euler", Integrator::SymplecticEuler},
+            {"velocity-verlet", Integrator::VelocityVerlet}, {"event-driven", Integrator::EventDriven}};
 }
-template <>
-const std::vector<EnumName<VelocityDistribution>>& enum_names<VelocityDistribution>() {
-    static const std::vector<EnumName<VelocityDistribution>> t = {
-        {"uniform", VelocityDistribution::Uniform}, {"maxwell", VelocityDistribution::Maxwell}};
-    return t;
+
+}  // namespace
+
+template <class E>
+const std::vector<EnumName<E>>& enum_names() {
+    static const std::vector<EnumName<E>> table = names_of(E{});
+    return table;
 }
-template <>
-const std::vector<EnumName<CollisionModel>>& enum_names<CollisionModel>() {
-    static const std::vector<EnumName<CollisionModel>> t = {
-        {"crowe", CollisionModel::Crowe}, {"report-original", CollisionModel::ReportOriginal}};
-    return t;
-}
-template <>
-const std::vector<EnumName<DragModel>>& enum_names<DragModel>() {
-    static const std::vector<EnumName<DragModel>> t = {{"off", DragModel::Off},
-                                                       {"quadratic", DragModel::Quadratic},
-                                                       {"schiller-naumann", DragModel::SchillerNaumann}};
-    return t;
-}
-template <>
-const std::vector<EnumName<LiftModel>>& enum_names<LiftModel>() {
-    static const std::vector<EnumName<LiftModel>> t = {{"off", LiftModel::Off}, {"magnus", LiftModel::Magnus}};
-    return t;
-}
-template <>
-const std::vector<EnumName<Integrator>>& enum_names<Integrator>() {
-    static const std::vector<EnumName<Integrator>> t = {{"euler", Integrator::Euler},
-                                                        {"symplectic-euler", Integrator::SymplecticEuler},
-                                                        {"velocity-verlet", Integrator::VelocityVerlet},
-                                                        {"event-driven", Integrator::EventDriven}};
-    return t;
-}
+
+// the scene's enums: the only ones enum_names knows
+template const std::vector<EnumName<Boundary>>& enum_names<Boundary>();
+template const std::vector<EnumName<WallModel>>& enum_names<WallModel>();
+template const std::vector<EnumName<Shape>>& enum_names<Shape>();
+template const std::vector<EnumName<Layout>>& enum_names<Layout>();
+template const std::vector<EnumName<VelocityDistribution>>& enum_names<VelocityDistribution>();
+template const std::vector<EnumName<CollisionModel>>& enum_names<CollisionModel>();
+template const std::vector<EnumName<DragModel>>& enum_names<DragModel>();
+template const std::vector<EnumName<LiftModel>>& enum_names<LiftModel>();
+template const std::vector<EnumName<Integrator>>& enum_names<Integrator>();
 
 }  // namespace pb

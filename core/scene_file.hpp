@@ -1,6 +1,6 @@
 // Scene files: TOML in (with --set overrides), validation, TOML and JSON out.
 // The keys, their meanings and accepted values are listed in one table in
-// scene_file.cpp, which drives parsing, unknown-key suggestions, validation,
+// scene_keys.cpp, which drives parsing, unknown-key suggestions, validation,
 // the writers and the key reference in assets/scenes/README.md.
 //
 // Every error is a SceneError whose message is one line: where (file:line,

@@ -1,0 +1,405 @@
+// The key table and what every scene-file module shares: text helpers,
+// ranges, where values came from. See scene_keys.hpp.
+#include "scene_keys.hpp"
+
+#include "format.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+
+namespace pb::scene_detail {
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+}  // namespace
+
+std::string join(const std::vector<std::string>& items, const char* sep) {
+    std::string out;
+    for (const auto& item : items) {
+        if (!out.empty()) out += sep;
+        out += item;
+    }
+    return out;
+}
+
+std::string leaf_of(const std::string& key) {
+    const auto dot = key.rfind('.');
+    return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+std::string section_of(const std::string& key) {
+    const auto dot = key.find('.');
+    return dot == std::string::npos ? std::string() : key.substr(0, dot);
+}
+
+// The candidate nearest to `name`, if it is near enough to be a typo. A
+// candidate whose last component equals name's counts as near (a key written
+// in the wrong table).
+std::string nearest(const std::string& name, const std::vector<std::string>& candidates) {
+    std::string best;
+    std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+    for (const auto& c : candidates) {
+        std::size_t d = edit_distance(name, c);
+        if (leaf_of(c) == leaf_of(name)) d = std::min<std::size_t>(d, 1);
+        if (d < best_distance) {
+            best_distance = d;
+            best = c;
+        }
+    }
+    const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
+    return best_distance <= limit ? best : std::string();
+}
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+    throw SceneError(where.empty() ? what : where + ": " + what);
+}
+
+std::string show(const Value& v) {
+    struct {
+        std::string operator()(double x) const { return format_number(x); }
+        std::string operator()(std::int64_t x) const { return std::to_string(x); }
+        std::string operator()(bool x) const { return x ? "true" : "false"; }
+        std::string operator()(const std::string& x) const { return quoted_string(x); }
+        std::string operator()(const Vec2& x) const {
+            return "[" + format_number(x.x()) + ", " + format_number(x.y()) + "]";
+        }
+    } visitor;
+    return std::visit(visitor, v);
+}
+
+bool Range::contains(double x) const {
+    if (std::isnan(x)) return false;
+    if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+    if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+    return true;
+}
+
+std::string Range::describe() const {
+    const std::string s = symbol;
+    // an integer's type limit is not worth printing
+    const bool has_lo = lo > -kInf, has_hi = hi < static_cast<double>(INT_MAX);
+    if (has_lo && has_hi)
+        return format_number(lo) + (lo_open ? " < " : " <= ") + s + (hi_open ? " < " : " <= ") +
+               format_number(hi);
+    if (has_lo) return s + (lo_open ? " > " : " >= ") + format_number(lo);
+    if (has_hi) return s + (hi_open ? " < " : " <= ") + format_number(hi);
+    return "any finite number";
+}
+
+namespace {
+
+Range at_least(const char* symbol, double lo) { return {symbol, lo, kInf, false, false}; }
+Range above(const char* symbol, double lo) { return {symbol, lo, kInf, true, false}; }
+Range between(const char* symbol, double lo, double hi, bool hi_open = false) {
+    return {symbol, lo, hi, false, hi_open};
+}
+Range any(const char* symbol) { return {symbol, -kInf, kInf, false, false}; }
+
+// The names of an enum's or the presets' table.
+template <class Table>
+std::vector<std::string> names_of(const Table& table) {
+    std::vector<std::string> names;
+    for (const auto& entry : table) names.emplace_back(entry.name);
+    return names;
+}
+
+// A key whose value is stored as it is read: a float, boolean, string or vector.
+template <class T, class Ref>
+KeySpec stored_key(const char* key, Kind kind, Ref ref, const char* unit, Range range, const char* meaning) {
+    KeySpec k{key, kind, unit, meaning, range, {}, {}, {}};
+    k.get = [ref](const Scene& s) { return Value(ref(s)); };
+    k.set = [ref](Scene& s, const Value& v) {
+        ref(s) = std::get<T>(v);
+        return true;
+    };
+    return k;
+}
+
+template <class Ref>
+KeySpec real_key(const char* key, Ref ref, const char* unit, Range range, const char* meaning) {
+    return stored_key<double>(key, Kind::Float, ref, unit, range, meaning);
+}
+template <class Ref>
+KeySpec bool_key(const char* key, Ref ref, const char* meaning) {
+    return stored_key<bool>(key, Kind::Boolean, ref, "", Range{}, meaning);
+}
+template <class Ref>
+KeySpec string_key(const char* key, Ref ref, const char* meaning) {
+    return stored_key<std::string>(key, Kind::String, ref, "", Range{}, meaning);
+}
+template <class Ref>
+KeySpec vector_key(const char* key, Ref ref, const char* unit, const char* meaning) {
+    return stored_key<Vec2>(key, Kind::Vector, ref, unit, Range{}, meaning);
+}
+
+template <class T, class Ref>
+KeySpec integer_key(const char* key, Ref ref, Range range, const char* meaning) {
+    KeySpec k{key, Kind::Integer, "", meaning, range, {}, {}, {}};
+    k.get = [ref](const Scene& s) { return Value(static_cast<std::int64_t>(ref(s))); };
+    k.set = [ref](Scene& s, const Value& v) {
+        const std::int64_t x = std::get<std::int64_t>(v);
+        if (x < static_cast<std::int64_t>(std::numeric_limits<T>::min())) return false;
+        if (static_cast<std::uint64_t>(x) > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+            return false;
+        ref(s) = static_cast<T>(x);
+        return true;
+    };
+    return k;
+}
+
+template <class E, class Ref>
+KeySpec enum_key(const char* key, Ref ref, const char* meaning) {
+    KeySpec k{key, Kind::Choice, "", meaning, {}, {}, {}, {}};
+    k.choices = [] { return names_of(enum_names<E>()); };
+    k.get = [ref](const Scene& s) { return Value(std::string(to_string(ref(s)))); };
+    k.set = [ref](Scene& s, const Value& v) {
+        const auto e = enum_from_string<E>(std::get<std::string>(v));
+        if (!e) return false;
+        ref(s) = *e;
+        return true;
+    };
+    return k;
+}
+
+// A reference to a Scene member, usable on const and non-const scenes.
+#define PB_MEMBER(member) [](auto& scene) -> auto& { return scene.member; }
+
+KeySpec preset_key() {
+    KeySpec k = stored_key<std::string>("fluid.preset", Kind::Choice, PB_MEMBER(fluid.preset), "", Range{},
+                                        "a fluid of physics.md 6.1 (about 20 C): sets fluid.density and "
+                                        "fluid.viscosity unless they are given explicitly (an explicit value "
+                                        "wins); none = vacuum");
+    k.choices = [] { return names_of(fluid_presets()); };
+    // stored only when it names a preset
+    k.set = [store = k.set](Scene& s, const Value& v) {
+        return find_fluid_preset(std::get<std::string>(v)).has_value() && store(s, v);
+    };
+    return k;
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& key_table() {
+    static const std::vector<KeySpec> table = {
+        string_key("name", PB_MEMBER(name),
+                   "scene name; run writes to out/<name> by default (a file without it is named after the file)"),
+        string_key("description", PB_MEMBER(description), "what the scene shows or reproduces"),
+
+        real_key("box.width", PB_MEMBER(box.width), "m", above("width", 0), "box width (x from 0 to width)"),
+        real_key("box.height", PB_MEMBER(box.height), "m", above("height", 0), "box height (y from 0 to height, y up)"),
+        enum_key<Boundary>("box.boundary", PB_MEMBER(box.boundary),
+                           "walls: particles bounce off the four walls; periodic: they leave on one side and "
+                           "come back on the other"),
+        enum_key<WallModel>("box.wall_model", PB_MEMBER(box.wall_model),
+                            "crowe: the wall is a particle of infinite mass (physics.md 3.1); report: the "
+                            "report's rule (physics.md 3.3)"),
+
+        integer_key<int>("particles.count", PB_MEMBER(particles.count), between("count", 1, INT_MAX),
+                         "number of generated particles (ignored when [[particle]] entries are given)"),
+        real_key("particles.radius", PB_MEMBER(particles.radius), "m", above("r", 0),
+                 "particle radius (unless radius_min and radius_max are both given)"),
+        real_key("particles.radius_min", PB_MEMBER(particles.radius_min), "m", at_least("radius_min", 0),
+                 "with radius_max: radii uniform in [radius_min, radius_max]; 0 = not used (give both or neither)"),
+        real_key("particles.radius_max", PB_MEMBER(particles.radius_max), "m", at_least("radius_max", 0),
+                 "see radius_min; radius_min <= radius_max"),
+        real_key("particles.density", PB_MEMBER(particles.density), "kg/m^3", above("density", 0),
+                 "particle material density; mass = density x volume (glass 2500, steel 7800, polystyrene 1050)"),
+        enum_key<Shape>("particles.shape", PB_MEMBER(particles.shape),
+                        "sphere: volume 4/3 pi r^3, I = 2/5 m r^2; disk: a cylinder of length 2r seen end-on, "
+                        "volume 2 pi r^3, I = 1/2 m r^2"),
+        enum_key<Layout>("particles.layout", PB_MEMBER(particles.layout),
+                         "grid: the report's grid, at least one diameter from the walls; random: uniform "
+                         "positions without overlaps"),
+        enum_key<VelocityDistribution>("particles.velocity_distribution",
+                                       PB_MEMBER(particles.velocity_distribution),
+                                       "uniform: speed uniform in [0, max_speed] at a uniform random angle "
+                                       "(the report's); maxwell: 2D Maxwellian with mean speed max_speed"),
+        real_key("particles.max_speed", PB_MEMBER(particles.max_speed), "m/s", at_least("max_speed", 0),
+                 "uniform: largest initial speed; maxwell: initial mean speed (0: start at rest, Ubar undefined)"),
+        real_key("particles.max_omega", PB_MEMBER(particles.max_omega), "rad/s", at_least("max_omega", 0),
+                 "initial spins uniform in [-max_omega, max_omega]"),
+        integer_key<std::uint64_t>("particles.seed", PB_MEMBER(particles.seed), at_least("seed", 0),
+                                   "random seed of the layout and velocities (same scene and seed: same run)"),
+
+        real_key("collision.restitution", PB_MEMBER(collision.restitution), "", between("e", 0, 1),
+                 "particle-particle coefficient of restitution e"),
+        real_key("collision.friction", PB_MEMBER(collision.friction), "", at_least("f", 0),
+                 "particle-particle coefficient of (Coulomb) friction f"),
+        real_key("collision.wall_restitution", PB_MEMBER(collision.wall_restitution), "", between("e_w", 0, 1),
+                 "particle-wall coefficient of restitution"),
+        real_key("collision.wall_friction", PB_MEMBER(collision.wall_friction), "", at_least("f_w", 0),
+                 "particle-wall coefficient of friction"),
+        enum_key<CollisionModel>("collision.model", PB_MEMBER(collision.model),
+                                 "crowe: Crowe et al. hard-sphere impulses (physics.md 2); report-original: the "
+                                 "report's frictionless eq. 2 exchange (physics.md 2.7)"),
+        real_key("collision.rest_velocity", PB_MEMBER(collision.rest_velocity), "m/s", any("rest_velocity"),
+                 "normal impacts slower than this are perfectly inelastic, so resting contacts do not "
+                 "jitter (physics.md 7.3); negative = automatic, 4 |g| dt/substeps"),
+        integer_key<int>("collision.iterations", PB_MEMBER(collision.iterations), between("iterations", 1, INT_MAX),
+                         "velocity passes over the contacts per step (sequential impulses, Gauss-Seidel)"),
+        integer_key<int>("collision.position_iterations", PB_MEMBER(collision.position_iterations),
+                         between("position_iterations", 0, INT_MAX),
+                         "overlap-removal passes per step (positions only, no energy added)"),
+        real_key("collision.allowed_overlap", PB_MEMBER(collision.allowed_overlap), "",
+                 between("allowed_overlap", 0, 1, true),
+                 "overlap left unremoved, as a fraction of the smaller radius (keeps resting contacts detected)"),
+        real_key("collision.tc_time", PB_MEMBER(collision.tc_time), "s", at_least("tc_time", 0),
+                 "event-driven only, the TC model against inelastic collapse (physics.md 7.4): a pair "
+                 "collision of a particle that collided less than this ago is elastic (e = 1, f = 0); 0 = off"),
+
+        preset_key(),
+        real_key("fluid.density", PB_MEMBER(fluid.density), "kg/m^3", at_least("density", 0),
+                 "fluid density; 0 = no fluid (set by fluid.preset unless given)"),
+        real_key("fluid.viscosity", PB_MEMBER(fluid.viscosity), "Pa s", at_least("viscosity", 0),
+                 "dynamic viscosity (set by fluid.preset unless given)"),
+        enum_key<DragModel>("fluid.drag", PB_MEMBER(fluid.drag),
+                            "off; quadratic: -1/2 rho_f C_D A |v| v with constant C_D; schiller-naumann: C_D(Re) "
+                            "(physics.md 5.1, needs a viscosity). Needs a fluid density"),
+        real_key("fluid.drag_coefficient", PB_MEMBER(fluid.drag_coefficient), "", at_least("C_D", 0),
+                 "C_D of quadratic drag (the report's 0.5)"),
+        bool_key("fluid.buoyancy", PB_MEMBER(fluid.buoyancy), "buoyancy -rho_f V g (physics.md 5.2)"),
+        bool_key("fluid.added_mass", PB_MEMBER(fluid.added_mass),
+                 "added mass: translational inertia m + C_A rho_f V (physics.md 5.3)"),
+        real_key("fluid.added_mass_coefficient", PB_MEMBER(fluid.added_mass_coefficient), "", at_least("C_A", 0),
+                 "C_A (1/2 for a sphere)"),
+        enum_key<LiftModel>("fluid.lift", PB_MEMBER(fluid.lift),
+                            "off; magnus: spin lift 1/2 rho_f C_L A |v| v-perp with C_L = min(spin ratio, "
+                            "lift_coefficient_max) (physics.md 5.4; a model choice)"),
+        real_key("fluid.lift_coefficient_max", PB_MEMBER(fluid.lift_coefficient_max), "", at_least("C_L_max", 0),
+                 "saturation of the lift coefficient (measured: a few tenths)"),
+        bool_key("fluid.spin_drag", PB_MEMBER(fluid.spin_drag),
+                 "spin drag torque -8 pi mu r^3 omega (physics.md 5.5, needs a viscosity)"),
+
+        vector_key("forces.gravity", PB_MEMBER(forces.gravity), "m/s^2",
+                   "gravity vector [gx, gy] (y up; Earth: [0, -9.81]; the report's literal value in SI: "
+                   "[0, -0.00981], physics.md 6.2)"),
+
+        enum_key<Integrator>("integrator.method", PB_MEMBER(integrator.method),
+                             "time stepping (physics.md 7); event-driven needs free flight between events: no "
+                             "drag, lift or spin drag"),
+        real_key("integrator.dt", PB_MEMBER(integrator.dt), "s", at_least("dt", 1e-12), "time step"),
+        integer_key<int>("integrator.substeps", PB_MEMBER(integrator.substeps), between("substeps", 1, INT_MAX),
+                         "steps of dt/substeps per step"),
+
+        real_key("run.t_max", PB_MEMBER(run.t_max), "s", above("t_max", 0), "simulated time at which a run stops"),
+        real_key("run.stop_at_ubar", PB_MEMBER(run.stop_at_ubar), "", between("stop_at_ubar", 0, 1, true),
+                 "stop once Ubar = U_avg/U_initial reaches this (0 = never stop early)"),
+        real_key("run.output_interval", PB_MEMBER(run.output_interval), "s", above("output_interval", 0),
+                 "simulated time between timeseries rows"),
+        real_key("run.tau_threshold", PB_MEMBER(run.tau_threshold), "", {"tau_threshold", 0, 1, true, true},
+                 "the Ubar level that defines the decay time tau"),
+    };
+    return table;
+}
+
+#undef PB_MEMBER
+
+const KeySpec* find_key(const std::string& key) {
+    for (const auto& k : key_table())
+        if (k.key == key) return &k;
+    return nullptr;
+}
+
+// The tables, in order ("" for the top level).
+const std::vector<std::string>& sections() {
+    static const std::vector<std::string> out = [] {
+        std::vector<std::string> s;
+        for (const auto& k : key_table()) {
+            const std::string sec = section_of(k.key);
+            if (std::find(s.begin(), s.end(), sec) == s.end()) s.push_back(sec);
+        }
+        return s;
+    }();
+    return out;
+}
+
+bool is_section(const std::string& name) {
+    return !name.empty() && std::find(sections().begin(), sections().end(), name) != sections().end();
+}
+
+const std::vector<ParticleKey>& particle_keys() {
+    static const std::vector<ParticleKey> keys = {
+        {"x", &ExplicitParticle::x, "m", any("x"), "0.0", "centre x (walls: r <= x <= width - r; periodic: 0 <= x < width)"},
+        {"y", &ExplicitParticle::y, "m", any("y"), "0.0", "centre y (likewise)"},
+        {"vx", &ExplicitParticle::vx, "m/s", any("vx"), "0.0", "velocity x"},
+        {"vy", &ExplicitParticle::vy, "m/s", any("vy"), "0.0", "velocity y"},
+        {"omega", &ExplicitParticle::omega, "rad/s", any("omega"), "0.0", "spin, + counter-clockwise"},
+        {"angle", &ExplicitParticle::angle, "rad", any("angle"), "0.0", "orientation, counter-clockwise"},
+        {"radius", &ExplicitParticle::radius, "m", above("r", 0), "particles.radius", "radius"},
+        {"density", &ExplicitParticle::density, "kg/m^3", above("density", 0), "particles.density",
+         "material density (give density or mass, not both)"},
+        {"mass", &ExplicitParticle::mass, "kg", above("mass", 0), "from density and shape",
+         "mass (instead of density)"},
+    };
+    return keys;
+}
+
+const ParticleKey* find_particle_key(const std::string& name) {
+    for (const auto& k : particle_keys())
+        if (name == k.name) return &k;
+    return nullptr;
+}
+
+std::string accepted_text(const KeySpec& spec) {
+    switch (spec.kind) {
+        case Kind::Float:
+        case Kind::Integer: return spec.range.describe();
+        case Kind::Boolean: return "true | false";
+        case Kind::String: return "any string";
+        case Kind::Choice: return join(spec.choices(), " | ");
+        case Kind::Vector: return "[x, y], finite";
+    }
+    return "";
+}
+
+
+// ---- where values came from ----
+
+std::string Origins::override_of(const std::string& key) const {
+    std::string k = key;
+    while (true) {
+        const auto it = overridden.find(k);
+        if (it != overridden.end()) return it->second;
+        const auto dot = k.rfind('.');
+        if (dot == std::string::npos) return "";
+        k.erase(dot);
+    }
+}
+
+std::string Origins::at(const std::string& key) const {
+    const auto it = where.find(key);
+    if (it != where.end()) return it->second;
+    const std::string o = override_of(key);
+    return o.empty() ? source : o;
+}
+
+std::string Origins::at_any(std::initializer_list<const char*> keys) const {
+    for (const char* k : keys)
+        if (const std::string o = override_of(k); !o.empty()) return o;
+    for (const char* k : keys)
+        if (const auto it = where.find(k); it != where.end()) return it->second;
+    return source;
+}
+
+int Origins::level_of(const std::string& key) const {
+    const auto it = level.find(key);
+    return it == level.end() ? 0 : it->second;
+}
+
+}  // namespace pb::scene_detail

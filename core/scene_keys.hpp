@@ -1,0 +1,116 @@
+// Internal to the scene-file code (scene_keys.cpp, scene_parse.cpp,
+// scene_validate.cpp, scene_write.cpp); the public interface is
+// scene_file.hpp.
+//
+// The key table: every key of a scene file with its type, unit, accepted
+// values and meaning, and how to read it from and write it to a Scene. It
+// drives parsing, unknown-key suggestions, validation, the writers and the
+// key reference in assets/scenes/README.md.
+#pragma once
+
+#include "scene.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace pb::scene_detail {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- text helpers -----------------------------------------------------------------
+
+std::string join(const std::vector<std::string>& items, const char* sep);
+// "box.width" -> "width"; "box.width" -> "box" (section_of; "" for a top-level key)
+std::string leaf_of(const std::string& key);
+std::string section_of(const std::string& key);
+// The candidate nearest to `name`, if it is near enough to be a typo; "" if none.
+std::string nearest(const std::string& name, const std::vector<std::string>& candidates);
+// Throws SceneError "where: what" ("what" alone when where is empty).
+[[noreturn]] void fail(const std::string& where, const std::string& what);
+
+// ---- values -------------------------------------------------------------------------
+
+enum class Kind { Float, Integer, Boolean, String, Choice, Vector };
+using Value = std::variant<double, std::int64_t, bool, std::string, Vec2>;
+
+// A value as messages show it: shortest numbers, quoted strings.
+std::string show(const Value& v);
+
+// An interval of accepted numbers; `symbol` names the quantity in messages.
+struct Range {
+    const char* symbol = nullptr;
+    double lo = -kInf;
+    double hi = kInf;
+    bool lo_open = false;
+    bool hi_open = false;
+
+    bool contains(double x) const;
+    // "0 <= e <= 1", "f >= 0", "r > 0", "any finite number"
+    std::string describe() const;
+};
+
+// ---- the keys -----------------------------------------------------------------------
+
+struct KeySpec {
+    std::string key;      // dotted: "collision.restitution"
+    Kind kind;
+    const char* unit;     // "" if none
+    const char* meaning;
+    Range range;          // Float, Integer
+    std::function<std::vector<std::string>()> choices;  // Choice
+    std::function<Value(const Scene&)> get;
+    std::function<bool(Scene&, const Value&)> set;       // false: not accepted
+};
+
+// Every key of a scene file except [[particle]]'s, in the order of the
+// writers and the README. Sections ([box], ...) are the keys' first parts.
+const std::vector<KeySpec>& key_table();
+const KeySpec* find_key(const std::string& key);
+// The tables, in order ("" for the top level).
+const std::vector<std::string>& sections();
+bool is_section(const std::string& name);
+// What a key accepts, as messages and the README say it.
+std::string accepted_text(const KeySpec& spec);
+
+// Keys of one [[particle]] entry.
+struct ParticleKey {
+    const char* name;
+    double ExplicitParticle::*field;
+    const char* unit;
+    Range range;  // for a value given in a file
+    const char* default_text;
+    const char* meaning;
+};
+const std::vector<ParticleKey>& particle_keys();
+const ParticleKey* find_particle_key(const std::string& name);
+
+// ---- where values came from, for messages -------------------------------------------
+
+struct Origins {
+    std::string source;                             // the file, no line
+    std::map<std::string, std::string> overridden;  // key or table -> "--set key=value"
+    std::map<std::string, std::string> where;       // key -> "file:12" or "--set key=value", once read
+    std::map<std::string, int> level;               // key -> 1 file, 2 --set (for fluid.preset precedence)
+    std::vector<std::string> particle_where;        // per [[particle]] entry
+
+    // The --set that gave `key` or a table containing it; empty if none.
+    std::string override_of(const std::string& key) const;
+    // Where `key` was given: its line or --set; the file alone if not given.
+    std::string at(const std::string& key) const;
+    // Where a check involving several keys points: a --set of any of them
+    // (the likely culprit), else the first given in the file, else the file.
+    std::string at_any(std::initializer_list<const char*> keys) const;
+    int level_of(const std::string& key) const;
+};
+
+// ---- validation (scene_validate.cpp) ------------------------------------------------
+
+void validate_with_origins(const Scene& scene, const Origins& origins);
+
+}  // namespace pb::scene_detail

@@ -1,0 +1,373 @@
+// Reading scene files: TOML in, --set overrides, the keys applied through the
+// key table (scene_keys.cpp), then validation (scene_validate.cpp).
+#include "scene_file.hpp"
+
+#include "builtin_scenes.hpp"
+#include "format.hpp"
+#include "scene_keys.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+namespace pb {
+
+using namespace scene_detail;
+
+namespace {
+
+// Where the node of `key` came from, while reading: its --set, else its line.
+std::string where_of_node(const Origins& origins, const std::string& key, const toml::node& node) {
+    const std::string o = origins.override_of(key);
+    if (!o.empty()) return o;
+    const auto line = node.source().begin.line;
+    return line > 0 ? origins.source + ":" + std::to_string(line) : origins.source;
+}
+
+std::string describe_node(const toml::node& node) {
+    switch (node.type()) {
+        case toml::node_type::string: return "a string " + quoted_string(std::string(*node.value<std::string_view>()));
+        case toml::node_type::integer: return "an integer " + std::to_string(*node.value<std::int64_t>());
+        case toml::node_type::floating_point: return "a float " + format_number(*node.value<double>());
+        case toml::node_type::boolean: return std::string("a boolean ") + (*node.value<bool>() ? "true" : "false");
+        case toml::node_type::array: return "an array";
+        case toml::node_type::table: return "a table";
+        case toml::node_type::date: return "a date";
+        case toml::node_type::time: return "a time";
+        case toml::node_type::date_time: return "a date-time";
+        default: return "nothing";
+    }
+}
+
+// A number node (integer or float) as a double.
+std::optional<double> number_of(const toml::node& node) {
+    if (node.is_floating_point()) return *node.value<double>();
+    if (node.is_integer()) return static_cast<double>(*node.value<std::int64_t>());
+    return std::nullopt;
+}
+
+// Reads one value of `spec` from the TOML node (type checks only; ranges
+// are checked by validate).
+Value read_value(const KeySpec& spec, const toml::node& node, const std::string& where) {
+    const std::string got = describe_node(node);
+    switch (spec.kind) {
+        case Kind::Float:
+            if (const auto x = number_of(node)) return *x;
+            fail(where, spec.key + " must be a number, got " + got);
+        case Kind::Integer:
+            if (node.is_integer()) return *node.value<std::int64_t>();
+            if (node.is_floating_point()) {
+                // an integral float (200.0) is accepted
+                const double x = *node.value<double>();
+                if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 9.0e18)
+                    return static_cast<std::int64_t>(x);
+            }
+            fail(where, spec.key + " must be an integer, got " + got);
+        case Kind::Boolean:
+            if (node.is_boolean()) return *node.value<bool>();
+            fail(where, spec.key + " must be true or false, got " + got);
+        case Kind::String:
+            if (node.is_string()) return std::string(*node.value<std::string_view>());
+            fail(where, spec.key + " must be a string, got " + got);
+        case Kind::Choice:
+            if (node.is_string()) return std::string(*node.value<std::string_view>());
+            fail(where, spec.key + " must be a string, got " + got + ": accepted " + accepted_text(spec));
+        case Kind::Vector: {
+            const toml::array* a = node.as_array();
+            if (a && a->size() == 2) {
+                const auto x = number_of(*a->get(0)), y = number_of(*a->get(1));
+                if (x && y) return Vec2(*x, *y);
+            }
+            if (a)
+                fail(where, spec.key + " must be an array of 2 numbers [x, y], got an array of " +
+                                std::to_string(a->size()) + (a->size() == 1 ? " element" : " elements") +
+                                (a->size() == 2 ? " that are not both numbers" : ""));
+            fail(where, spec.key + " must be an array of 2 numbers [x, y], got " + got);
+        }
+    }
+    fail(where, spec.key + ": unsupported kind");
+}
+
+std::string keys_of_section(const std::string& section) {
+    std::vector<std::string> names;
+    for (const auto& k : key_table())
+        if (section_of(k.key) == section) names.push_back(leaf_of(k.key));
+    return join(names, ", ");
+}
+
+std::vector<std::string> all_key_names() {
+    std::vector<std::string> names;
+    for (const auto& k : key_table()) names.push_back(k.key);
+    return names;
+}
+
+std::vector<std::string> table_names() {
+    std::vector<std::string> names;
+    for (const auto& s : sections())
+        if (!s.empty()) names.push_back(s);
+    names.push_back("particle");
+    return names;
+}
+
+[[noreturn]] void unknown_key(const std::string& key, bool is_table, const std::string& where) {
+    const std::string what = std::string(is_table ? "unknown table '" : "unknown key '") + key + "'";
+    const std::string section = section_of(key);
+    // a table is most likely a misspelt table, a key a misspelt key
+    std::vector<std::string> candidates = is_table && section.empty() ? table_names() : all_key_names();
+    const std::string guess = nearest(key, candidates);
+    if (!guess.empty()) fail(where, what + " (did you mean '" + guess + "'?)");
+    if (is_section(section)) fail(where, what + ": accepted keys in [" + section + "]: " + keys_of_section(section));
+    fail(where, what + ": accepted top-level keys: " + keys_of_section("") + ", and the tables [" +
+                    join(table_names(), "], [") + "]");
+}
+
+// Applies one key's value; checks the type and, for names and integers, that
+// the value is accepted.
+void apply(const KeySpec& spec, const toml::node& node, const std::string& where, Scene& scene) {
+    const Value v = read_value(spec, node, where);
+    if (spec.kind == Kind::Integer && !spec.range.contains(static_cast<double>(std::get<std::int64_t>(v))))
+        fail(where, spec.key + " = " + show(v) + " is out of range: accepted " + spec.range.describe());
+    if (!spec.set(scene, v)) {
+        if (spec.kind == Kind::Choice) {
+            const std::string what = spec.key == "fluid.preset" ? " is not a known fluid" : " is not accepted";
+            fail(where, spec.key + " = " + show(v) + what + ": accepted " + accepted_text(spec));
+        }
+        fail(where, spec.key + " = " + show(v) + " is out of range: accepted " + accepted_text(spec));
+    }
+}
+
+struct ParticleEntry {
+    ExplicitParticle p;
+    bool has_radius = false, has_density = false, has_mass = false;
+};
+
+std::vector<ParticleEntry> read_particles(const toml::node& node, Origins& origins) {
+    auto where_of = [&](const toml::node& n) { return where_of_node(origins, "particle", n); };
+    const toml::array* entries = node.as_array();
+    if (!entries || !entries->is_array_of_tables())
+        fail(where_of(node), "'particle' must be an array of tables ([[particle]] entries), got " +
+                                 (entries ? std::string("an array of other values") : describe_node(node)));
+    std::vector<ParticleEntry> out;
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+        const toml::table& table = *entries->get(i)->as_table();
+        const std::string entry = "[[particle]] #" + std::to_string(i + 1);
+        ParticleEntry e;
+        for (auto&& [k, value] : table) {
+            const std::string name(k.str());
+            const std::string where = where_of(value);
+            const ParticleKey* pk = find_particle_key(name);
+            if (!pk) {
+                std::vector<std::string> names;
+                for (const auto& c : particle_keys()) names.emplace_back(c.name);
+                const std::string guess = nearest(name, names);
+                fail(where, "unknown key '" + name + "' in " + entry +
+                                (guess.empty() ? ": accepted " + join(names, ", ") : " (did you mean '" + guess + "'?)"));
+            }
+            const auto x = number_of(value);
+            if (!x) fail(where, entry + " " + name + " must be a number, got " + describe_node(value));
+            if (!std::isfinite(*x) || !pk->range.contains(*x))
+                fail(where, entry + " " + name + " = " + format_number(*x) + " is out of range: accepted " +
+                                (pk->range.lo > -kInf ? pk->range.describe() : "a finite number"));
+            e.p.*(pk->field) = *x;
+            if (name == "radius") e.has_radius = true;
+            if (name == "density") e.has_density = true;
+            if (name == "mass") e.has_mass = true;
+        }
+        const std::string where = where_of(*entries->get(i));
+        if (e.has_density && e.has_mass)
+            fail(where, entry + " gives both density and mass: accepted one of them");
+        origins.particle_where.push_back(where);
+        out.push_back(e);
+    }
+    return out;
+}
+
+// ---- --set overrides ----
+
+struct Override {
+    std::string text;  // "--set key=value"
+    std::string key;
+    std::vector<std::string> path;
+    toml::table holder;  // {v = value}
+};
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t");
+    return s.substr(b, e - b + 1);
+}
+
+Override parse_override(const std::string& text) {
+    Override o;
+    o.text = "--set " + text;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos)
+        fail(o.text, "expected key=value, e.g. --set collision.restitution=0.9");
+    o.key = trim(text.substr(0, eq));
+    const std::string value = trim(text.substr(eq + 1));
+    std::string part;
+    std::istringstream parts(o.key);
+    while (std::getline(parts, part, '.')) {
+        const bool ok = !part.empty() && std::all_of(part.begin(), part.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+        });
+        if (!ok) fail(o.text, "'" + o.key + "' is not a dotted key: accepted e.g. collision.restitution");
+        o.path.push_back(part);
+    }
+    if (o.path.empty() || o.key.back() == '.')
+        fail(o.text, "'" + o.key + "' is not a dotted key: accepted e.g. collision.restitution");
+    // a TOML value if it is one, else the text as a string
+    bool parsed = false;
+    try {
+        toml::table t = toml::parse(std::string_view("v = " + value), std::string_view(o.text));
+        if (t.size() == 1 && t.contains("v")) {
+            o.holder = std::move(t);
+            parsed = true;
+        }
+    } catch (const toml::parse_error&) {
+    }
+    // a string key takes the text as it is (--set name=2024)
+    const KeySpec* spec = find_key(o.key);
+    const bool wants_string = spec && (spec->kind == Kind::String || spec->kind == Kind::Choice);
+    if (!parsed || (wants_string && !o.holder.get("v")->is_string())) {
+        o.holder = toml::table{};
+        o.holder.insert("v", value);
+    }
+    return o;
+}
+
+void apply_override(toml::table& root, const Override& o, Origins& origins) {
+    toml::table* table = &root;
+    std::string prefix;
+    for (std::size_t i = 0; i + 1 < o.path.size(); ++i) {
+        prefix += (prefix.empty() ? "" : ".") + o.path[i];
+        toml::node* n = table->get(o.path[i]);
+        if (!n) {
+            table->insert(o.path[i], toml::table{});
+            n = table->get(o.path[i]);
+            origins.overridden[prefix] = o.text;
+        }
+        if (!n->is_table()) {
+            const std::string hint = n->is_array_of_tables()
+                                         ? ": set it whole, e.g. --set '" + prefix + "=[{x = 0.1, y = 0.2}]'"
+                                         : "";
+            fail(o.text, "'" + prefix + "' is " + describe_node(*n) + ", not a table" + hint);
+        }
+        table = n->as_table();
+    }
+    o.holder.get("v")->visit([&](auto&& value) { table->insert_or_assign(o.path.back(), value); });
+    origins.overridden[o.key] = o.text;
+}
+
+// ---- parsing ----
+
+Scene parse_impl(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
+                 const std::string& fallback_name) {
+    toml::table root;
+    try {
+        root = toml::parse(std::string_view(text), std::string_view(source));
+    } catch (const toml::parse_error& e) {
+        const auto& at = e.source().begin;
+        throw SceneError(source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                         ": TOML parse error: " + std::string(e.description()));
+    }
+
+    Origins origins;
+    origins.source = source;
+    for (const auto& text_of_override : overrides) apply_override(root, parse_override(text_of_override), origins);
+
+    Scene scene;
+    scene.source = source;
+    if (!fallback_name.empty() && !root.contains("name")) scene.name = fallback_name;
+    std::vector<ParticleEntry> entries;
+
+    auto take = [&](const std::string& key, const toml::node& node) {
+        const std::string where = where_of_node(origins, key, node);
+        origins.level[key] = origins.override_of(key).empty() ? 1 : 2;
+        const KeySpec* spec = find_key(key);
+        if (!spec) unknown_key(key, node.is_table(), where);
+        apply(*spec, node, where, scene);
+        origins.where[key] = where;
+    };
+
+    for (auto&& [k, node] : root) {
+        const std::string name(k.str());
+        const std::string where = where_of_node(origins, name, node);
+        if (name == "particle") {
+            entries = read_particles(node, origins);
+        } else if (is_section(name)) {
+            const toml::table* table = node.as_table();
+            if (!table) fail(where, "'" + name + "' must be a table ([" + name + "]), got " + describe_node(node));
+            for (auto&& [k2, node2] : *table) take(name + "." + std::string(k2.str()), node2);
+        } else {
+            take(name, node);
+        }
+    }
+
+    // a preset fills density and viscosity not given at its level or later
+    if (origins.level_of("fluid.preset") > 0) {
+        const FluidPreset preset = *find_fluid_preset(scene.fluid.preset);
+        if (origins.level_of("fluid.density") < origins.level_of("fluid.preset")) scene.fluid.density = preset.density;
+        if (origins.level_of("fluid.viscosity") < origins.level_of("fluid.preset"))
+            scene.fluid.viscosity = preset.viscosity;
+    }
+
+    // explicit particles: fill in the defaults
+    for (auto& e : entries) {
+        if (!e.has_radius) e.p.radius = scene.particles.radius;
+        if (!e.has_density && !e.has_mass) e.p.density = scene.particles.density;
+        scene.explicit_particles.push_back(e.p);
+    }
+
+    validate_with_origins(scene, origins);
+    return scene;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& toml_text, const std::string& source, const std::vector<std::string>& overrides) {
+    return parse_impl(toml_text, source, overrides, "");
+}
+
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw SceneError("scene file '" + path + "' not found");
+    if (fs::is_directory(path, ec)) throw SceneError("scene file '" + path + "' is a directory, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw SceneError("scene file '" + path + "' cannot be read: " + std::strerror(errno));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw SceneError("scene file '" + path + "' cannot be read: " + std::strerror(errno));
+    return parse_impl(text.str(), path, overrides, fs::path(path).stem().string());
+}
+
+Scene load_scene(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+    // A path (it has a '/' or ends in .toml) is a file; a bare word is a
+    // built-in name first, so a stray file or folder called "pile" in the
+    // working directory does not shadow the built-in scene.
+    std::error_code ec;
+    const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
+                                 std::filesystem::path(name_or_path).extension() == ".toml";
+    if (looks_like_path) return load_scene_file(name_or_path, overrides);
+    std::vector<std::string> names;
+    for (const auto& b : builtin_scenes()) {
+        if (b.name == name_or_path) return parse_impl(b.toml, "builtin:" + b.name, overrides, b.name);
+        names.push_back(b.name);
+    }
+    if (std::filesystem::is_regular_file(name_or_path, ec)) return load_scene_file(name_or_path, overrides);
+    const std::string guess = nearest(name_or_path, names);
+    throw SceneError("scene '" + name_or_path + "' not found: not a file, and not a built-in scene (" +
+                     join(names, ", ") + ")" + (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+}
+
+}  // namespace pb
