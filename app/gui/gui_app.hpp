@@ -86,6 +86,10 @@ private:
     // value; on SceneError shows the message in red and keeps the old scene.
     bool apply_scene(const Scene& edited, const std::string& key, const std::string& value_json,
                      const std::string& mark_label);
+    // A slider over one value of edit_ (value points into it), applied live
+    // as `key`; the plot mark reads "<mark> = <value in mark_format>".
+    void scene_slider(const char* label, double* value, double lo, double hi, const char* format, bool log_scale,
+                      const char* key, const char* mark, const char* mark_format);
     // A plot mark at the current time; edits in quick succession share one.
     void mark_change(const std::string& label);
     void set_count(long n, const char* source);

@@ -104,6 +104,13 @@ bool GuiApp::apply_scene(const Scene& edited, const std::string& key, const std:
     return true;
 }
 
+void GuiApp::scene_slider(const char* label, double* value, double lo, double hi, const char* format,
+                          bool log_scale, const char* key, const char* mark, const char* mark_format) {
+    if (slider_double(label, value, lo, hi, format, log_scale))
+        apply_scene(edit_, key, json_short(*value), std::string(mark) + " = " + num(*value, mark_format));
+    log_widget(key);
+}
+
 void GuiApp::mark_change(const std::string& label) {
     // one plot mark per burst of edits (a slider drag makes many)
     const auto now = Clock::now();
@@ -269,22 +276,13 @@ void GuiApp::build_panel() {
     Scene& e = edit_;
     ImGui::SetNextItemOpen(true, open_cond);
     if (ImGui::CollapsingHeader("Collisions")) {
-        if (slider_double("restitution e", &e.collision.restitution, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.restitution", json_short(e.collision.restitution),
-                        "e = " + num(e.collision.restitution, "%.2f"));
-        log_widget("collision.restitution");
-        if (slider_double("friction f", &e.collision.friction, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.friction", json_short(e.collision.friction),
-                        "f = " + num(e.collision.friction, "%.2f"));
-        log_widget("collision.friction");
-        if (slider_double("wall e", &e.collision.wall_restitution, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.wall_restitution", json_short(e.collision.wall_restitution),
-                        "wall e = " + num(e.collision.wall_restitution, "%.2f"));
-        log_widget("collision.wall_restitution");
-        if (slider_double("wall f", &e.collision.wall_friction, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.wall_friction", json_short(e.collision.wall_friction),
-                        "wall f = " + num(e.collision.wall_friction, "%.2f"));
-        log_widget("collision.wall_friction");
+        scene_slider("restitution e", &e.collision.restitution, 0.0, 1.0, "%.3f", false,
+                     "collision.restitution", "e", "%.2f");
+        scene_slider("friction f", &e.collision.friction, 0.0, 1.0, "%.3f", false, "collision.friction", "f", "%.2f");
+        scene_slider("wall e", &e.collision.wall_restitution, 0.0, 1.0, "%.3f", false,
+                     "collision.wall_restitution", "wall e", "%.2f");
+        scene_slider("wall f", &e.collision.wall_friction, 0.0, 1.0, "%.3f", false,
+                     "collision.wall_friction", "wall f", "%.2f");
     }
 
     ImGui::SetNextItemOpen(true, open_cond);
@@ -322,12 +320,10 @@ void GuiApp::build_panel() {
             ImGui::EndCombo();
         }
         log_widget("fluid.preset");
-        if (slider_double("density rho", &e.fluid.density, 0.0, 10000.0, "%.4g kg/m3", true))
-            apply_scene(e, "fluid.density", json_short(e.fluid.density), "rho = " + num(e.fluid.density, "%.3g"));
-        log_widget("fluid.density");
-        if (slider_double("viscosity mu", &e.fluid.viscosity, 0.0, 20.0, "%.3e Pa s", true))
-            apply_scene(e, "fluid.viscosity", json_short(e.fluid.viscosity), "mu = " + num(e.fluid.viscosity, "%.3g"));
-        log_widget("fluid.viscosity");
+        scene_slider("density rho", &e.fluid.density, 0.0, 10000.0, "%.4g kg/m3", true,
+                     "fluid.density", "rho", "%.3g");
+        scene_slider("viscosity mu", &e.fluid.viscosity, 0.0, 20.0, "%.3e Pa s", true,
+                     "fluid.viscosity", "mu", "%.3g");
         if (enum_combo("drag", &e.fluid.drag))
             apply_scene(e, "fluid.drag", json_string(to_string(e.fluid.drag)), std::string("drag ") + to_string(e.fluid.drag));
         log_widget("fluid.drag");
@@ -374,9 +370,7 @@ void GuiApp::build_panel() {
 
     ImGui::SetNextItemOpen(true, open_cond);
     if (ImGui::CollapsingHeader("Time step")) {
-        if (slider_double("dt", &e.integrator.dt, 1e-6, 1e-2, "%.2e s", true))
-            apply_scene(e, "integrator.dt", json_short(e.integrator.dt), "dt = " + num(e.integrator.dt, "%.2g"));
-        log_widget("integrator.dt");
+        scene_slider("dt", &e.integrator.dt, 1e-6, 1e-2, "%.2e s", true, "integrator.dt", "dt", "%.2g");
         if (ImGui::SliderInt("substeps", &e.integrator.substeps, 1, 50, "%d", ImGuiSliderFlags_AlwaysClamp))
             apply_scene(e, "integrator.substeps", std::to_string(e.integrator.substeps),
                         "substeps " + std::to_string(e.integrator.substeps));

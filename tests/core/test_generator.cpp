@@ -28,6 +28,14 @@ pb::Scene box_scene(double width, double height, pb::Boundary boundary) {
     return scene;
 }
 
+pb::Scene motion_scene(pb::VelocityDistribution distribution, double max_speed, double max_omega) {
+    pb::Scene scene;
+    scene.particles.velocity_distribution = distribution;
+    scene.particles.max_speed = max_speed;
+    scene.particles.max_omega = max_omega;
+    return scene;
+}
+
 // The closest approach of any two disks, relative to the sum of their radii
 // (>= 1: none overlaps), through the periodic images when asked.
 double closest_relative_distance(const std::vector<Disk>& disks, const pb::BoxParams& box) {
@@ -140,10 +148,7 @@ TEST_CASE("generator: a larger disk than the cells were made for is still seen")
 }
 
 TEST_CASE("generator: Maxwellian velocities have zero momentum and the asked mean speed") {
-    pb::Scene scene;
-    scene.particles.velocity_distribution = pb::VelocityDistribution::Maxwell;
-    scene.particles.max_speed = 0.37;
-    scene.particles.max_omega = 2.0;
+    const pb::Scene scene = motion_scene(pb::VelocityDistribution::Maxwell, 0.37, 2.0);
     pb::ParticleGenerator generator(scene, 11);
     std::vector<double> masses;
     for (int i = 0; i < 400; ++i) masses.push_back(1e-3 * (1.0 + (i % 7)));
@@ -170,10 +175,7 @@ TEST_CASE("generator: Maxwellian velocities have zero momentum and the asked mea
 }
 
 TEST_CASE("generator: uniform velocities are within the asked speed and spin") {
-    pb::Scene scene;
-    scene.particles.velocity_distribution = pb::VelocityDistribution::Uniform;
-    scene.particles.max_speed = 0.2;
-    scene.particles.max_omega = 0.5;
+    const pb::Scene scene = motion_scene(pb::VelocityDistribution::Uniform, 0.2, 0.5);
     pb::ParticleGenerator generator(scene, 5);
     const auto motions = generator.draw_motions(std::vector<double>(300, 1e-3));
     double fastest = 0.0;
