@@ -16,10 +16,14 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Densest packing of equal disks in the plane (hexagonal): pi / (2 sqrt 3).
 constexpr double kMaxAreaFraction = 0.9069;
-}  // namespace
 
-void validate_with_origins(const Scene& s, const Origins& o) {
-    // every key on its own
+// "0.8 m x 0.8 m", for messages.
+std::string box_text(const BoxParams& box) {
+    return format_rounded(box.width) + " m x " + format_rounded(box.height) + " m";
+}
+
+// Every key on its own: finite, in its range, a known name.
+void check_each_key(const Scene& s, const Origins& o) {
     for (const auto& spec : key_table()) {
         const Value v = spec.get(s);
         const std::string where = o.at(spec.key);
@@ -53,59 +57,63 @@ void validate_with_origins(const Scene& s, const Origins& o) {
             case Kind::String: break;
         }
     }
+}
 
+// Generated particles: their size spread and that they fit in the box; and
+// that the run ends.
+void check_generated_particles(const Scene& s, const Origins& o) {
     const auto& box = s.box;
     const auto& pp = s.particles;
-    const std::string box_text = format_rounded(box.width) + " m x " + format_rounded(box.height) + " m";
-
-    // generated particles: size spread, fit in the box
     const bool spread = pp.radius_min > 0.0 || pp.radius_max > 0.0;
     if (spread && !(pp.radius_min > 0.0 && pp.radius_max > 0.0)) {
         const std::string given = pp.radius_min > 0.0 ? "particles.radius_min" : "particles.radius_max";
-        fail(o.at_any({given.c_str()}), given + " is given without " +
-                              (pp.radius_min > 0.0 ? "particles.radius_max" : "particles.radius_min") +
-                              ": accepted both > 0 (a uniform spread of radii) or neither");
+        const std::string missing = pp.radius_min > 0.0 ? "particles.radius_max" : "particles.radius_min";
+        fail(o.at_any({given.c_str()}),
+             given + " is given without " + missing + ": accepted both > 0 (a uniform spread of radii) or neither");
     }
     // a run must end: at most 1e12 steps (a year of a fast machine)
-    if (s.run.t_max / s.integrator.dt > 1e12)
-        fail(o.at_any({"run.t_max", "integrator.dt"}), "run.t_max / integrator.dt = " +
-                                                           format_number(s.run.t_max / s.integrator.dt) +
-                                                           " steps: accepted at most 1e12");
+    const double steps = s.run.t_max / s.integrator.dt;
+    if (steps > 1e12)
+        fail(o.at_any({"run.t_max", "integrator.dt"}),
+             "run.t_max / integrator.dt = " + format_number(steps) + " steps: accepted at most 1e12");
     if (spread && pp.radius_min > pp.radius_max)
-        fail(o.at_any({"particles.radius_min", "particles.radius_max"}), "particles.radius_min = " + format_number(pp.radius_min) +
-                                               " is larger than particles.radius_max = " +
-                                               format_number(pp.radius_max) + ": accepted radius_min <= radius_max");
-    if (s.explicit_particles.empty()) {
-        const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
-        const double r = spread ? pp.radius_max : pp.radius;
-        if (2.0 * r > box.width || 2.0 * r > box.height)
-            fail(o.at_any({rkey.c_str(), "box.width", "box.height"}), rkey + " = " + format_number(r) + " does not fit in the box (" + box_text +
-                                 "): accepted 2 r <= box.width and 2 r <= box.height");
-        const double r_small = spread ? pp.radius_min : pp.radius;
-        const double fraction = pp.count * kPi * r_small * r_small / (box.width * box.height);
-        if (fraction > kMaxAreaFraction)
-            fail(o.at_any({"particles.count", "particles.radius", "particles.radius_min", "box.width", "box.height"}),
-                 "particles.count = " + std::to_string(pp.count) + " particles of radius " +
-                                              format_number(r_small) + " m cannot fit in the box (" + box_text +
-                                              "): area fraction " + format_rounded(fraction) +
-                                              ", accepted at most " + format_number(kMaxAreaFraction) +
-                                              " (densest packing)");
-    }
+        fail(o.at_any({"particles.radius_min", "particles.radius_max"}),
+             "particles.radius_min = " + format_number(pp.radius_min) + " is larger than particles.radius_max = " +
+                 format_number(pp.radius_max) + ": accepted radius_min <= radius_max");
+    if (!s.explicit_particles.empty()) return;
+    const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
+    const double r = spread ? pp.radius_max : pp.radius;
+    if (2.0 * r > box.width || 2.0 * r > box.height)
+        fail(o.at_any({rkey.c_str(), "box.width", "box.height"}),
+             rkey + " = " + format_number(r) + " does not fit in the box (" + box_text(box) +
+                 "): accepted 2 r <= box.width and 2 r <= box.height");
+    const double r_small = spread ? pp.radius_min : pp.radius;
+    const double fraction = pp.count * kPi * r_small * r_small / (box.width * box.height);
+    if (fraction > kMaxAreaFraction)
+        fail(o.at_any({"particles.count", "particles.radius", "particles.radius_min", "box.width", "box.height"}),
+             "particles.count = " + std::to_string(pp.count) + " particles of radius " + format_number(r_small) +
+                 " m cannot fit in the box (" + box_text(box) + "): area fraction " + format_rounded(fraction) +
+                 ", accepted at most " + format_number(kMaxAreaFraction) + " (densest packing)");
+}
 
-    // fluid forces need the fluid properties they use
+// Fluid forces need the fluid properties they use; event-driven stepping
+// needs free flight (constant acceleration) between events.
+void check_forces(const Scene& s, const Origins& o) {
     const auto& fl = s.fluid;
     if (fl.drag != DragModel::Off && !(fl.density > 0.0))
-        fail(o.at_any({"fluid.drag", "fluid.density", "fluid.preset"}), std::string("fluid.drag = \"") + to_string(fl.drag) +
-                                     "\" needs a fluid, but fluid.density is 0: set fluid.preset or fluid.density "
-                                     "(or fluid.drag = \"off\")");
+        fail(o.at_any({"fluid.drag", "fluid.density", "fluid.preset"}),
+             std::string("fluid.drag = \"") + to_string(fl.drag) +
+                 "\" needs a fluid, but fluid.density is 0: set fluid.preset or fluid.density "
+                 "(or fluid.drag = \"off\")");
     if (fl.drag == DragModel::SchillerNaumann && !(fl.viscosity > 0.0))
-        fail(o.at_any({"fluid.drag", "fluid.viscosity", "fluid.preset"}), "fluid.drag = \"schiller-naumann\" needs a viscosity, but fluid.viscosity is 0: "
-                                 "set fluid.preset or fluid.viscosity (or use \"quadratic\")");
+        fail(o.at_any({"fluid.drag", "fluid.viscosity", "fluid.preset"}),
+             "fluid.drag = \"schiller-naumann\" needs a viscosity, but fluid.viscosity is 0: "
+             "set fluid.preset or fluid.viscosity (or use \"quadratic\")");
     if (fl.spin_drag && !(fl.viscosity > 0.0))
-        fail(o.at_any({"fluid.spin_drag", "fluid.viscosity", "fluid.preset"}), "fluid.spin_drag = true needs a viscosity, but fluid.viscosity is 0: set "
-                                      "fluid.preset or fluid.viscosity (or fluid.spin_drag = false)");
+        fail(o.at_any({"fluid.spin_drag", "fluid.viscosity", "fluid.preset"}),
+             "fluid.spin_drag = true needs a viscosity, but fluid.viscosity is 0: set "
+             "fluid.preset or fluid.viscosity (or fluid.spin_drag = false)");
 
-    // event-driven stepping needs free flight (constant acceleration) between events
     if (s.integrator.method == Integrator::EventDriven) {
         std::vector<std::string> on;
         if (fl.drag != DragModel::Off) on.push_back("fluid.drag");
@@ -120,8 +128,12 @@ void validate_with_origins(const Scene& s, const Origins& o) {
                      " on): accepted " + join(others, " | ") + ", or turn them off");
         }
     }
+}
 
-    // explicit particles: finite, positive sizes, inside the box, no overlaps
+// Explicit particles: finite, positive sizes, inside the box, no overlaps.
+void check_explicit_particles(const Scene& s, const Origins& o) {
+    const auto& box = s.box;
+    const auto& pp = s.particles;
     const auto& ps = s.explicit_particles;
     // a --set of the box is the likely culprit if an entry does not fit
     const bool box_overridden = !o.override_of("box.width").empty() || !o.override_of("box.height").empty() ||
@@ -151,14 +163,14 @@ void validate_with_origins(const Scene& s, const Origins& o) {
                                format_number(r);
         if (box.boundary == Boundary::Walls) {
             if (p.x < r || p.x > box.width - r || p.y < r || p.y > box.height - r)
-                fail(where, at + " is not inside the box (" + box_text +
+                fail(where, at + " is not inside the box (" + box_text(box) +
                                 "): accepted r <= x <= box.width - r and r <= y <= box.height - r");
         } else {
             if (p.x < 0.0 || p.x >= box.width || p.y < 0.0 || p.y >= box.height)
-                fail(where, at + " is not inside the box (" + box_text +
+                fail(where, at + " is not inside the box (" + box_text(box) +
                                 "): accepted 0 <= x < box.width and 0 <= y < box.height (periodic)");
             if (2.0 * r > box.width || 2.0 * r > box.height)
-                fail(where, at + " does not fit in the box (" + box_text +
+                fail(where, at + " does not fit in the box (" + box_text(box) +
                                 "): accepted 2 r <= box.width and 2 r <= box.height");
         }
     }
@@ -177,6 +189,15 @@ void validate_with_origins(const Scene& s, const Origins& o) {
                                          format_rounded(contact) + " m (accepted: no overlap)");
         }
     }
+}
+
+}  // namespace
+
+void validate_with_origins(const Scene& s, const Origins& o) {
+    check_each_key(s, o);
+    check_generated_particles(s, o);
+    check_forces(s, o);
+    check_explicit_particles(s, o);
 }
 
 }  // namespace scene_detail
