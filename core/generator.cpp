@@ -163,6 +163,19 @@ std::optional<Vec2> ParticleGenerator::place_in_region(const Region& region, dou
     return std::nullopt;
 }
 
+ParticleGenerator::Placed ParticleGenerator::place_particles(const Region& region, std::size_t count,
+                                                             Occupancy& occupied, long max_tries) {
+    Placed out;
+    while (out.centres.size() < count) {
+        const double r = draw_radius();
+        const std::optional<Vec2> centre = place_in_region(region, r, occupied, max_tries);
+        if (!centre) break;
+        out.centres.push_back(*centre);
+        out.radii.push_back(r);
+    }
+    return out;
+}
+
 std::vector<Motion> ParticleGenerator::draw_motions(const std::vector<double>& masses) {
     const auto& pp = particles_;
     const std::size_t n = masses.size();

@@ -87,6 +87,15 @@ public:
     std::optional<Vec2> place_in_region(const Region& region, double radius, Occupancy& occupied,
                                         long max_tries = kDefaultPlacementTries);
 
+    // Up to `count` new particles in `region`: for each a radius, then its
+    // place; stops at the first that finds no place (fewer come back).
+    struct Placed {
+        std::vector<Vec2> centres;  // m
+        std::vector<double> radii;  // m
+    };
+    Placed place_particles(const Region& region, std::size_t count, Occupancy& occupied,
+                           long max_tries = kDefaultPlacementTries);
+
     // Velocities and spins of a batch of new particles of these masses (kg).
     // uniform: speed uniform in [0, max_speed] at a uniform angle; maxwell:
     // Gaussian components, then (2 or more particles) the batch's momentum

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 namespace pb::gui {
@@ -94,28 +93,19 @@ CountChange set_particle_count(Simulation& sim, std::size_t target, Rng& rng) {
         for (double r : s.radius) max_r = std::max(max_r, r);
         Occupancy occupied(scene.box, max_r, target);
         occupied.add_all(s);
-        const Region box = whole_box(scene.box);
         // fewer tries than a scene start: the window must not stall on a full box
         constexpr long kTries = 4000;
-        std::vector<Vec2> centres;
-        std::vector<double> radii, masses;
-        while (s.size() + centres.size() < target) {
-            const double r = generator.draw_radius();
-            const std::optional<Vec2> centre = generator.place_in_region(box, r, occupied, kTries);
-            if (!centre) {
-                change.fitted = false;
-                break;
-            }
-            centres.push_back(*centre);
-            radii.push_back(r);
-            masses.push_back(particle_mass(scene, r, pp.density));
-        }
+        const auto placed = generator.place_particles(whole_box(scene.box), target - s.size(), occupied, kTries);
+        change.fitted = s.size() + placed.centres.size() == target;
+        std::vector<double> masses;
+        for (double r : placed.radii) masses.push_back(particle_mass(scene, r, pp.density));
         // the new ones move as a scene's generated particles start
         const std::vector<Motion> motions = generator.draw_motions(masses);
         // State::add numbers the new particle by size: ids stay 0..N-1 because
         // removals always take the highest ids
-        for (std::size_t k = 0; k < centres.size(); ++k)
-            s.add(centres[k], motions[k].velocity, radii[k], masses[k], scene.inertia_factor(), 0.0, motions[k].omega);
+        for (std::size_t k = 0; k < masses.size(); ++k)
+            s.add(placed.centres[k], motions[k].velocity, placed.radii[k], masses[k], scene.inertia_factor(), 0.0,
+                  motions[k].omega);
         rng = generator.rng();
     }
     change.after = s.size();

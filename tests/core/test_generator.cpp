@@ -122,6 +122,19 @@ TEST_CASE("generator: a region too small or too full is a clear failure") {
         CHECK_FALSE(generator.place_in_region(cell, 0.05, occupied, 100).has_value());
         CHECK(occupied.size() == 1);
     }
+    SUBCASE("a batch stops at the first particle without a place: the count says how many fitted") {
+        pb::Scene large = scene;
+        large.particles.radius = 0.05;
+        pb::ParticleGenerator large_generator(large, 3);
+        const pb::Region cell{Vec2(0.0, 0.0), Vec2(0.1, 0.1)};  // room for one of r = 0.05
+        const auto placed = large_generator.place_particles(cell, 5, occupied, 2000);
+        CHECK(placed.centres.size() == 1);
+        CHECK(placed.radii.size() == 1);
+        CHECK(occupied.size() == 1);
+        const auto more = large_generator.place_particles(pb::whole_box(scene.box), 20, occupied);
+        CHECK(more.centres.size() == 20);
+        CHECK(occupied.size() == 21);
+    }
     SUBCASE("make_initial_state names the layout that did not fit") {
         pb::Scene full = scene;
         full.source = "full.toml";
