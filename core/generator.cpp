@@ -136,7 +136,10 @@ ParticleGenerator::ParticleGenerator(const Scene& scene, std::uint64_t seed)
     : ParticleGenerator(scene, Rng(seed)) {}
 
 ParticleGenerator::ParticleGenerator(const Scene& scene, const Rng& rng)
-    : box_(scene.box), particles_(scene.particles), rng_(rng) {}
+    : ParticleGenerator(scene.box, scene.particles, rng) {}
+
+ParticleGenerator::ParticleGenerator(const BoxParams& box, const ParticleParams& particles, const Rng& rng)
+    : box_(box), particles_(particles), rng_(rng) {}
 
 double ParticleGenerator::draw_radius() {
     const auto& pp = particles_;

@@ -73,6 +73,9 @@ public:
     // Continuing a random-number stream (kept by the caller, or restored
     // from a checkpoint).
     ParticleGenerator(const Scene& scene, const Rng& rng);
+    // From explicit parameters: a population other than the scene's
+    // [particles] table (a group's sizes and speeds) in the scene's box.
+    ParticleGenerator(const BoxParams& box, const ParticleParams& particles, const Rng& rng);
 
     // A radius: uniform in [radius_min, radius_max] when both are given (one
     // draw), else particles.radius (no draw).

@@ -205,8 +205,7 @@ TEST_CASE("generator: the same seed gives the same particles, another seed other
     scene.particles.radius_min = 0.01;
     scene.particles.radius_max = 0.02;
     scene.particles.velocity_distribution = pb::VelocityDistribution::Maxwell;
-    auto draw = [&](std::uint64_t seed) {
-        pb::ParticleGenerator generator(scene, seed);
+    auto draw = [&](pb::ParticleGenerator generator) {
         pb::Occupancy occupied(scene.box, 0.02, 50);
         std::vector<double> values, masses;
         for (int i = 0; i < 50; ++i) {
@@ -219,8 +218,10 @@ TEST_CASE("generator: the same seed gives the same particles, another seed other
             values.insert(values.end(), {m.velocity.x(), m.velocity.y(), m.omega});
         return values;
     };
-    CHECK(draw(9) == draw(9));
-    CHECK(draw(9) != draw(10));
+    const auto nine = draw(pb::ParticleGenerator(scene, 9));
+    CHECK(draw(pb::ParticleGenerator(scene, 9)) == nine);
+    CHECK(draw(pb::ParticleGenerator(scene.box, scene.particles, pb::Rng(9))) == nine);
+    CHECK(draw(pb::ParticleGenerator(scene, 10)) != nine);
 }
 
 TEST_CASE("generator: a saved random-number state continues the same sequence") {
