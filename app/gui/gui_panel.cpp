@@ -70,6 +70,15 @@ bool enum_combo(const char* label, E* value) {
     return changed;
 }
 
+// A window fixed at R, without title or decorations; `extra` adds flags.
+void begin_fixed_window(const char* name, const Rect& R, ImGuiWindowFlags extra) {
+    ImGui::SetNextWindowPos(ImVec2(R.x0, R.y0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(R.w(), R.h()), ImGuiCond_Always);
+    ImGui::Begin(name, nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoBringToFrontOnFocus | extra);
+}
+
 void help_marker(const char* text) {
     ImGui::SameLine();
     ImGui::TextDisabled("(?)");
@@ -91,15 +100,25 @@ bool GuiApp::apply_scene(const Scene& edited, const std::string& key, const std:
     error_.clear();
     sim_->set_scene(edited);
     log_.event("set", "\"key\":" + json_string(key) + ",\"value\":" + value_json);
+    mark_change(mark_label);
+    return true;
+}
+
+void GuiApp::scene_slider(const char* label, double* value, double lo, double hi, const char* format,
+                          bool log_scale, const char* key, const char* mark, const char* mark_format) {
+    if (slider_double(label, value, lo, hi, format, log_scale))
+        apply_scene(edit_, key, json_short(*value), std::string(mark) + " = " + num(*value, mark_format));
+    log_widget(key);
+}
+
+void GuiApp::mark_change(const std::string& label) {
     // one plot mark per burst of edits (a slider drag makes many)
     const auto now = Clock::now();
-    const double t = sim_->state().time;
     if (history_.marks.empty() || now - last_change_ > std::chrono::milliseconds(700))
-        history_.marks.push_back({t, mark_label});
+        history_.marks.push_back({sim_->state().time, label});
     else
-        history_.marks.back().label = mark_label;
+        history_.marks.back().label = label;
     last_change_ = now;
-    return true;
 }
 
 void GuiApp::set_count(long n, const char* source) {
@@ -123,12 +142,7 @@ void GuiApp::set_count(long n, const char* source) {
     if (c.after != c.before) {
         log_.event("count", "\"from\":" + std::to_string(c.before) + ",\"to\":" + std::to_string(c.after) +
                                 ",\"requested\":" + std::to_string(n) + ",\"source\":" + json_string(source));
-        const auto now = Clock::now();
-        if (history_.marks.empty() || now - last_change_ > std::chrono::milliseconds(700))
-            history_.marks.push_back({sim_->state().time, "N = " + std::to_string(c.after)});
-        else
-            history_.marks.back().label = "N = " + std::to_string(c.after);
-        last_change_ = now;
+        mark_change("N = " + std::to_string(c.after));
     }
 }
 
@@ -145,7 +159,7 @@ void GuiApp::reset(const char* why) {
         return;
     }
     error_.clear();
-    count_rng_ = Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL);
+    count_rng_ = count_rng_for(scene);
     restart_tracking();
     log_.set_clock(frame_, sim_->state().time);
     log_.event("reset", "\"why\":" + json_string(why) + ",\"particles\":" + std::to_string(sim_->state().size()));
@@ -165,7 +179,7 @@ bool GuiApp::load_new_scene(const std::string& name_or_path) {
     scene_ref_ = name_or_path;
     edit_ = scene;
     seed_input_ = static_cast<int>(scene.particles.seed);
-    count_rng_ = Rng(scene.particles.seed ^ 0x9e3779b97f4a7c15ULL);
+    count_rng_ = count_rng_for(scene);
     gravity_g_ = scene.forces.gravity.norm() > 0 ? scene.forces.gravity.norm() : 9.81;
     restart_tracking();
     SDL_SetWindowTitle(window_, ("particlebox - " + scene.name).c_str());
@@ -215,12 +229,7 @@ void GuiApp::build_ui() {
 }
 
 void GuiApp::build_panel() {
-    const Rect& P = layout_.panel;
-    ImGui::SetNextWindowPos(ImVec2(P.x0, P.y0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(P.w(), P.h()), ImGuiCond_Always);
-    ImGui::Begin("Controls", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoBringToFrontOnFocus);
+    begin_fixed_window("Controls", layout_.panel, ImGuiWindowFlags_None);
     ImGui::PushItemWidth(-ImGui::GetFontSize() * 7.5f);
     const bool test = opt_.panel_layout == "test";
     const ImGuiCond open_cond = test ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
@@ -267,22 +276,13 @@ void GuiApp::build_panel() {
     Scene& e = edit_;
     ImGui::SetNextItemOpen(true, open_cond);
     if (ImGui::CollapsingHeader("Collisions")) {
-        if (slider_double("restitution e", &e.collision.restitution, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.restitution", json_short(e.collision.restitution),
-                        "e = " + num(e.collision.restitution, "%.2f"));
-        log_widget("collision.restitution");
-        if (slider_double("friction f", &e.collision.friction, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.friction", json_short(e.collision.friction),
-                        "f = " + num(e.collision.friction, "%.2f"));
-        log_widget("collision.friction");
-        if (slider_double("wall e", &e.collision.wall_restitution, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.wall_restitution", json_short(e.collision.wall_restitution),
-                        "wall e = " + num(e.collision.wall_restitution, "%.2f"));
-        log_widget("collision.wall_restitution");
-        if (slider_double("wall f", &e.collision.wall_friction, 0.0, 1.0, "%.3f", false))
-            apply_scene(e, "collision.wall_friction", json_short(e.collision.wall_friction),
-                        "wall f = " + num(e.collision.wall_friction, "%.2f"));
-        log_widget("collision.wall_friction");
+        scene_slider("restitution e", &e.collision.restitution, 0.0, 1.0, "%.3f", false,
+                     "collision.restitution", "e", "%.2f");
+        scene_slider("friction f", &e.collision.friction, 0.0, 1.0, "%.3f", false, "collision.friction", "f", "%.2f");
+        scene_slider("wall e", &e.collision.wall_restitution, 0.0, 1.0, "%.3f", false,
+                     "collision.wall_restitution", "wall e", "%.2f");
+        scene_slider("wall f", &e.collision.wall_friction, 0.0, 1.0, "%.3f", false,
+                     "collision.wall_friction", "wall f", "%.2f");
     }
 
     ImGui::SetNextItemOpen(true, open_cond);
@@ -320,12 +320,10 @@ void GuiApp::build_panel() {
             ImGui::EndCombo();
         }
         log_widget("fluid.preset");
-        if (slider_double("density rho", &e.fluid.density, 0.0, 10000.0, "%.4g kg/m3", true))
-            apply_scene(e, "fluid.density", json_short(e.fluid.density), "rho = " + num(e.fluid.density, "%.3g"));
-        log_widget("fluid.density");
-        if (slider_double("viscosity mu", &e.fluid.viscosity, 0.0, 20.0, "%.3e Pa s", true))
-            apply_scene(e, "fluid.viscosity", json_short(e.fluid.viscosity), "mu = " + num(e.fluid.viscosity, "%.3g"));
-        log_widget("fluid.viscosity");
+        scene_slider("density rho", &e.fluid.density, 0.0, 10000.0, "%.4g kg/m3", true,
+                     "fluid.density", "rho", "%.3g");
+        scene_slider("viscosity mu", &e.fluid.viscosity, 0.0, 20.0, "%.3e Pa s", true,
+                     "fluid.viscosity", "mu", "%.3g");
         if (enum_combo("drag", &e.fluid.drag))
             apply_scene(e, "fluid.drag", json_string(to_string(e.fluid.drag)), std::string("drag ") + to_string(e.fluid.drag));
         log_widget("fluid.drag");
@@ -372,9 +370,7 @@ void GuiApp::build_panel() {
 
     ImGui::SetNextItemOpen(true, open_cond);
     if (ImGui::CollapsingHeader("Time step")) {
-        if (slider_double("dt", &e.integrator.dt, 1e-6, 1e-2, "%.2e s", true))
-            apply_scene(e, "integrator.dt", json_short(e.integrator.dt), "dt = " + num(e.integrator.dt, "%.2g"));
-        log_widget("integrator.dt");
+        scene_slider("dt", &e.integrator.dt, 1e-6, 1e-2, "%.2e s", true, "integrator.dt", "dt", "%.2g");
         if (ImGui::SliderInt("substeps", &e.integrator.substeps, 1, 50, "%d", ImGuiSliderFlags_AlwaysClamp))
             apply_scene(e, "integrator.substeps", std::to_string(e.integrator.substeps),
                         "substeps " + std::to_string(e.integrator.substeps));
@@ -417,14 +413,8 @@ void GuiApp::build_panel() {
 }
 
 void GuiApp::build_plots() {
-    const Rect& R = layout_.plots;
-    ImGui::SetNextWindowPos(ImVec2(R.x0, R.y0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(R.w(), R.h()), ImGuiCond_Always);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(6, 6));
-    ImGui::Begin("Plots", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar |
-                     ImGuiWindowFlags_NoBringToFrontOnFocus);
+    begin_fixed_window("Plots", layout_.plots, ImGuiWindowFlags_NoScrollbar);
     ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8);
     history_choice_ = std::clamp(history_choice_, 0, kHistoryCount - 1);
     if (ImGui::BeginCombo("history", kHistory[history_choice_].label)) {
@@ -497,15 +487,9 @@ void GuiApp::build_plots() {
 }
 
 void GuiApp::build_status() {
-    const Rect& R = layout_.status;
-    ImGui::SetNextWindowPos(ImVec2(R.x0, R.y0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(R.w(), R.h()), ImGuiCond_Always);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(10, 5));
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(8, 3));
-    ImGui::Begin("Status", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar |
-                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoInputs);
+    begin_fixed_window("Status", layout_.status, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoInputs);
     const State& s = sim_->state();
     const auto& c = sim_->counters();
     const double u = mean_speed(s);
