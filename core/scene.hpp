@@ -19,7 +19,7 @@ struct SceneError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-enum class Boundary { Walls, Periodic };
+enum class Boundary { Walls, Periodic, LeesEdwards };  // the default kind of every side
 enum class WallModel { Crowe, Report };        // Report: the seed's rule (physics.md 3.3)
 enum class Shape { Sphere, Disk };             // I = 2/5 m r^2 | 1/2 m r^2
 enum class Layout { Grid, Random };
@@ -40,11 +40,59 @@ struct ExplicitParticle {
     double mass = 0.0;              // kg (0: from density and shape)
 };
 
+// One side of the box ([box.floor], [box.ceiling], [box.left], [box.right]):
+// what a particle meets there (physics.md 10.2, 10.4).
+enum class SideKind { Wall, Open, Periodic };  // open: a centre that crosses it leaves (counted)
+struct SideParams {
+    SideKind kind = SideKind::Wall;          // box.boundary sets the default of every side
+    std::optional<double> restitution;       // e_w; empty: collision.wall_restitution
+    std::optional<double> friction;          // f_w; empty: collision.wall_friction
+    double surface_speed = 0.0;              // m/s along the side's t0 (physics.md 3.1 table): belt, shear plate
+    double amplitude = 0.0;                  // m, sinusoidal motion along the side's normal
+    double frequency = 0.0;                  // Hz
+};
+
 struct BoxParams {
     double width = 0.8;   // m
     double height = 0.8;  // m
     Boundary boundary = Boundary::Walls;
     WallModel wall_model = WallModel::Crowe;
+    double shear_rate = 0.0;  // 1/s, lees-edwards: the image above moves at +shear_rate * height
+    // The four sides, in BoxSide order (left, right, floor, ceiling).
+    SideParams left, right, floor, ceiling;
+};
+
+// One [[wall]] obstacle (physics.md 10.1, 10.2): a segment, an open chain or a
+// closed polygon of segments, optionally thick (a capsule of radius thickness).
+enum class WallShape { Segment, Polyline, Polygon };
+struct WallParams {
+    WallShape kind = WallShape::Segment;
+    std::vector<Vec2> points;                // m: segment a, b; polyline / polygon vertices
+    double thickness = 0.0;                  // m
+    std::optional<double> restitution;       // empty: collision.wall_restitution
+    std::optional<double> friction;          // empty: collision.wall_friction
+    Vec2 velocity = Vec2::Zero();            // m/s, translation
+    double surface_speed = 0.0;              // m/s along each segment, from its first point to its second
+    Vec2 amplitude = Vec2::Zero();           // m, sinusoidal displacement amplitude * sin(2 pi f t)
+    double frequency = 0.0;                  // Hz
+};
+
+// One [[outlet]]: particles whose centre crosses the segment a -> b leave.
+struct OutletParams {
+    Vec2 a = Vec2::Zero(), b = Vec2::Zero();  // m
+    std::string reinsert;                     // name of an inlet the particle re-enters at ("": none)
+};
+
+// One [[inlet]]: new particles appear in a region, never overlapping.
+struct InletParams {
+    std::string name;
+    Vec2 region_lo = Vec2::Zero(), region_hi = Vec2::Zero();  // m: region = [x0, y0, x1, y1]
+    double rate = 0.0;                        // particles per second (0: only re-inserted ones)
+    long count = 0;                           // total to insert (0: no limit)
+    double t_start = 0.0;                     // s
+    double t_stop = 1e300;                    // s
+    Vec2 velocity = Vec2::Zero();             // m/s
+    std::string group;                        // whose sizes and material ("": [particles])
 };
 
 struct ParticleParams {
@@ -120,6 +168,9 @@ struct Scene {
     BoxParams box;
     ParticleParams particles;
     std::vector<ExplicitParticle> explicit_particles;  // [[particle]]: replaces generated ones
+    std::vector<WallParams> walls;      // [[wall]] obstacles
+    std::vector<OutletParams> outlets;  // [[outlet]]
+    std::vector<InletParams> inlets;    // [[inlet]]
     CollisionParams collision;
     FluidParams fluid;
     ForceParams forces;
