@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 namespace pb {
 
 namespace {
 
-constexpr const char* kMagic = "particlebox-checkpoint 1";
+constexpr const char* kMagic = "particlebox-checkpoint 2";
+constexpr const char* kMagicPrefix = "particlebox-checkpoint ";
 
 std::string hex(double v) { return hex_double(v); }
 
@@ -69,12 +71,12 @@ private:
 }  // namespace
 
 std::string checkpoint_to_text(const Simulation& sim, const RunProgress& progress, std::int64_t timeseries_bytes) {
-    const State& s = sim.stored_state();
+    const State& s = sim.state();
     const Counters& c = sim.counters();
     const auto& t = progress.tracker;
     std::ostringstream out;
     out << kMagic << "\n";
-    out << "time " << hex(s.time) << " " << s.steps << " " << hex(sim.angle_time()) << "\n";
+    out << "time " << hex(s.time) << " " << s.steps << " " << hex(s.angle_time) << "\n";
     out << "counters " << c.collisions << " " << c.wall_hits << " " << hex(c.max_overlap) << " "
         << hex(c.interval_max_overlap) << " " << c.fast_steps << "\n";
     out << "tracker " << hex(t.threshold) << " " << hex(t.u_initial) << " " << hex(t.t_prev) << " "
@@ -84,24 +86,54 @@ std::string checkpoint_to_text(const Simulation& sim, const RunProgress& progres
     out << "report_contacts " << sim.report_contacts().size();
     for (auto key : sim.report_contacts()) out << " " << key;
     out << "\n";
+    out << "inlet_rng " << sim.inlet_rng().size();
+    for (auto word : sim.inlet_rng()) out << " " << word;
+    out << "\n";
     out << "particles " << s.size() << "\n";
     for (std::size_t i = 0; i < s.size(); ++i)
         out << "p " << s.id[i] << " " << hex(s.position[i].x()) << " " << hex(s.position[i].y()) << " "
             << hex(s.velocity[i].x()) << " " << hex(s.velocity[i].y()) << " " << hex(s.angle[i]) << " "
             << hex(s.omega[i]) << " " << hex(s.radius[i]) << " " << hex(s.mass[i]) << " " << hex(s.inertia[i])
             << "\n";
+    const EventDrivenState* ed = sim.event_driven_state();
+    out << "event_driven " << (ed ? 1 : 0) << "\n";
+    if (ed) {
+        const EventDrivenStats& st = ed->stats;
+        out << "ed_time " << hex(ed->now) << "\n";
+        out << "ed_stats " << st.collisions << " " << st.wall_hits << " " << st.cell_crossings << " " << st.rests << " "
+            << st.elastic_tc << " " << st.stale << " " << st.repredictions << "\n";
+        // per particle: local time, rest mask, last impact, velocity changes, predictions, cell, next, prev
+        out << "ed_particles " << ed->t_local.size() << "\n";
+        for (std::size_t i = 0; i < ed->t_local.size(); ++i)
+            out << "e " << hex(ed->t_local[i]) << " " << unsigned(ed->rest[i]) << " " << hex(ed->last_collision[i])
+                << " " << ed->count[i] << " " << ed->seq[i] << " " << ed->cell[i] << " " << ed->next[i] << " "
+                << ed->prev[i] << "\n";
+        out << "ed_cells " << ed->head.size();
+        for (std::int32_t h : ed->head) out << " " << h;
+        out << "\n";
+        // the queue in heap order: time, owner, partner/wall/direction, seq, partner count, type
+        out << "ed_heap " << ed->heap.size() << "\n";
+        for (const EventDrivenEvent& e : ed->heap)
+            out << "q " << hex(e.t) << " " << e.i << " " << e.j << " " << e.seq << " " << e.cj << " " << int(e.type)
+                << "\n";
+    }
     out << "end\n";
     return out.str();
 }
 
 Checkpoint checkpoint_from_text(const std::string& text, const std::string& source) {
-    if (text.rfind(kMagic, 0) != 0) throw SceneError(source + ": not a particlebox checkpoint");
+    if (text.rfind(kMagicPrefix, 0) != 0) throw SceneError(source + ": not a particlebox checkpoint");
+    const std::string first_line = text.substr(0, text.find('\n'));
+    if (first_line != kMagic)
+        throw SceneError(source + ": '" + first_line + "' is a checkpoint of another version of particlebox (this one reads '" +
+                         kMagic + "'); run the scene again from the start");
     Reader r(text.substr(text.find('\n') + 1), source);
     Checkpoint cp;
     r.line("time");
     cp.state.time = r.real();
     cp.state.steps = r.integer();
-    cp.angle_time = r.real();
+    cp.state.angle_time = r.real();
+    if (!(cp.state.angle_time <= cp.state.time)) r.fail("has angles for a time after its own");
     r.line("counters");
     cp.counters.collisions = r.integer();
     cp.counters.wall_hits = r.integer();
@@ -124,7 +156,12 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
     cp.timeseries_bytes = r.integer();
     r.line("report_contacts");
     const auto contacts = r.integer();
+    if (contacts < 0) r.fail("has a negative count");
     for (std::int64_t k = 0; k < contacts; ++k) cp.report_contacts.push_back(r.unsigned_integer());
+    r.line("inlet_rng");
+    const auto words = r.integer();
+    if (words < 0) r.fail("has a negative count");
+    for (std::int64_t k = 0; k < words; ++k) cp.inlet_rng.push_back(r.unsigned_integer());
     r.line("particles");
     const auto n = r.integer();
     if (n < 1) r.fail("has no particles");
@@ -140,12 +177,82 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
         s.inv_inertia.back() = 1.0 / inertia;
         s.id.back() = id;
     }
+    r.line("event_driven");
+    if (r.integer() != 0) {
+        EventDrivenState ed;
+        r.line("ed_time");
+        ed.now = r.real();
+        r.line("ed_stats");
+        EventDrivenStats& st = ed.stats;
+        st.collisions = r.integer();
+        st.wall_hits = r.integer();
+        st.cell_crossings = r.integer();
+        st.rests = r.integer();
+        st.elastic_tc = r.integer();
+        st.stale = r.integer();
+        st.repredictions = r.integer();
+        r.line("ed_particles");
+        if (r.integer() != n) r.fail("has event-driven data for another number of particles");
+        auto u32 = [&]() {
+            const std::uint64_t v = r.unsigned_integer();
+            if (v > 0xffffffffu) r.fail("has a counter out of range");
+            return static_cast<std::uint32_t>(v);
+        };
+        auto i32 = [&]() {
+            const std::int64_t v = r.integer();
+            if (v < -1 || v > 0x7fffffff) r.fail("has an index out of range");
+            return static_cast<std::int32_t>(v);
+        };
+        for (std::int64_t k = 0; k < n; ++k) {
+            r.line("e");
+            ed.t_local.push_back(r.real());
+            const std::uint64_t rest = r.unsigned_integer();
+            if (rest > 0xff) r.fail("has a rest mask out of range");
+            ed.rest.push_back(static_cast<unsigned char>(rest));
+            ed.last_collision.push_back(r.real());
+            ed.count.push_back(u32());
+            ed.seq.push_back(u32());
+            ed.cell.push_back(i32());
+            ed.next.push_back(i32());
+            ed.prev.push_back(i32());
+        }
+        r.line("ed_cells");
+        const auto cells = r.integer();
+        if (cells < 1) r.fail("has no cells");
+        for (std::int64_t k = 0; k < cells; ++k) ed.head.push_back(i32());
+        r.line("ed_heap");
+        const auto events = r.integer();
+        if (events < 0) r.fail("has a negative count");
+        for (std::int64_t k = 0; k < events; ++k) {
+            r.line("q");
+            EventDrivenEvent e{};
+            e.t = r.real();
+            e.i = i32();
+            e.j = i32();
+            e.seq = u32();
+            e.cj = u32();
+            const std::int64_t type = r.integer();
+            if (type < EventDrivenEvent::Pair || type > EventDrivenEvent::Cross) r.fail("has an unknown event type");
+            e.type = static_cast<EventDrivenEvent::Type>(type);
+            ed.heap.push_back(e);
+        }
+        cp.event_driven = std::move(ed);
+    }
     r.line("end");
     return cp;
 }
 
 void restore_checkpoint(Simulation& sim, Checkpoint cp) {
-    sim.restore(std::move(cp.state), cp.angle_time, cp.counters, std::move(cp.report_contacts));
+    const bool event_driven = sim.scene().integrator.method == Integrator::EventDriven;
+    if (event_driven != cp.event_driven.has_value())
+        throw SceneError(event_driven ? "checkpoint: the scene is event-driven, the checkpoint has no event-driven state"
+                                      : "checkpoint: has an event-driven state, the scene is time-stepped");
+    try {
+        sim.restore(std::move(cp.state), cp.counters, std::move(cp.report_contacts), cp.event_driven,
+                    std::move(cp.inlet_rng));
+    } catch (const std::runtime_error& e) {
+        throw SceneError(std::string("checkpoint: ") + e.what());
+    }
 }
 
 }  // namespace pb

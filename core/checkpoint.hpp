@@ -1,24 +1,30 @@
 // Checkpoints: everything a run needs to continue exactly as if it had never
-// stopped -- the state arrays in their current order, the counters, the run
-// loop's progress -- as text with every double in hexadecimal (%a), so that
-// nothing is rounded. No random numbers are drawn after t = 0, so there is no
-// generator state to keep. The scene itself is kept beside it (scene.toml).
+// stopped -- the particle arrays in their current order (with the time their
+// lazy angles refer to), the counters, the report-original model's contact
+// memory, the event-driven stepper's whole state (its queue as laid out, cell
+// lists, rest masks, TC clocks, local times), a slot for the inlets' generator
+// state, and the run loop's progress -- as text with every double in
+// hexadecimal (%a), so that nothing is rounded. The scene itself is kept
+// beside it (scene.toml). Version 2 (the magic line); version 1 files, which
+// had no event-driven state, are refused with a message that says so.
 #pragma once
 
 #include "run_loop.hpp"
 #include "simulation.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace pb {
 
 struct Checkpoint {
-    State state;
-    double angle_time = 0.0;
+    State state;                                   // angle_time included
     Counters counters;
-    std::vector<std::uint64_t> report_contacts;
+    std::vector<std::uint64_t> report_contacts;    // sorted id keys
+    std::optional<EventDrivenState> event_driven;  // with integrator.method = "event-driven"
+    std::vector<std::uint64_t> inlet_rng;          // reserved: Simulation::inlet_rng(), empty today
     RunProgress progress;
     std::int64_t timeseries_bytes = 0;  // length of timeseries.csv when it was taken
 };

@@ -16,16 +16,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Unit vector from a particle towards wall `side` (physics.md 3.1 table).
-Vec2 normal_towards(int side) {
-    switch (side) {
-        case 0: return Vec2(-1.0, 0.0);
-        case 1: return Vec2(1.0, 0.0);
-        case 2: return Vec2(0.0, -1.0);
-        default: return Vec2(0.0, 1.0);
-    }
-}
-
 // First t >= 0 at which a gap s(t) = s0 + u t + alpha t^2/2 reaches zero while
 // decreasing (physics.md 7.4, the same forms for every wall and cell face);
 // infinity if never. No root is computed as a difference of nearly equal
@@ -182,27 +172,27 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
         throw std::runtime_error(
             "event-driven stepping needs free flight between events: turn off fluid.drag, fluid.lift and "
             "fluid.spin_drag, or use a time-stepped integrator");
+    boundary_.build(scene);
+    if (boundary_.wall_count() > kMaxRestingWalls)
+        throw std::runtime_error("event-driven stepping: more than " + std::to_string(kMaxRestingWalls) +
+                                 " wall elements");
     width_ = scene.box.width;
     height_ = scene.box.height;
-    periodic_ = scene.box.boundary == Boundary::Periodic;
-    report_walls_ = !periodic_ && scene.box.wall_model == WallModel::Report;
     report_pairs_ = scene.collision.model == CollisionModel::ReportOriginal;
     e_ = scene.collision.restitution;
     f_ = scene.collision.friction;
-    e_wall_ = scene.collision.wall_restitution;
-    f_wall_ = scene.collision.wall_friction;
     tc_ = scene.collision.tc_time;
 
     n_ = s.size();
-    now_ = s.time;
-    t_local_.assign(n_, s.time);
+    st_.now = s.time;
+    st_.t_local.assign(n_, s.time);
     base_accel_.resize(n_);
     for (std::size_t i = 0; i < n_; ++i) base_accel_[i] = forces.other_acceleration(s, i, s.velocity[i]);
     accel_ = base_accel_;
-    rest_.assign(n_, 0);
-    last_collision_.assign(n_, -kInf);
-    count_.assign(n_, 0);
-    seq_.assign(n_, 0);
+    st_.rest.assign(n_, 0);
+    st_.last_collision.assign(n_, -kInf);
+    st_.count.assign(n_, 0);
+    st_.seq.assign(n_, 0);
 
     // the grid: cells at least one largest diameter wide (so that touching
     // particles are in neighbouring cells), and about one particle per cell
@@ -218,221 +208,233 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
     };
     ncx_ = cells_along(width_);
     ncy_ = cells_along(height_);
-    if (periodic_) {
-        // minimum image is right for neighbours only with 4 or more cells
+    // minimum image is right for neighbours only with 4 or more cells
+    if (boundary_.periodic_x()) {
         if (ncx_ < 4) ncx_ = 1;
-        if (ncy_ < 4) ncy_ = 1;
         images_x_ = ncx_ == 1;
+    }
+    if (boundary_.periodic_y()) {
+        if (ncy_ < 4) ncy_ = 1;
         images_y_ = ncy_ == 1;
     }
     cw_ = width_ / ncx_;
     ch_ = height_ / ncy_;
-    head_.assign(static_cast<std::size_t>(ncx_) * ncy_, -1);
-    cell_.assign(n_, -1);
-    next_.assign(n_, -1);
-    prev_.assign(n_, -1);
+    st_.head.assign(static_cast<std::size_t>(ncx_) * ncy_, -1);
+    st_.cell.assign(n_, -1);
+    st_.next.assign(n_, -1);
+    st_.prev.assign(n_, -1);
     for (std::size_t i = 0; i < n_; ++i) {
         Vec2& x = s.position[i];
-        if (periodic_) {
-            x.x() -= width_ * std::floor(x.x() / width_);
-            x.y() -= height_ * std::floor(x.y() / height_);
-            if (x.x() >= width_) x.x() = 0.0;
-            if (x.y() >= height_) x.y() = 0.0;
-        }
+        boundary_.wrap(x);
         const int cx = std::clamp(static_cast<int>(std::floor(x.x() / cw_)), 0, ncx_ - 1);
         const int cy = std::clamp(static_cast<int>(std::floor(x.y() / ch_)), 0, ncy_ - 1);
         cell_insert(i, cell_index(cx, cy));
     }
-    heap_.reserve(4 * n_ + 1024);
+    st_.heap.reserve(4 * n_ + 1024);
     for (std::size_t i = 0; i < n_; ++i) predict(s, i);
 }
 
+void EventDrivenStepper::restore(const EventDrivenState& saved) {
+    auto fits = [&](std::size_t size, const char* what) {
+        if (size != n_)
+            throw std::runtime_error(std::string("event-driven state: ") + what + " has " + std::to_string(size) +
+                                     " entries for " + std::to_string(n_) + " particles");
+    };
+    fits(saved.t_local.size(), "t_local");
+    fits(saved.rest.size(), "rest");
+    fits(saved.last_collision.size(), "last_collision");
+    fits(saved.count.size(), "count");
+    fits(saved.seq.size(), "seq");
+    fits(saved.cell.size(), "cell");
+    fits(saved.next.size(), "next");
+    fits(saved.prev.size(), "prev");
+    const auto cells = static_cast<std::size_t>(ncx_) * static_cast<std::size_t>(ncy_);
+    if (saved.head.size() != cells)
+        throw std::runtime_error("event-driven state: " + std::to_string(saved.head.size()) + " cells, the grid has " +
+                                 std::to_string(cells));
+    const auto n = static_cast<std::int64_t>(n_);
+    auto particle_or_none = [&](std::int32_t k) { return k >= -1 && k < n; };
+    for (std::size_t i = 0; i < n_; ++i)
+        if (saved.cell[i] < 0 || static_cast<std::size_t>(saved.cell[i]) >= cells || !particle_or_none(saved.next[i]) ||
+            !particle_or_none(saved.prev[i]) || (saved.rest[i] >> boundary_.wall_count()) != 0)
+            throw std::runtime_error("event-driven state: particle " + std::to_string(i) + " is out of range");
+    for (std::int32_t h : saved.head)
+        if (!particle_or_none(h)) throw std::runtime_error("event-driven state: a cell list is out of range");
+    for (const Event& e : saved.heap) {
+        const bool owner = e.i >= 0 && e.i < n;
+        const bool partner = e.type == Event::Pair ? e.j >= 0 && e.j < n
+                             : e.type == Event::Wall ? e.j >= 0 && static_cast<std::size_t>(e.j) < boundary_.wall_count()
+                                                     : e.j >= 0 && e.j < 4;
+        if (!owner || !partner) throw std::runtime_error("event-driven state: an event is out of range");
+    }
+    if (!std::is_heap(saved.heap.begin(), saved.heap.end(), Later{}))
+        throw std::runtime_error("event-driven state: the event queue is not in heap order");
+    st_ = saved;
+    for (std::size_t i = 0; i < n_; ++i) set_acceleration(i);
+}
+
 void EventDrivenStepper::cell_insert(std::size_t i, int cell) {
-    cell_[i] = cell;
-    prev_[i] = -1;
-    next_[i] = head_[cell];
-    if (head_[cell] >= 0) prev_[head_[cell]] = static_cast<std::int32_t>(i);
-    head_[cell] = static_cast<std::int32_t>(i);
+    st_.cell[i] = cell;
+    st_.prev[i] = -1;
+    st_.next[i] = st_.head[cell];
+    if (st_.head[cell] >= 0) st_.prev[st_.head[cell]] = static_cast<std::int32_t>(i);
+    st_.head[cell] = static_cast<std::int32_t>(i);
 }
 
 void EventDrivenStepper::cell_remove(std::size_t i) {
-    const int cell = cell_[i];
-    if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-    else head_[cell] = next_[i];
-    if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
-    next_[i] = prev_[i] = -1;
-}
-
-Vec2 EventDrivenStepper::min_image(Vec2 d) const {
-    if (!periodic_) return d;
-    if (d.x() > 0.5 * width_) d.x() -= width_;
-    else if (d.x() < -0.5 * width_) d.x() += width_;
-    if (d.y() > 0.5 * height_) d.y() -= height_;
-    else if (d.y() < -0.5 * height_) d.y() += height_;
-    return d;
+    const int cell = st_.cell[i];
+    if (st_.prev[i] >= 0) st_.next[st_.prev[i]] = st_.next[i];
+    else st_.head[cell] = st_.next[i];
+    if (st_.next[i] >= 0) st_.prev[st_.next[i]] = st_.prev[i];
+    st_.next[i] = st_.prev[i] = -1;
 }
 
 void EventDrivenStepper::update(State& s, std::size_t i, double t) {
-    const double dt = t - t_local_[i];
+    const double dt = t - st_.t_local[i];
     if (dt == 0.0) return;
     const Vec2& a = accel_[i];
     s.position[i] += dt * (s.velocity[i] + (0.5 * dt) * a);
     s.velocity[i] += dt * a;
     s.angle[i] += s.omega[i] * dt;
-    t_local_[i] = t;
+    st_.t_local[i] = t;
 }
 
 Vec2 EventDrivenStepper::position_at(const State& s, std::size_t j, double t) const {
-    const double dt = t - t_local_[j];
+    const double dt = t - st_.t_local[j];
     return s.position[j] + dt * (s.velocity[j] + (0.5 * dt) * accel_[j]);
 }
 
 Vec2 EventDrivenStepper::velocity_at(const State& s, std::size_t j, double t) const {
-    return s.velocity[j] + (t - t_local_[j]) * accel_[j];
+    return s.velocity[j] + (t - st_.t_local[j]) * accel_[j];
 }
 
 void EventDrivenStepper::set_acceleration(std::size_t i) {
+    // a particle resting on a wall does not accelerate along that wall's normal
     Vec2 a = base_accel_[i];
-    if (rest_[i] & 0x3) a.x() = 0.0;
-    if (rest_[i] & 0xC) a.y() = 0.0;
+    const auto& walls = boundary_.walls();
+    for (std::size_t k = 0; k < walls.size(); ++k)
+        if (st_.rest[i] >> k & 1u) a[side_axis(walls[k].side)] = 0.0;
     accel_[i] = a;
 }
 
-void EventDrivenStepper::wall_gap(const State& s, std::size_t i, int side, double& gap, double& rate,
+void EventDrivenStepper::wall_gap(const State& s, std::size_t i, std::size_t wall, double& gap, double& rate,
                                   double& alpha) const {
-    const Vec2& x = s.position[i];
-    const Vec2& v = s.velocity[i];
-    const Vec2& a = accel_[i];
-    const double r = s.radius[i];
-    switch (side) {
-        case 0: gap = x.x() - r; rate = v.x(); alpha = a.x(); break;
-        case 1: gap = width_ - r - x.x(); rate = -v.x(); alpha = -a.x(); break;
-        case 2: gap = x.y() - r; rate = v.y(); alpha = a.y(); break;
-        default: gap = height_ - r - x.y(); rate = -v.y(); alpha = -a.y(); break;
-    }
+    const BoxSide side = boundary_.walls()[wall].side;
+    gap = boundary_.gap(wall, s.position[i], s.radius[i]);
+    rate = along_inward(side, s.velocity[i]);
+    alpha = along_inward(side, accel_[i]);
 }
 
-double EventDrivenStepper::wall_alpha(std::size_t i, int side) const {
-    const Vec2& a = base_accel_[i];
-    switch (side) {
-        case 0: return a.x();
-        case 1: return -a.x();
-        case 2: return a.y();
-        default: return -a.y();
-    }
+double EventDrivenStepper::wall_alpha(std::size_t i, std::size_t wall) const {
+    return along_inward(boundary_.walls()[wall].side, base_accel_[i]);
 }
 
-double EventDrivenStepper::wall_time(const State& s, std::size_t i, int side) const {
+double EventDrivenStepper::wall_time(const State& s, std::size_t i, std::size_t wall) const {
     double gap, rate, alpha;
-    wall_gap(s, i, side, gap, rate, alpha);
-    return now_ + first_gap_zero(gap, rate, alpha);
+    wall_gap(s, i, wall, gap, rate, alpha);
+    return st_.now + first_gap_zero(gap, rate, alpha);
 }
 
 double EventDrivenStepper::crossing_time(const State& s, std::size_t i, int& direction) const {
     double best = kInf;
-    const int cx = cell_[i] % ncx_, cy = cell_[i] / ncx_;
+    const int cx = st_.cell[i] % ncx_, cy = st_.cell[i] / ncx_;
     const Vec2& x = s.position[i];
     const Vec2& v = s.velocity[i];
     const Vec2& a = accel_[i];
-    auto axis = [&](int c, int nc, double size, double length, double q, double u, double acc, int dir_lo) {
-        if (nc == 1 && !periodic_) return;
+    auto axis = [&](int c, int nc, double size, double length, bool periodic, double q, double u, double acc,
+                    int dir_lo) {
+        if (nc == 1 && !periodic) return;
         const double lo = c * size;
         const double hi = c == nc - 1 ? length : (c + 1) * size;
-        if (periodic_ || c < nc - 1) {
+        if (periodic || c < nc - 1) {
             const double t = first_gap_zero(hi - q, -u, -acc);
             if (t < best) { best = t; direction = dir_lo + 1; }
         }
-        if (periodic_ || c > 0) {
+        if (periodic || c > 0) {
             const double t = first_gap_zero(q - lo, u, acc);
             if (t < best) { best = t; direction = dir_lo; }
         }
     };
-    axis(cx, ncx_, cw_, width_, x.x(), v.x(), a.x(), 0);
-    axis(cy, ncy_, ch_, height_, x.y(), v.y(), a.y(), 2);
-    return now_ + best;
+    axis(cx, ncx_, cw_, width_, boundary_.periodic_x(), x.x(), v.x(), a.x(), 0);
+    axis(cy, ncy_, ch_, height_, boundary_.periodic_y(), x.y(), v.y(), a.y(), 2);
+    return st_.now + best;
 }
 
 double EventDrivenStepper::pair_time(const State& s, std::size_t i, std::size_t j, const Vec2& xi,
                                      const Vec2& vi) const {
-    const double dt = now_ - t_local_[j];
+    const double dt = st_.now - st_.t_local[j];
     const Vec2& aj = accel_[j];
     const Vec2 w = s.velocity[j] + dt * aj - vi;
-    Vec2 d0 = s.position[j] + dt * (s.velocity[j] + (0.5 * dt) * aj) - xi;
+    const Vec2 d0 = s.position[j] + dt * (s.velocity[j] + (0.5 * dt) * aj) - xi;
     const Vec2 A = aj - accel_[i];
     const double sigma = s.radius[i] + s.radius[j];
     if (!images_x_ && !images_y_) {
-        if (periodic_) {
-            if (d0.x() > 0.5 * width_) d0.x() -= width_;
-            else if (d0.x() < -0.5 * width_) d0.x() += width_;
-            if (d0.y() > 0.5 * height_) d0.y() -= height_;
-            else if (d0.y() < -0.5 * height_) d0.y() += height_;
-        }
+        const Vec2 d = boundary_.min_image(d0);
         // the common case first: equal accelerations, apart and separating
-        if (A.x() == 0.0 && A.y() == 0.0 && d0.dot(w) >= 0.0 && d0.squaredNorm() > sigma * sigma) return kInf;
-        return now_ + contact_time(d0, w, A, sigma);
+        if (A.x() == 0.0 && A.y() == 0.0 && d.dot(w) >= 0.0 && d.squaredNorm() > sigma * sigma) return kInf;
+        return st_.now + contact_time(d, w, A, sigma);
     }
-    // a periodic axis of one cell: every image along it
-    Vec2 d = d0;
-    if (!images_x_) d.x() = min_image(d0).x();
-    if (!images_y_) d.y() = min_image(d0).y();
+    // a periodic axis of one cell: every image along it, the minimum image
+    // along the other
+    const Vec2 m = boundary_.min_image(d0);
+    const Vec2 d(images_x_ ? d0.x() : m.x(), images_y_ ? d0.y() : m.y());
     double best = kInf;
     for (int kx = images_x_ ? -1 : 0; kx <= (images_x_ ? 1 : 0); ++kx)
         for (int ky = images_y_ ? -1 : 0; ky <= (images_y_ ? 1 : 0); ++ky)
             best = std::min(best, contact_time(Vec2(d.x() + kx * width_, d.y() + ky * height_), w, A, sigma));
-    return now_ + best;
+    return st_.now + best;
 }
 
 void EventDrivenStepper::push(const Event& e) {
-    heap_.push_back(e);
-    std::push_heap(heap_.begin(), heap_.end(), Later{});
+    st_.heap.push_back(e);
+    std::push_heap(st_.heap.begin(), st_.heap.end(), Later{});
 }
 
 void EventDrivenStepper::compact_heap() {
-    heap_.erase(std::remove_if(heap_.begin(), heap_.end(), [&](const Event& e) { return e.seq != seq_[e.i]; }),
-                heap_.end());
-    std::make_heap(heap_.begin(), heap_.end(), Later{});
+    st_.heap.erase(std::remove_if(st_.heap.begin(), st_.heap.end(), [&](const Event& e) { return e.seq != st_.seq[e.i]; }),
+                st_.heap.end());
+    std::make_heap(st_.heap.begin(), st_.heap.end(), Later{});
 }
 
 void EventDrivenStepper::predict(State& s, std::size_t i) {
-    update(s, i, now_);
-    Event best{kInf, static_cast<std::int32_t>(i), -1, 0, 0, kPair};
+    update(s, i, st_.now);
+    Event best{kInf, static_cast<std::int32_t>(i), -1, 0, 0, Event::Pair};
     const Vec2 xi = s.position[i], vi = s.velocity[i];
 
     // pairs, against the particles of the neighbouring cells
-    const int cx = cell_[i] % ncx_, cy = cell_[i] / ncx_;
+    const int cx = st_.cell[i] % ncx_, cy = st_.cell[i] / ncx_;
     int xs[3], ys[3], nx = 0, ny = 0;
-    auto neighbours = [&](int c, int nc, int* out, int& n) {
+    auto neighbours = [&](int c, int nc, bool periodic, int* out, int& n) {
         if (nc == 1) { out[n++] = 0; return; }
         for (int k = -1; k <= 1; ++k) {
             int q = c + k;
-            if (periodic_) q = (q + nc) % nc;
+            if (periodic) q = (q + nc) % nc;
             else if (q < 0 || q >= nc) continue;
             out[n++] = q;
         }
     };
-    neighbours(cx, ncx_, xs, nx);
-    neighbours(cy, ncy_, ys, ny);
+    neighbours(cx, ncx_, boundary_.periodic_x(), xs, nx);
+    neighbours(cy, ncy_, boundary_.periodic_y(), ys, ny);
     for (int a = 0; a < ny; ++a)
         for (int b = 0; b < nx; ++b)
-            for (std::int32_t j = head_[cell_index(xs[b], ys[a])]; j >= 0; j = next_[j]) {
+            for (std::int32_t j = st_.head[cell_index(xs[b], ys[a])]; j >= 0; j = st_.next[j]) {
                 if (static_cast<std::size_t>(j) == i) continue;
                 const double t = pair_time(s, i, j, xi, vi);
                 if (t < best.t) {
                     best.t = t;
                     best.j = j;
-                    best.cj = count_[j];
-                    best.type = kPair;
+                    best.cj = st_.count[j];
+                    best.type = Event::Pair;
                 }
             }
     // walls
-    if (!periodic_)
-        for (int side = 0; side < 4; ++side) {
-            if (rest_[i] >> side & 1u) continue;
-            const double t = wall_time(s, i, side);
+    for (std::size_t k = 0; k < boundary_.wall_count(); ++k) {
+            if (st_.rest[i] >> k & 1u) continue;
+            const double t = wall_time(s, i, k);
             if (t < best.t) {
                 best.t = t;
-                best.j = side;
-                best.type = kWall;
+                best.j = static_cast<std::int32_t>(k);
+                best.type = Event::Wall;
             }
         }
     // cell faces
@@ -441,30 +443,30 @@ void EventDrivenStepper::predict(State& s, std::size_t i) {
     if (t < best.t) {
         best.t = t;
         best.j = direction;
-        best.type = kCross;
+        best.type = Event::Cross;
     }
-    best.seq = ++seq_[i];
+    best.seq = ++st_.seq[i];
     if (std::isfinite(best.t)) push(best);
 }
 
 void EventDrivenStepper::after_velocity_change(State& s, std::size_t i) {
     // a rested particle leaves its wall once its normal velocity is not zero
-    if (rest_[i]) {
-        for (int side = 0; side < 4; ++side)
-            if ((rest_[i] >> side & 1u) && normal_towards(side).dot(s.velocity[i]) != 0.0)
-                rest_[i] = static_cast<unsigned char>(rest_[i] & ~(1u << side));
+    if (st_.rest[i]) {
+        for (std::size_t k = 0; k < boundary_.wall_count(); ++k)
+            if ((st_.rest[i] >> k & 1u) && boundary_.normal(k, s.position[i]).dot(s.velocity[i]) != 0.0)
+                st_.rest[i] = static_cast<unsigned char>(st_.rest[i] & ~(1u << k));
         set_acceleration(i);
     }
 }
 
 void EventDrivenStepper::process_pair(State& s, std::size_t i, std::size_t j) {
-    update(s, i, now_);
-    update(s, j, now_);
-    const Vec2 d = min_image(Vec2(s.position[j] - s.position[i]));
+    update(s, i, st_.now);
+    update(s, j, st_.now);
+    const Vec2 d = boundary_.min_image(s.position[j] - s.position[i]);
     const double dist = d.norm();
     const Vec2 n = dist > 0.0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
     const double gn = n.dot(s.velocity[i] - s.velocity[j]);
-    const bool elastic = tc_ > 0.0 && (now_ - last_collision_[i] < tc_ || now_ - last_collision_[j] < tc_);
+    const bool elastic = tc_ > 0.0 && (st_.now - st_.last_collision[i] < tc_ || st_.now - st_.last_collision[j] < tc_);
     const double e = elastic ? 1.0 : e_, f = elastic ? 0.0 : f_;
     bool applied = false;
     if (report_pairs_) {
@@ -478,67 +480,63 @@ void EventDrivenStepper::process_pair(State& s, std::size_t i, std::size_t j) {
                       .applied;
     }
     if (applied) {
-        ++stats_.collisions;
-        if (elastic) ++stats_.elastic_tc;
-        last_collision_[i] = last_collision_[j] = now_;
+        ++st_.stats.collisions;
+        if (elastic) ++st_.stats.elastic_tc;
+        st_.last_collision[i] = st_.last_collision[j] = st_.now;
         if (log_)
-            log_->push_back({EventRecord::Pair, false, elastic, now_, static_cast<std::int32_t>(i),
+            log_->push_back({EventRecord::Pair, false, elastic, st_.now, static_cast<std::int32_t>(i),
                              static_cast<std::int32_t>(j), gn});
     }
-    ++count_[i];
-    ++count_[j];
+    ++st_.count[i];
+    ++st_.count[j];
     after_velocity_change(s, i);
     after_velocity_change(s, j);
     predict(s, i);
     predict(s, j);
 }
 
-void EventDrivenStepper::process_wall(State& s, std::size_t i, int side) {
-    update(s, i, now_);
+void EventDrivenStepper::process_wall(State& s, std::size_t i, std::size_t wall) {
+    update(s, i, st_.now);
     const double r = s.radius[i];
     Vec2& x = s.position[i];
     Vec2& v = s.velocity[i];
+    const WallElement& element = boundary_.walls()[wall];
     // exactly at contact (the root put it there up to round-off)
-    switch (side) {
-        case 0: x.x() = r; break;
-        case 1: x.x() = width_ - r; break;
-        case 2: x.y() = r; break;
-        default: x.y() = height_ - r; break;
-    }
-    const Vec2 n = normal_towards(side);
+    boundary_.put_at_contact(wall, x, r);
+    const Vec2 n = boundary_.normal(wall, x);
     const double vn = n.dot(v);
     // resting rule: pushed towards this wall, and the rebound would rise less
     // than kRestHeight r
-    const double alpha = wall_alpha(i, side);
+    const double alpha = wall_alpha(i, wall);
     const bool towards = alpha < 0.0;
     const double v_rest = towards ? std::sqrt(2.0 * (-alpha) * kRestHeight * r) : 0.0;
-    const bool settle = towards && e_wall_ * std::max(vn, 0.0) < v_rest && vn > -v_rest;
+    const bool settle = towards && element.restitution * std::max(vn, 0.0) < v_rest && vn > -v_rest;
     if (vn > 0.0) {
-        const double e = settle ? 0.0 : e_wall_;
-        if (report_walls_) collide_wall_report(v, s.omega[i], n, e);
-        else collide_wall(v, s.omega[i], n, r, s.inv_mass[i], s.inv_inertia[i], e, f_wall_, 0.0);
-        ++stats_.wall_hits;
-        last_collision_[i] = now_;
+        const double e = settle ? 0.0 : element.restitution;
+        if (boundary_.report_walls()) collide_wall_report(v, s.omega[i], n, e);
+        else collide_wall(v, s.omega[i], n, r, s.inv_mass[i], s.inv_inertia[i], e, element.friction, 0.0);
+        ++st_.stats.wall_hits;
+        st_.last_collision[i] = st_.now;
         if (log_)
-            log_->push_back({EventRecord::Wall, settle, false, now_, static_cast<std::int32_t>(i), side, vn});
+            log_->push_back({EventRecord::Wall, settle, false, st_.now, static_cast<std::int32_t>(i),
+                             static_cast<std::int32_t>(wall), vn});
     }
     if (settle) {
-        if (side < 2) v.x() = 0.0;
-        else v.y() = 0.0;
-        ++stats_.rests;
+        v[side_axis(element.side)] = 0.0;
+        ++st_.stats.rests;
     }
-    ++count_[i];
+    ++st_.count[i];
     after_velocity_change(s, i);
     if (settle) {
-        rest_[i] = static_cast<unsigned char>(rest_[i] | (1u << side));
+        st_.rest[i] = static_cast<unsigned char>(st_.rest[i] | (1u << wall));
         set_acceleration(i);
     }
     predict(s, i);
 }
 
 void EventDrivenStepper::process_crossing(State& s, std::size_t i, int direction) {
-    update(s, i, now_);
-    int cx = cell_[i] % ncx_, cy = cell_[i] / ncx_;
+    update(s, i, st_.now);
+    int cx = st_.cell[i] % ncx_, cy = st_.cell[i] / ncx_;
     Vec2& x = s.position[i];
     switch (direction) {
         case 0: if (--cx < 0) { cx = ncx_ - 1; x.x() += width_; } break;
@@ -548,7 +546,7 @@ void EventDrivenStepper::process_crossing(State& s, std::size_t i, int direction
     }
     cell_remove(i);
     cell_insert(i, cell_index(cx, cy));
-    ++stats_.cell_crossings;
+    ++st_.stats.cell_crossings;
     predict(s, i);
 }
 
@@ -556,46 +554,40 @@ void EventDrivenStepper::advance_to(State& s, double t_target) {
     if (s.size() != n_)
         throw std::runtime_error("EventDrivenStepper::advance_to: the state has " + std::to_string(s.size()) +
                                  " particles, the stepper was built for " + std::to_string(n_));
-    while (!heap_.empty() && heap_.front().t <= t_target) {
-        const Event ev = heap_.front();
-        std::pop_heap(heap_.begin(), heap_.end(), Later{});
-        heap_.pop_back();
-        if (ev.seq != seq_[ev.i]) {
-            ++stats_.stale;
+    while (!st_.heap.empty() && st_.heap.front().t <= t_target) {
+        const Event ev = st_.heap.front();
+        std::pop_heap(st_.heap.begin(), st_.heap.end(), Later{});
+        st_.heap.pop_back();
+        if (ev.seq != st_.seq[ev.i]) {
+            ++st_.stats.stale;
             continue;
         }
-        now_ = std::max(now_, ev.t);
+        st_.now = std::max(st_.now, ev.t);
         switch (ev.type) {
-            case kPair:
-                if (count_[ev.j] != ev.cj) {
+            case Event::Pair:
+                if (st_.count[ev.j] != ev.cj) {
                     // the partner changed course: the owner's own motion did
                     // not, so predicting again from here is exact
-                    ++stats_.repredictions;
+                    ++st_.stats.repredictions;
                     predict(s, ev.i);
                 } else {
                     process_pair(s, ev.i, ev.j);
                 }
                 break;
-            case kWall: process_wall(s, ev.i, ev.j); break;
-            case kCross: process_crossing(s, ev.i, ev.j); break;
+            case Event::Wall: process_wall(s, ev.i, ev.j); break;
+            case Event::Cross: process_crossing(s, ev.i, ev.j); break;
         }
-        if (heap_.size() > 4 * n_ + 1024) compact_heap();
+        if (st_.heap.size() > 4 * n_ + 1024) compact_heap();
     }
-    now_ = std::max(now_, t_target);
+    st_.now = std::max(st_.now, t_target);
     for (std::size_t i = 0; i < n_; ++i) {
-        update(s, i, now_);
+        update(s, i, st_.now);
         // round-off may leave a centre a hair outside its range
         Vec2& x = s.position[i];
-        if (periodic_) {
-            x.x() = std::clamp(x.x(), 0.0, std::nextafter(width_, 0.0));
-            x.y() = std::clamp(x.y(), 0.0, std::nextafter(height_, 0.0));
-        } else {
-            const double r = s.radius[i];
-            if (width_ >= 2.0 * r) x.x() = std::clamp(x.x(), r, width_ - r);
-            if (height_ >= 2.0 * r) x.y() = std::clamp(x.y(), r, height_ - r);
-        }
+        boundary_.clamp_periodic(x);
+        boundary_.clamp_to_walls(x, s.radius[i]);
     }
-    s.time = now_;
+    s.time = st_.now;
 }
 
 }  // namespace pb

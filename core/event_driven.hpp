@@ -70,11 +70,18 @@
 // flight. Per-particle accelerations may differ (buoyancy with unequal
 // densities): pairs then take the quartic branch.
 //
+// State: everything the next event depends on (local times, rest masks, TC
+// clocks, counters, the cell lists and the heap itself) is one struct of flat
+// arrays, EventDrivenState, that state() exposes and restore() puts back: a
+// run resumed from a checkpoint processes exactly the events the uninterrupted
+// run would have, in the same order (the queue is not predicted again).
+//
 // Speed (one core, Release, a loaded 2-core machine): elastic gases of
 // 200-20000 particles run at 0.26-0.6 million impacts/s, 0.8-1.6 million
 // events/s counting cell crossings.
 #pragma once
 
+#include "boundary.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
@@ -104,8 +111,37 @@ struct EventRecord {
     bool elastic_tc = false;   // this pair impact was made elastic by the TC rule
     double time = 0.0;         // s
     std::int32_t i = 0;        // particle
-    std::int32_t other = 0;    // partner particle (Pair) or wall side 0..3 (Wall)
+    std::int32_t other = 0;    // partner particle (Pair) or wall element (Wall, BoundaryModel::walls())
     double normal_speed = 0.0; // approach speed before the impact, m/s
+};
+
+// A predicted event in the queue.
+struct EventDrivenEvent {
+    enum Type : std::int8_t { Pair, Wall, Cross };
+    double t;           // s
+    std::int32_t i;     // owner
+    std::int32_t j;     // Pair: partner; Wall: wall element; Cross: direction (0 -x, 1 +x, 2 -y, 3 +y)
+    std::uint32_t seq;  // owner's prediction number
+    std::uint32_t cj;   // Pair: partner's collision counter at prediction
+    Type type;
+};
+
+// The stepper's whole dynamic state: with the particles (State), the scene and
+// the options it determines the rest of the run. Everything else the stepper
+// holds is derived from the scene and the particles' constants (accelerations,
+// grid dimensions, the boundary).
+struct EventDrivenState {
+    double now = 0.0;                         // s, time of the last processed event (or advance_to target)
+    std::vector<double> t_local;              // (N) s, time the particle's arrays in State refer to
+    std::vector<unsigned char> rest;          // (N) bit mask of the wall elements it rests on
+    std::vector<double> last_collision;       // (N) s, time of its last impact (TC model)
+    std::vector<std::uint32_t> count;         // (N) velocity changes
+    std::vector<std::uint32_t> seq;           // (N) predictions
+    std::vector<std::int32_t> cell;           // (N) grid cell
+    std::vector<std::int32_t> next, prev;     // (N) neighbours in the cell's list (-1: none)
+    std::vector<std::int32_t> head;           // (cells) first particle of each cell's list (-1: empty)
+    std::vector<EventDrivenEvent> heap;       // the queue, a binary heap (earliest first) as laid out
+    EventDrivenStats stats;
 };
 
 class EventDrivenStepper {
@@ -129,26 +165,25 @@ public:
     // given to the constructor, unchanged in between.
     void advance_to(State& s, double t_target);
 
-    const EventDrivenStats& stats() const { return stats_; }
-    std::int64_t collisions() const { return stats_.collisions; }
-    std::int64_t wall_hits() const { return stats_.wall_hits; }
+    const EventDrivenStats& stats() const { return st_.stats; }
+    std::int64_t collisions() const { return st_.stats.collisions; }
+    std::int64_t wall_hits() const { return st_.stats.wall_hits; }
     // Every impact is appended here while set (nullptr: off).
     void set_event_log(std::vector<EventRecord>* log) { log_ = log; }
-    // Sides (bit k: wall k, 0 left, 1 right, 2 floor, 3 ceiling) particle i rests on.
-    unsigned resting(std::size_t i) const { return rest_[i]; }
+    // Wall elements (bit k: BoundaryModel::walls()[k]; for a walled box 0 left,
+    // 1 right, 2 floor, 3 ceiling) particle i rests on.
+    unsigned resting(std::size_t i) const { return st_.rest[i]; }
     int cells_x() const { return ncx_; }
     int cells_y() const { return ncy_; }
 
+    // The dynamic state, to save; restore() puts a saved one back (same scene,
+    // same particles as when it was saved). Throws std::runtime_error if its
+    // arrays do not fit this stepper's particles and grid.
+    const EventDrivenState& state() const { return st_; }
+    void restore(const EventDrivenState& saved);
+
 private:
-    enum Type : std::int8_t { kPair, kWall, kCross };
-    struct Event {
-        double t;
-        std::int32_t i;     // owner
-        std::int32_t j;     // pair: partner; wall: side; crossing: direction (0 -x, 1 +x, 2 -y, 3 +y)
-        std::uint32_t seq;  // owner's prediction number
-        std::uint32_t cj;   // pair: partner's collision counter at prediction
-        Type type;
-    };
+    using Event = EventDrivenEvent;
     struct Later {
         bool operator()(const Event& a, const Event& b) const {
             if (a.t != b.t) return a.t > b.t;
@@ -162,49 +197,39 @@ private:
     Vec2 velocity_at(const State& s, std::size_t j, double t) const;
     void predict(State& s, std::size_t i);
     double pair_time(const State& s, std::size_t i, std::size_t j, const Vec2& xi, const Vec2& vi) const;
-    double wall_time(const State& s, std::size_t i, int side) const;
+    double wall_time(const State& s, std::size_t i, std::size_t wall) const;
     double crossing_time(const State& s, std::size_t i, int& direction) const;
     void process_pair(State& s, std::size_t i, std::size_t j);
-    void process_wall(State& s, std::size_t i, int side);
+    void process_wall(State& s, std::size_t i, std::size_t wall);
     void process_crossing(State& s, std::size_t i, int direction);
     void after_velocity_change(State& s, std::size_t i);
     void set_acceleration(std::size_t i);
     int cell_index(int cx, int cy) const { return cy * ncx_ + cx; }
     void cell_insert(std::size_t i, int cell);
     void cell_remove(std::size_t i);
-    Vec2 min_image(Vec2 d) const;
     void push(const Event& e);
     void compact_heap();
     // wall gap, its rate and the acceleration that drives it (physics.md 3.1 sides)
-    void wall_gap(const State& s, std::size_t i, int side, double& gap, double& rate, double& alpha) const;
-    double wall_alpha(std::size_t i, int side) const;
+    void wall_gap(const State& s, std::size_t i, std::size_t wall, double& gap, double& rate, double& alpha) const;
+    double wall_alpha(std::size_t i, std::size_t wall) const;
 
     // scene
+    BoundaryModel boundary_;
     double width_ = 0.0, height_ = 0.0;
-    bool periodic_ = false;
-    bool report_walls_ = false, report_pairs_ = false;
-    double e_ = 1.0, f_ = 0.0, e_wall_ = 1.0, f_wall_ = 0.0, tc_ = 0.0;
+    bool report_pairs_ = false;
+    double e_ = 1.0, f_ = 0.0, tc_ = 0.0;
 
-    // per particle
+    // per particle, derived from the scene (and st_.rest)
     std::size_t n_ = 0;
-    std::vector<double> t_local_;          // time the particle's arrays in State refer to
     std::vector<Vec2> base_accel_;         // acceleration in free flight
     std::vector<Vec2> accel_;              // the same with the components normal to rested walls removed
-    std::vector<unsigned char> rest_;      // bit mask of the walls it rests on
-    std::vector<double> last_collision_;   // time of its last impact (TC model)
-    std::vector<std::uint32_t> count_;     // velocity changes
-    std::vector<std::uint32_t> seq_;       // predictions
-    std::vector<std::int32_t> cell_, next_, prev_;
 
     // grid
     int ncx_ = 1, ncy_ = 1;
     double cw_ = 0.0, ch_ = 0.0;
-    std::vector<std::int32_t> head_;
     bool images_x_ = false, images_y_ = false;  // periodic axis with one cell: try the 3 images
 
-    std::vector<Event> heap_;
-    double now_ = 0.0;
-    EventDrivenStats stats_;
+    EventDrivenState st_;
     std::vector<EventRecord>* log_ = nullptr;
 };
 

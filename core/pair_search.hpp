@@ -8,6 +8,7 @@
 // depend on which one ran.
 #pragma once
 
+#include "boundary.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
@@ -82,14 +83,8 @@ inline long cell_index(double scaled, long cells) {
 
 // Separation x_j - x_i, through the nearest periodic image when the box is periodic.
 inline Vec2 separation(const Vec2& xi, const Vec2& xj, const BoxParams& box) {
-    Vec2 d = xj - xi;
-    if (box.boundary == Boundary::Periodic) {
-        if (d.x() > 0.5 * box.width) d.x() -= box.width;
-        else if (d.x() < -0.5 * box.width) d.x() += box.width;
-        if (d.y() > 0.5 * box.height) d.y() -= box.height;
-        else if (d.y() < -0.5 * box.height) d.y() += box.height;
-    }
-    return d;
+    const bool periodic = box.boundary == Boundary::Periodic;
+    return minimum_image(xj - xi, box.width, box.height, periodic, periodic);
 }
 
 // Unit normal and distance for a separation d; coincident centres get +x

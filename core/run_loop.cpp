@@ -22,14 +22,14 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
 
 std::string find_invalid_particle(const Simulation& sim) {
     const State& s = sim.state();
-    const BoxParams& box = sim.scene().box;
+    const BoundaryModel& boundary = sim.boundary();
     auto finite = [](const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); };
     for (std::size_t i = 0; i < s.size(); ++i) {
         const Vec2& x = s.position[i];
         const char* what = nullptr;
-        if (!finite(x) || !finite(s.velocity[i]) || !std::isfinite(s.omega[i]) || !std::isfinite(s.angle[i]))
+        if (!finite(x) || !finite(s.velocity[i]) || !std::isfinite(s.omega[i]) || !std::isfinite(angle_at(s, i)))
             what = "a value is not finite";
-        else if (x.x() < 0.0 || x.y() < 0.0 || x.x() > box.width || x.y() > box.height)
+        else if (!boundary.inside(x))
             what = "its centre left the box";
         if (!what) continue;
         std::ostringstream msg;
@@ -99,6 +99,7 @@ RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, cons
             break;
         }
         sim.step();
+        sim.advance_angles();
         const double t = sim.state().time;
         // the mean speed is needed every step only until tau (and the stop) are known
         if (!tracker.reached() || stop_early) {

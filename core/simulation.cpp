@@ -6,22 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace pb {
-
-Vec2 wall_normal(int side) {
-    switch (side) {
-        case 0: return Vec2(-1.0, 0.0);
-        case 1: return Vec2(1.0, 0.0);
-        case 2: return Vec2(0.0, -1.0);
-        default: return Vec2(0.0, 1.0);
-    }
-}
 
 Simulation::Simulation(const Scene& scene) : Simulation(scene, make_initial_state(scene)) {}
 
 Simulation::Simulation(const Scene& scene, State state) : scene_(scene), state_(std::move(state)) {
-    angle_time_ = state_.time;
+    if (!(state_.angle_time <= state_.time)) state_.angle_time = state_.time;
     rebuild();
 }
 
@@ -32,58 +24,63 @@ void Simulation::set_threads(int threads) {
 }
 
 void Simulation::set_scene(const Scene& scene) {
-    sync_angles();
+    // the new scene may change spins: the lazy angles are brought up to date under the old one
+    advance_angles();
     scene_ = scene;
     rebuild();
 }
 
-const State& Simulation::state() const {
-    sync_angles();
-    return state_;
-}
-
 State& Simulation::edit_state() {
-    sync_angles();
+    advance_angles();
     return state_;
 }
 
 void Simulation::state_changed() {
-    angle_time_ = state_.time;
+    state_.angle_time = state_.time;
     previous_pairs_.clear();
     rebuild();
 }
 
-void Simulation::restore(State state, double angle_time, const Counters& counters,
-                         std::vector<std::uint64_t> report_contacts) {
+void Simulation::restore(State state, const Counters& counters, std::vector<std::uint64_t> report_contacts,
+                         const std::optional<EventDrivenState>& event_driven, std::vector<std::uint64_t> inlet_rng) {
     state_ = std::move(state);
     rebuild();
-    angle_time_ = angle_time;
     counters_ = counters;
     previous_pairs_ = std::move(report_contacts);
+    inlet_rng_ = std::move(inlet_rng);
+    if (event_driven_) {
+        // the queue as it was, not predicted again: resumes bit for bit
+        if (!event_driven)
+            throw std::runtime_error("restore: an event-driven scene needs the event-driven stepper's state");
+        event_driven_->restore(*event_driven);
+    }
 }
 
 void Simulation::rebuild() {
     forces_.build(scene_, state_);
+    boundary_.build(scene_);
     finder_.invalidate();
     const auto& c = scene_.collision;
-    const bool report_walls =
-        scene_.box.boundary == Boundary::Walls && scene_.box.wall_model == WallModel::Report;
+    const bool report_walls = boundary_.report_walls();
     const bool crowe_pairs = c.model == CollisionModel::Crowe;
+    bool wall_friction = false;
+    for (const WallElement& w : boundary_.walls()) wall_friction |= w.friction > 0.0;
     rotation_active_ = (crowe_pairs && c.friction > 0.0) || forces_.changes_spin() || report_walls ||
-                       (scene_.box.boundary == Boundary::Walls && !report_walls && c.wall_friction > 0.0);
+                       (!report_walls && wall_friction);
+    if (rotation_active_) state_.angle_time = state_.time;
     min_radius_ = state_.size() ? *std::min_element(state_.radius.begin(), state_.radius.end()) : 0.0;
     event_driven_.reset();
     if (scene_.integrator.method == Integrator::EventDriven)
         event_driven_ = std::make_unique<EventDrivenStepper>(scene_, state_);
 }
 
-void Simulation::sync_angles() const {
+void Simulation::advance_angles() {
     // Without anything that changes spins, angle(t) = angle(t0) + omega (t - t0):
-    // no per-step rotation work.
-    if (rotation_active_ || angle_time_ == state_.time) return;
-    const double elapsed = state_.time - angle_time_;
-    for (std::size_t i = 0; i < state_.size(); ++i) state_.angle[i] += state_.omega[i] * elapsed;
-    angle_time_ = state_.time;
+    // no per-step rotation work. (While spins change, drift keeps the angles
+    // current and angle_time = time.)
+    if (state_.angle_time == state_.time) return;
+    for (std::size_t i = 0; i < state_.size(); ++i) state_.angle[i] = angle_at(state_, i);
+    state_.angle_time = state_.time;
 }
 
 namespace {
@@ -110,7 +107,7 @@ void Simulation::step() {
         event_driven_->advance_to(state_, state_.time + scene_.integrator.dt);
         counters_.collisions += event_driven_->collisions() - collisions;
         counters_.wall_hits += event_driven_->wall_hits() - wall_hits;
-        angle_time_ = state_.time;
+        state_.angle_time = state_.time;
         ++state_.steps;
         return;
     }
@@ -144,6 +141,7 @@ void Simulation::substep() {
     resolve_velocities();
     remove_overlaps();
     state_.time += h;
+    if (rotation_active_) state_.angle_time = state_.time;  // drift turned the angles
     ++state_.steps;
 }
 
@@ -199,15 +197,8 @@ void Simulation::drift(double h) {
 }
 
 void Simulation::wrap_periodic() {
-    if (scene_.box.boundary != Boundary::Periodic) return;
-    const double W = scene_.box.width, H = scene_.box.height;
-    for (auto& x : state_.position) {
-        if (x.x() < 0.0 || x.x() >= W) x.x() -= W * std::floor(x.x() / W);
-        if (x.y() < 0.0 || x.y() >= H) x.y() -= H * std::floor(x.y() / H);
-        // floor can round a tiny negative up to exactly W
-        if (x.x() >= W) x.x() = 0.0;
-        if (x.y() >= H) x.y() = 0.0;
-    }
+    if (!boundary_.periodic()) return;
+    for (auto& x : state_.position) boundary_.wrap(x);
 }
 
 void Simulation::find_contacts() {
@@ -217,8 +208,8 @@ void Simulation::find_contacts() {
     double worst = 0.0;
     for (const auto& c : pairs_)
         worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
-    if (scene_.box.boundary == Boundary::Walls) {
-        const double W = scene_.box.width, H = scene_.box.height;
+    const std::size_t n_walls = boundary_.wall_count();
+    if (n_walls > 0) {
         // each worker finds the wall contacts of its range; joined in range order
         worker_walls_.resize(std::max(1, threads_));
         parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
@@ -227,9 +218,12 @@ void Simulation::find_contacts() {
             for (std::size_t i = begin; i < end; ++i) {
                 const double r = s.radius[i];
                 const Vec2& x = s.position[i];
-                const double depth[4] = {r - x.x(), x.x() - (W - r), r - x.y(), x.y() - (H - r)};
-                for (int side = 0; side < 4; ++side)
-                    if (depth[side] > 0.0) found.push_back({static_cast<std::int32_t>(i), side, depth[side]});
+                for (std::size_t k = 0; k < n_walls; ++k) {
+                    const double gap = boundary_.gap(k, x, r);
+                    if (gap < 0.0)
+                        found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
+                                         boundary_.normal(k, x), -gap});
+                }
             }
         });
         for (auto& found : worker_walls_) {
@@ -248,13 +242,14 @@ void Simulation::resolve_velocities() {
     const auto& c = scene_.collision;
     const double rest_velocity = scene_.resolved_rest_velocity();
     const bool crowe_pairs = c.model == CollisionModel::Crowe;
-    const bool report_walls = scene_.box.wall_model == WallModel::Report;
+    const bool report_walls = boundary_.report_walls();
+    const auto& elements = boundary_.walls();
 
     if (report_walls) {
         // the seed's rule acts once per step on every particle within r of a wall
         for (auto& w : walls_) {
-            if (wall_normal(w.side).dot(s.velocity[w.i]) > 0.0) ++counters_.wall_hits;
-            collide_wall_report(s.velocity[w.i], s.omega[w.i], wall_normal(w.side), c.wall_restitution);
+            if (w.normal.dot(s.velocity[w.i]) > 0.0) ++counters_.wall_hits;
+            collide_wall_report(s.velocity[w.i], s.omega[w.i], w.normal, elements[w.wall].restitution);
         }
     }
     const std::size_t n_pairs = crowe_pairs ? pairs_.size() : 0;
@@ -287,9 +282,10 @@ void Simulation::resolve_velocities() {
         for (std::size_t k = 0; k < n_walls; ++k) {
             const auto& w = walls_[k];
             ContactAccumulator collision;
-            const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, wall_normal(w.side),
+            const WallElement& element = elements[w.wall];
+            const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal,
                                            s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
-                                           c.wall_restitution, c.wall_friction, rest_velocity, collision);
+                                           element.restitution, element.friction, rest_velocity, collision);
             wall_impact_[k] |= collision.impact;
             changed |= d * s.inv_mass[w.i] > velocity_tolerance;
         }
@@ -312,7 +308,7 @@ void Simulation::propagate_support() {
     for (std::size_t k = 0; k < walls_.size(); ++k) {
         const auto& w = walls_[k];
         ContactAccumulator acc;
-        solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, wall_normal(w.side), s.radius[w.i], 0.0,
+        solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal, s.radius[w.i], 0.0,
                       s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc);
     }
     support_order_.resize(pairs_.size());
@@ -368,7 +364,7 @@ void Simulation::remove_overlaps() {
             bool moved = false;
             for (const auto& p : pairs_) {
                 const int i = p.i, j = p.j;
-                const Vec2 d = separation(s.position[i], s.position[j], scene_.box);
+                const Vec2 d = boundary_.min_image(s.position[j] - s.position[i]);
                 Vec2 n;
                 const double dist = normal_of(d, n);
                 const double allowed = c.allowed_overlap * std::min(s.radius[i], s.radius[j]);
@@ -391,13 +387,9 @@ void Simulation::remove_overlaps() {
 }
 
 void Simulation::clamp_to_walls(std::size_t i) {
-    if (scene_.box.boundary != Boundary::Walls) return;
     // Crowe walls: back to contact. The report's rule let centres sit within r
     // of the wall; it still never leaves the box.
-    const double r = scene_.box.wall_model == WallModel::Report ? 0.0 : state_.radius[i];
-    Vec2& x = state_.position[i];
-    x.x() = std::clamp(x.x(), r, scene_.box.width - r);
-    x.y() = std::clamp(x.y(), r, scene_.box.height - r);
+    boundary_.clamp_to_walls(state_.position[i], boundary_.report_walls() ? 0.0 : state_.radius[i]);
 }
 
 }  // namespace pb

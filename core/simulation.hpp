@@ -16,6 +16,7 @@
 // contact detected from one step to the next.
 #pragma once
 
+#include "boundary.hpp"
 #include "collision.hpp"
 #include "event_driven.hpp"
 #include "forces.hpp"
@@ -25,6 +26,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace pb {
@@ -37,15 +39,13 @@ struct Counters {
     std::int64_t fast_steps = 0;      // steps in which a particle moved more than the smallest radius
 };
 
-// A wall contact: side 0 left (x = 0), 1 right (x = W), 2 floor (y = 0), 3 ceiling (y = H).
+// A particle touching a wall element of the boundary (BoundaryModel::walls()).
 struct WallContact {
-    std::int32_t i = 0;
-    std::int32_t side = 0;
-    double overlap = 0.0;  // m
+    std::int32_t i = 0;              // particle
+    std::int32_t wall = 0;           // index of the wall element
+    Vec2 normal = Vec2::Zero();      // unit, from the particle towards the wall
+    double overlap = 0.0;            // m (> 0)
 };
-
-// Unit vector from a particle towards wall `side` (physics.md 3.1 table).
-Vec2 wall_normal(int side);
 
 class Simulation {
 public:
@@ -63,25 +63,42 @@ public:
     // effect from the next step.
     void set_scene(const Scene& scene);
 
-    // The state, with angles brought up to the current time.
-    const State& state() const;
-    // For edits of the state (particles added, moved, removed); call
-    // state_changed() afterwards.
+    // The particles, as stored: angles may refer to state().angle_time (read
+    // them with angle_at). A pure getter.
+    const State& state() const { return state_; }
+    // For edits of the state (particles added, moved, removed); brings the
+    // angles up to date first. Call state_changed() afterwards.
     State& edit_state();
     void state_changed();
+    // Brings the stored angles up to the current time (angle_time = time):
+    // one pass over the particles while nothing changes spins, nothing
+    // otherwise. The run loop calls it after every step (its outputs are
+    // pinned bit for bit with angles advanced step by step); the bench and the
+    // window leave the angles lazy.
+    void advance_angles();
 
+    // Everything a step depends on beyond the scene, for checkpoints: the
+    // particles, the counters, the report-original model's memory of the pairs
+    // in contact (sorted id keys), the event-driven stepper's state (with
+    // integrator.method = "event-driven") and the inlets' generator state.
+    // restore() puts all of it back; a run continues bit for bit.
     const Counters& counters() const { return counters_; }
-    // For checkpoints: the state as stored (angles not brought up to date),
-    // the time the stored angles belong to, and the report-original model's
-    // memory of the pairs in contact. restore() puts all of it back.
-    const State& stored_state() const { return state_; }
-    double angle_time() const { return angle_time_; }
     const std::vector<std::uint64_t>& report_contacts() const { return previous_pairs_; }
-    void restore(State state, double angle_time, const Counters& counters, std::vector<std::uint64_t> report_contacts);
+    const EventDrivenState* event_driven_state() const { return event_driven_ ? &event_driven_->state() : nullptr; }
+    // Reserved for the inlets of the next stage: the state of their random
+    // generator (core/rng.hpp: the mt19937_64 words, then the Box-Muller spare
+    // as bits and its flag). Empty today: no random number is drawn after t = 0.
+    const std::vector<std::uint64_t>& inlet_rng() const { return inlet_rng_; }
+    // Throws std::runtime_error if the event-driven state does not fit the
+    // particles (or is missing for an event-driven scene).
+    void restore(State state, const Counters& counters, std::vector<std::uint64_t> report_contacts,
+                 const std::optional<EventDrivenState>& event_driven = std::nullopt,
+                 std::vector<std::uint64_t> inlet_rng = {});
     void reset_interval() { counters_.interval_max_overlap = 0.0; }
     const ForceModel& forces() const { return forces_; }
     const std::vector<PairContact>& pair_contacts() const { return pairs_; }
     const std::vector<WallContact>& wall_contacts() const { return walls_; }
+    const BoundaryModel& boundary() const { return boundary_; }
 
     void set_pair_search(PairSearch method) { pair_search_ = method; }
     // Threads for the particle loops (default 1); the result is the same bit
@@ -94,7 +111,7 @@ public:
     std::size_t memory_bytes() const;
 
     // Potential energy of gravity, J.
-    double potential_energy() const { return forces_.potential_energy(state()); }
+    double potential_energy() const { return forces_.potential_energy(state_); }
 
 private:
     void rebuild();
@@ -107,11 +124,11 @@ private:
     void resolve_report_original_pairs();
     void remove_overlaps();
     void clamp_to_walls(std::size_t i);
-    void sync_angles() const;
 
     Scene scene_;
-    mutable State state_;
+    State state_;
     ForceModel forces_;
+    BoundaryModel boundary_;
     PairFinder finder_;
     PairSearch pair_search_ = PairSearch::Auto;
     std::vector<PairContact> pairs_;
@@ -122,6 +139,7 @@ private:
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     Counters counters_;
+    std::vector<std::uint64_t> inlet_rng_;  // reserved (see inlet_rng())
     // integrator.method = "event-driven": the stepper (created by rebuild())
     std::unique_ptr<EventDrivenStepper> event_driven_;
 
@@ -134,7 +152,6 @@ private:
 
     bool rotation_active_ = false;  // omega can change (friction, spin drag, report walls)
     double min_radius_ = 0.0;
-    mutable double angle_time_ = 0.0;  // angles are valid at this time when rotation is inactive
 };
 
 }  // namespace pb

@@ -1,6 +1,13 @@
-// The mutable state of a simulation: parallel arrays, one entry per particle.
-// Everything a step changes lives here; everything it does not change lives in
-// the Scene (parameters) or in per-particle constants derived from it.
+// The particles of a simulation: parallel arrays, one entry per particle.
+// Everything a step changes about a particle lives here; everything it does not
+// change lives in the Scene (parameters) or in per-particle constants derived
+// from it. The rest of what a step depends on (counters, the report model's
+// contact memory, the event-driven stepper's queue) is in the structs of
+// simulation.hpp and event_driven.hpp, and a checkpoint copies all of them.
+//
+// Angles are advanced lazily while nothing changes a spin: then the stored
+// angle[i] is the angle at angle_time, and angle_at(s, i) is the angle now.
+// Read angles through angle_at.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,6 +22,7 @@ using Vec2 = Eigen::Vector2d;
 struct State {
     double time = 0.0;        // s of simulated time
     std::int64_t steps = 0;   // steps taken since t = 0
+    double angle_time = 0.0;  // s: the time the stored angles refer to (<= time)
 
     std::vector<Vec2> position;       // (N x 2) m, box corner at the origin
     std::vector<Vec2> velocity;       // (N x 2) m/s
@@ -54,5 +62,12 @@ struct State {
         swap_pop(inv_inertia); swap_pop(id);
     }
 };
+
+// The angle of particle i at s.time, rad: the stored angle advanced with the
+// (constant) spin since angle_time.
+inline double angle_at(const State& s, std::size_t i) {
+    if (s.time == s.angle_time) return s.angle[i];
+    return s.angle[i] + s.omega[i] * (s.time - s.angle_time);
+}
 
 }  // namespace pb

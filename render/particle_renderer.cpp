@@ -284,7 +284,7 @@ BoxView ParticleRenderer::draw(const pb::State& state, const pb::BoxParams& box,
     for (std::size_t i = 0; i < n; ++i) {
         const double x = state.position[i].x(), y = state.position[i].y();
         const double r = state.radius[i];
-        const double a = i < state.angle.size() ? state.angle[i] : 0.0;
+        const double a = i < state.angle.size() ? pb::angle_at(state, i) : 0.0;
         double value = 0.0;
         if (options.color_mode == ColorMode::Speed) value = state.velocity[i].norm();
         if (options.color_mode == ColorMode::Spin) value = state.omega[i];

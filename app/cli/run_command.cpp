@@ -42,7 +42,7 @@ std::string final_state_csv(const State& s) {
     std::string out = "id,x,y,vx,vy,angle,omega,radius,mass\n";
     for (std::size_t i : order)
         out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.id[i], s.position[i].x(),
-                      s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), s.angle[i], s.omega[i],
+                      s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), angle_at(s, i), s.omega[i],
                       s.radius[i], s.mass[i]);
     return out;
 }

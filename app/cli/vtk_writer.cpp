@@ -38,7 +38,7 @@ std::string vtp_text(const State& s) {
         out += format("          %.17g %.17g 0\n", s.velocity[i].x(), s.velocity[i].y());
     out += "        </DataArray>\n";
     scalar("omega", "Float64", [&](std::size_t i) { return format("%.17g", s.omega[i]); });
-    scalar("angle", "Float64", [&](std::size_t i) { return format("%.17g", s.angle[i]); });
+    scalar("angle", "Float64", [&](std::size_t i) { return format("%.17g", angle_at(s, i)); });
     scalar("id", "Int32", [&](std::size_t i) { return format("%d", s.id[i]); });
     out += "      </PointData>\n";
     out += "    </Piece>\n";

@@ -331,7 +331,7 @@ void write_state_csv(const std::string& path, const State& state) {
     for (std::size_t i : order) {
         std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", state.id[i],
                       state.position[i].x(), state.position[i].y(), state.velocity[i].x(), state.velocity[i].y(),
-                      state.angle[i], state.omega[i], state.radius[i], state.mass[i]);
+                      angle_at(state, i), state.omega[i], state.radius[i], state.mass[i]);
         text += buf;
     }
     write_file_atomic(path, text);

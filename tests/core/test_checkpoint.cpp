@@ -63,6 +63,142 @@ TEST_CASE("checkpoint: saved and restored mid-run, the run continues bit for bit
     }
 }
 
+namespace {
+
+bool same_stats(const pb::EventDrivenStats& a, const pb::EventDrivenStats& b) {
+    return a.collisions == b.collisions && a.wall_hits == b.wall_hits && a.cell_crossings == b.cell_crossings &&
+           a.rests == b.rests && a.elastic_tc == b.elastic_tc && a.stale == b.stale &&
+           a.repredictions == b.repredictions;
+}
+
+}  // namespace
+
+TEST_CASE("checkpoint: an event-driven run resumes bit for bit") {
+    // The event-driven stepper's state -- the queue as laid out, the cell
+    // lists, rest masks, TC clocks, local times, counters -- is in the
+    // checkpoint, so a resumed run processes the very events of the
+    // uninterrupted one: same state, same counts, even of stale events (a
+    // queue predicted again at the resume would discard others). Scenes: the
+    // periodic cooling gas (TC rule, cell crossings and wraps), the walled
+    // friction box, and the bouncing ball checkpointed after it came to rest
+    // on the floor (its rest mask: without it the ball would settle again
+    // with an extra wall hit).
+    struct Case {
+        const char* scene;
+        std::vector<std::string> overrides;
+        double checkpoint_at;  // s
+    };
+    const Case cases[] = {
+        {"haff", {"integrator.method=\"event-driven\"", "run.t_max=0.4"}, 0.2},
+        {"friction", {"integrator.method=\"event-driven\"", "integrator.dt=0.01", "run.t_max=2"}, 1.0},
+        {"bounce", {"integrator.method=\"event-driven\"", "run.t_max=3"}, 2.9},
+    };
+    for (const Case& c : cases) {
+        INFO(c.scene);
+        const pb::Scene scene = pb::load_scene(c.scene, c.overrides);
+        pb::Simulation whole(scene);
+        std::vector<pb::Sample> rows_whole;
+        pb::run_simulation(whole, [&](const pb::Sample& s) { rows_whole.push_back(s); });
+
+        pb::Simulation first(scene);
+        std::string saved;
+        pb::RunHooks hooks;
+        hooks.checkpoint_interval = c.checkpoint_at;
+        hooks.on_checkpoint = [&](const pb::Simulation& s, const pb::RunProgress& p) {
+            if (saved.empty()) saved = pb::checkpoint_to_text(s, p, 0);
+        };
+        hooks.should_stop = [&] { return !saved.empty(); };
+        REQUIRE(pb::run_simulation_with_hooks(first, hooks).interrupted);
+
+        pb::Checkpoint cp = pb::checkpoint_from_text(saved, "test");
+        REQUIRE(cp.event_driven.has_value());
+        CHECK(cp.state.time == doctest::Approx(c.checkpoint_at).epsilon(1e-9));
+        // the text holds the stepper's state exactly
+        const pb::EventDrivenState& at_save = *first.event_driven_state();
+        CHECK(cp.event_driven->heap.size() == at_save.heap.size());
+        CHECK(cp.event_driven->now == at_save.now);
+        CHECK(cp.event_driven->last_collision == at_save.last_collision);
+        CHECK(cp.event_driven->rest == at_save.rest);
+        CHECK(same_stats(cp.event_driven->stats, at_save.stats));
+
+        pb::Simulation second(scene, cp.state);
+        const pb::RunProgress progress = cp.progress;
+        pb::restore_checkpoint(second, std::move(cp));
+        std::vector<pb::Sample> rows_second;
+        pb::RunHooks rest;
+        rest.on_sample = [&](const pb::Sample& s) { rows_second.push_back(s); };
+        CHECK(!pb::run_simulation_with_hooks(second, rest, &progress).interrupted);
+
+        CHECK(pbtest::identical(whole.state(), second.state()));
+        CHECK(whole.state().angle_time == second.state().angle_time);
+        CHECK(whole.counters().collisions == second.counters().collisions);
+        CHECK(whole.counters().wall_hits == second.counters().wall_hits);
+        CHECK(same_stats(whole.event_driven_state()->stats, second.event_driven_state()->stats));
+        const pb::EventDrivenState& a = *whole.event_driven_state();
+        const pb::EventDrivenState& b = *second.event_driven_state();
+        CHECK(a.seq == b.seq);
+        CHECK(a.count == b.count);
+        CHECK(a.rest == b.rest);
+        CHECK(a.heap.size() == b.heap.size());
+        REQUIRE(!rows_second.empty());
+        CHECK(rows_whole.back().t == rows_second.back().t);
+        CHECK(rows_whole.back().kinetic.total() == rows_second.back().kinetic.total());
+        CHECK(rows_whole.back().collisions == rows_second.back().collisions);
+    }
+}
+
+TEST_CASE("checkpoint: the stored angles keep the time they refer to") {
+    // Frictionless, no spin forces: angles are advanced lazily, so the
+    // stored angle belongs to angle_time and angle_at gives the angle now.
+    // state() does not change them (a pure getter); the checkpoint keeps
+    // both, so the restored simulation reports the same angles.
+    const pb::Scene scene = pb::load_scene("friction", {"collision.friction=0", "collision.wall_friction=0"});
+    pb::Simulation sim(scene);
+    for (int k = 0; k < 50; ++k) sim.step();
+    const pb::State& s = sim.state();
+    CHECK(s.angle_time == 0.0);
+    CHECK(s.time > 0.0);
+    const std::vector<double> stored = s.angle;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        CHECK(pb::angle_at(s, i) == doctest::Approx(s.angle[i] + s.omega[i] * s.time).epsilon(1e-15));
+    CHECK(sim.state().angle == stored);  // reading did not advance them
+
+    const pb::Checkpoint cp = pb::checkpoint_from_text(pb::checkpoint_to_text(sim, pb::RunProgress{}, 0), "cp");
+    CHECK(cp.state.angle_time == 0.0);
+    pb::Simulation back(scene, cp.state);
+    pb::restore_checkpoint(back, cp);
+    for (std::size_t i = 0; i < s.size(); ++i) CHECK(pb::angle_at(back.state(), i) == pb::angle_at(s, i));
+    // advancing them explicitly moves angle_time to now and keeps angle_at
+    const double before = pb::angle_at(s, 3);
+    sim.advance_angles();
+    CHECK(sim.state().angle_time == sim.state().time);
+    CHECK(pb::angle_at(sim.state(), 3) == before);
+}
+
+TEST_CASE("checkpoint: an old version or a mismatched stepper is refused with a clear message") {
+    pb::Simulation sim(pb::load_scene("friction"));
+    std::string old = pb::checkpoint_to_text(sim, pb::RunProgress{}, 0);
+    old.replace(0, old.find('\n'), "particlebox-checkpoint 1");
+    try {
+        pb::checkpoint_from_text(old, "cp.txt");
+        FAIL("no error");
+    } catch (const pb::SceneError& e) {
+        CHECK(std::string(e.what()).find("another version") != std::string::npos);
+    }
+    // a time-stepped checkpoint cannot feed an event-driven simulation, nor the reverse
+    const pb::Scene ed_scene = pb::load_scene("friction", {"integrator.method=\"event-driven\""});
+    pb::Simulation ed(ed_scene);
+    const pb::Checkpoint stepped = pb::checkpoint_from_text(pb::checkpoint_to_text(sim, pb::RunProgress{}, 0), "a");
+    CHECK_THROWS_AS(pb::restore_checkpoint(ed, stepped), pb::SceneError);
+    const pb::Checkpoint event = pb::checkpoint_from_text(pb::checkpoint_to_text(ed, pb::RunProgress{}, 0), "b");
+    REQUIRE(event.event_driven.has_value());
+    CHECK_THROWS_AS(pb::restore_checkpoint(sim, event), pb::SceneError);
+    // an event-driven state for other particles does not fit
+    pb::Checkpoint bad = event;
+    bad.event_driven->heap.push_back({0.0, 100000, 0, 0, 0, pb::EventDrivenEvent::Pair});
+    CHECK_THROWS_AS(pb::restore_checkpoint(ed, bad), pb::SceneError);
+}
+
 TEST_CASE("checkpoint: malformed text is a SceneError naming the line") {
     pb::Simulation sim(pb::load_scene("friction"));
     const std::string good = pb::checkpoint_to_text(sim, pb::RunProgress{}, 0);

@@ -1,5 +1,5 @@
 // Particle-wall collisions (physics.md 3): the wall is a partner of infinite
-// mass at rest. Checked on the four walls of the box with pb::wall_normal,
+// mass at rest. Checked on the four walls of the box (pb::side_normal),
 // against the floor closed forms of 3.2, and for the invariant that survives
 // an infinite mass: the particle's angular momentum about the contact point.
 //
@@ -10,6 +10,7 @@
 
 #include "test_helpers.hpp"
 
+#include "core/boundary.hpp"
 #include "core/collision.hpp"
 
 #include <doctest/doctest.h>
@@ -30,8 +31,11 @@ struct Ball {
     double kinetic() const { return 0.5 * m * v.squaredNorm() + 0.5 * I * w * w; }
 };
 
+// Side k of the box in the order of physics.md 3.1's table (left, right, floor, ceiling).
+Vec2 wall_normal(int side) { return pb::side_normal(static_cast<pb::BoxSide>(side)); }
+
 pb::Impulse hit(Ball& b, int side, double e, double f, double rest_velocity = 0.0) {
-    return pb::collide_wall(b.v, b.w, pb::wall_normal(side), b.r, 1.0 / b.m, 1.0 / b.I, e, f, rest_velocity);
+    return pb::collide_wall(b.v, b.w, wall_normal(side), b.r, 1.0 / b.m, 1.0 / b.I, e, f, rest_velocity);
 }
 
 double speed_scale(const Ball& b) { return b.v.norm() + b.r * std::abs(b.w); }
@@ -43,7 +47,7 @@ Ball random_ball(pb::Rng& rng, int side) {
     b.r = rng.uniform(0.005, 0.05);
     b.m = std::pow(10.0, rng.uniform(-1.0, 1.0));
     b.I = 0.4 * b.m * b.r * b.r;
-    const Vec2 n = pb::wall_normal(side);
+    const Vec2 n = wall_normal(side);
     do {
         b.v = Vec2(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
     } while (!(n.dot(b.v) > 1e-3));
@@ -57,14 +61,16 @@ TEST_CASE("walls: the normals and tangents of the table in physics.md 3.1") {
     // n points from the centre towards the wall; t0 = z x n; the slip is
     // v.t0 + r w: left -v_y + r w, right +v_y + r w, floor +v_x + r w,
     // ceiling -v_x + r w.
-    CHECK(pb::wall_normal(0) == Vec2(-1.0, 0.0));
-    CHECK(pb::wall_normal(1) == Vec2(1.0, 0.0));
-    CHECK(pb::wall_normal(2) == Vec2(0.0, -1.0));
-    CHECK(pb::wall_normal(3) == Vec2(0.0, 1.0));
-    CHECK(pb::tangent_of(pb::wall_normal(0)) == Vec2(0.0, -1.0));
-    CHECK(pb::tangent_of(pb::wall_normal(1)) == Vec2(0.0, 1.0));
-    CHECK(pb::tangent_of(pb::wall_normal(2)) == Vec2(1.0, 0.0));
-    CHECK(pb::tangent_of(pb::wall_normal(3)) == Vec2(-1.0, 0.0));
+    CHECK(pb::side_normal(pb::BoxSide::Left) == Vec2(-1.0, 0.0));
+    CHECK(pb::side_normal(pb::BoxSide::Right) == Vec2(1.0, 0.0));
+    CHECK(pb::side_normal(pb::BoxSide::Floor) == Vec2(0.0, -1.0));
+    CHECK(pb::side_normal(pb::BoxSide::Ceiling) == Vec2(0.0, 1.0));
+    for (int side = 0; side < 4; ++side)
+        CHECK(pb::tangent_of(wall_normal(side)) == pb::side_tangent(static_cast<pb::BoxSide>(side)));
+    CHECK(pb::side_tangent(pb::BoxSide::Left) == Vec2(0.0, -1.0));
+    CHECK(pb::side_tangent(pb::BoxSide::Right) == Vec2(0.0, 1.0));
+    CHECK(pb::side_tangent(pb::BoxSide::Floor) == Vec2(1.0, 0.0));
+    CHECK(pb::side_tangent(pb::BoxSide::Ceiling) == Vec2(-1.0, 0.0));
 
     // a sticking impact brings the table's slip to zero on every wall
     const Vec2 v(0.7, -0.4);
@@ -72,7 +78,7 @@ TEST_CASE("walls: the normals and tangents of the table in physics.md 3.1") {
     const double table_slip[4] = {-v.y() + r * w, v.y() + r * w, v.x() + r * w, -v.x() + r * w};
     const Vec2 into[4] = {Vec2(-1.0, 0.3), Vec2(1.0, 0.3), Vec2(0.3, -1.0), Vec2(0.3, 1.0)};
     for (int side = 0; side < 4; ++side) {
-        const Vec2 t0 = pb::tangent_of(pb::wall_normal(side));
+        const Vec2 t0 = pb::tangent_of(wall_normal(side));
         CHECK(v.dot(t0) + r * w == doctest::Approx(table_slip[side]).epsilon(1e-15));
         Ball b;
         b.v = into[side];
@@ -88,7 +94,7 @@ TEST_CASE("walls: e_w = 1, f_w = 0 is a mirror reflection with the spin unchange
     // keeps the tangential one, and has no way to touch the spin.
     pb::Rng rng(21);
     for (int side = 0; side < 4; ++side) {
-        const Vec2 n = pb::wall_normal(side);
+        const Vec2 n = wall_normal(side);
         for (int k = 0; k < 500; ++k) {
             Ball b = random_ball(rng, side);
             const Ball b0 = b;
@@ -104,7 +110,7 @@ TEST_CASE("walls: e_w = 1, f_w = 0 is a mirror reflection with the spin unchange
 
 TEST_CASE("walls: receding or grazing particles are left exactly unchanged") {
     for (int side = 0; side < 4; ++side) {
-        const Vec2 n = pb::wall_normal(side);
+        const Vec2 n = wall_normal(side);
         Ball b;
         b.v = -0.3 * n + 0.2 * pb::tangent_of(n);
         b.w = 5.0;
@@ -174,7 +180,7 @@ TEST_CASE("walls: random hits on all four walls conserve angular momentum about 
     // the full cone.
     pb::Rng rng(23);
     for (int side = 0; side < 4; ++side) {
-        const Vec2 n = pb::wall_normal(side);
+        const Vec2 n = wall_normal(side);
         const Vec2 t0 = pb::tangent_of(n);
         int sticking = 0, sliding = 0;
         for (int k = 0; k < 3000; ++k) {
