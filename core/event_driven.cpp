@@ -429,14 +429,14 @@ void EventDrivenStepper::predict(State& s, std::size_t i) {
             }
     // walls
     for (std::size_t k = 0; k < boundary_.wall_count(); ++k) {
-            if (st_.rest[i] >> k & 1u) continue;
-            const double t = wall_time(s, i, k);
-            if (t < best.t) {
-                best.t = t;
-                best.j = static_cast<std::int32_t>(k);
-                best.type = Event::Wall;
-            }
+        if (st_.rest[i] >> k & 1u) continue;
+        const double t = wall_time(s, i, k);
+        if (t < best.t) {
+            best.t = t;
+            best.j = static_cast<std::int32_t>(k);
+            best.type = Event::Wall;
         }
+    }
     // cell faces
     int direction = 0;
     const double t = crossing_time(s, i, direction);

@@ -67,7 +67,9 @@ void Simulation::rebuild() {
     for (const WallElement& w : boundary_.walls()) wall_friction |= w.friction > 0.0;
     rotation_active_ = (crowe_pairs && c.friction > 0.0) || forces_.changes_spin() || report_walls ||
                        (!report_walls && wall_friction);
-    if (rotation_active_) state_.angle_time = state_.time;
+    // lazy angles only while spins are constant and the time-stepped loop runs
+    // (the event-driven stepper turns each particle's angle itself)
+    if (rotation_active_ || scene_.integrator.method == Integrator::EventDriven) advance_angles();
     min_radius_ = state_.size() ? *std::min_element(state_.radius.begin(), state_.radius.end()) : 0.0;
     event_driven_.reset();
     if (scene_.integrator.method == Integrator::EventDriven)
