@@ -18,6 +18,8 @@ void BoundaryModel::build(const Scene& scene) {
     periodic_x_ = periodic_y_ = periodic;
     report_walls_ = !periodic && scene.box.wall_model == WallModel::Report;
     walls_.clear();
+    box_sides_ = false;
+    for (auto& k : side_element_) k = -1;
     // the sides of the walled axes, in the order of physics.md 3.1's table
     auto add_side = [&](BoxSide side) {
         WallElement w;
@@ -25,6 +27,8 @@ void BoundaryModel::build(const Scene& scene) {
         w.side = side;
         w.restitution = scene.collision.wall_restitution;
         w.friction = scene.collision.wall_friction;
+        side_element_[static_cast<int>(side)] = static_cast<std::int32_t>(walls_.size());
+        box_sides_ = true;
         walls_.push_back(w);
     };
     if (!periodic_x_) {

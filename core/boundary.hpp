@@ -151,9 +151,21 @@ public:
         const WallElement& w = walls_[k];
         return {side_normal(w.side), side_gap(w.side, x, r, width_, height_)};
     }
-    // The gap alone (the cheap test of a contact search).
+    // The gap alone.
     double gap(std::size_t k, const Vec2& x, double r) const {
         return side_gap(walls_[k].side, x, r, width_, height_);
+    }
+    // The contact search of a time step: calls penetrating(k, gap) for every
+    // element k the particle penetrates (gap < 0), in element order. The box
+    // sides take straight-line arithmetic (four gaps, no switch per side): this
+    // runs for every particle every step. Obstacles of the next stage add
+    // their loop after it.
+    template <class Penetrating>
+    void for_each_penetration(const Vec2& x, double r, Penetrating&& penetrating) const {
+        if (!box_sides_) return;
+        const double gap[4] = {x.x() - r, width_ - r - x.x(), x.y() - r, height_ - r - x.y()};
+        for (int side = 0; side < 4; ++side)
+            if (gap[side] < 0.0 && side_element_[side] >= 0) penetrating(std::size_t(side_element_[side]), gap[side]);
     }
     Vec2 normal(std::size_t k, const Vec2& /*x*/) const { return side_normal(walls_[k].side); }
     // A particle put exactly at contact with element k.
@@ -195,6 +207,8 @@ private:
     bool periodic_x_ = false, periodic_y_ = false;
     bool report_walls_ = false;
     std::vector<WallElement> walls_;
+    bool box_sides_ = false;                    // some side of the box is a wall
+    std::int32_t side_element_[4] = {-1, -1, -1, -1};  // element of each BoxSide (-1: not a wall)
 };
 
 }  // namespace pb

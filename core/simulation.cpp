@@ -210,8 +210,7 @@ void Simulation::find_contacts() {
     double worst = 0.0;
     for (const auto& c : pairs_)
         worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
-    const std::size_t n_walls = boundary_.wall_count();
-    if (n_walls > 0) {
+    if (boundary_.wall_count() > 0) {
         // each worker finds the wall contacts of its range; joined in range order
         worker_walls_.resize(std::max(1, threads_));
         parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
@@ -220,12 +219,10 @@ void Simulation::find_contacts() {
             for (std::size_t i = begin; i < end; ++i) {
                 const double r = s.radius[i];
                 const Vec2& x = s.position[i];
-                for (std::size_t k = 0; k < n_walls; ++k) {
-                    const double gap = boundary_.gap(k, x, r);
-                    if (gap < 0.0)
-                        found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
-                                         boundary_.normal(k, x), -gap});
-                }
+                boundary_.for_each_penetration(x, r, [&](std::size_t k, double gap) {
+                    found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
+                                     boundary_.normal(k, x), -gap});
+                });
             }
         });
         for (auto& found : worker_walls_) {

@@ -81,6 +81,31 @@ TEST_CASE("boundary: normal, tangent and gap follow physics.md 3.1 on every side
     CHECK(deep.x() == 0.4);
 }
 
+TEST_CASE("boundary: the contact search finds exactly the penetrated elements, with their gaps") {
+    const double W = 0.8, H = 0.5;
+    const pb::BoundaryModel b(box_scene(W, H, "walls"));
+    pb::Rng rng(3);
+    int found_total = 0;
+    for (int k = 0; k < 20000; ++k) {
+        // centres in and a little beyond the box, radii up to a quarter of it
+        const Vec2 x(rng.uniform(-0.1, W + 0.1), rng.uniform(-0.1, H + 0.1));
+        const double r = rng.uniform(0.001, 0.2);
+        std::vector<std::pair<std::size_t, double>> found;
+        b.for_each_penetration(x, r, [&](std::size_t e, double gap) { found.emplace_back(e, gap); });
+        std::vector<std::pair<std::size_t, double>> expected;
+        for (std::size_t e = 0; e < b.wall_count(); ++e)
+            if (b.gap(e, x, r) < 0.0) expected.emplace_back(e, b.gap(e, x, r));
+        CHECK(found == expected);
+        found_total += static_cast<int>(found.size());
+    }
+    CHECK(found_total > 1000);
+    // a periodic box has nothing to penetrate
+    const pb::BoundaryModel p(box_scene(W, H, "periodic"));
+    int calls = 0;
+    p.for_each_penetration(Vec2(-1.0, -1.0), 0.1, [&](std::size_t, double) { ++calls; });
+    CHECK(calls == 0);
+}
+
 TEST_CASE("boundary: clamping puts a centre back to contact; the inside test sees only centres beyond a wall") {
     const double W = 0.8, H = 0.5, r = 0.02;
     const pb::BoundaryModel b(box_scene(W, H, "walls"));
