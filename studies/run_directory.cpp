@@ -29,9 +29,6 @@ std::string timeseries_row(const Sample& s) {
 
 namespace {
 
-// The one read of a particle's angle (the state's accessor may change).
-double angle_of(const State& s, std::size_t i) { return s.angle[i]; }
-
 std::string read_or_throw(const fs::path& p) {
     auto text = read_text_file(p.string());
     if (!text) throw SceneError(p.string() + ": cannot read it");
@@ -47,7 +44,7 @@ std::string final_state_csv(const State& s) {
     std::string out = "id,x,y,vx,vy,angle,omega,radius,mass\n";
     for (std::size_t i : order)
         out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.id[i], s.position[i].x(),
-                      s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), angle_of(s, i), s.omega[i],
+                      s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), angle_at(s, i), s.omega[i],
                       s.radius[i], s.mass[i]);
     return out;
 }
