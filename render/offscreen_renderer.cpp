@@ -67,12 +67,20 @@ void OffscreenRenderer::render_frame_rgba(const pb::State& state, const pb::BoxP
                                           int width_px, int height_px,
                                           std::vector<std::uint8_t>& rgba) {
     context_.resize(width_px, height_px);
-    view_ = particles_.draw(state, box, options, width_px, height_px);
+    // the panel's room is decided (text measured) before the box is placed
+    DrawOptions used = options;
+    OverlayPlan plan;
+    if (overlay) {
+        ContextScope scope(imgui_);
+        plan = plan_overlay(box, width_px, height_px, *overlay, used);
+    }
+    overlay_plan_ = plan;
+    view_ = particles_.draw(state, box, used, width_px, height_px);
     if (overlay || view_.has_color_bar) {
-        const ColorRange range = resolve_color_range(state, options);
+        const ColorRange range = resolve_color_range(state, used);
         imgui_pass(width_px, height_px, [&](ImDrawList* dl) {
             if (view_.has_color_bar) draw_color_bar(dl, view_, range);
-            if (overlay) draw_overlay(dl, view_, *overlay);
+            if (overlay) draw_overlay(dl, view_, *overlay, plan);
         });
     }
     rgba.resize(static_cast<std::size_t>(width_px) * height_px * 4);

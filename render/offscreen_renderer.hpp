@@ -54,6 +54,7 @@ public:
 
     // The layout and stats of the last frame.
     const BoxView& last_view() const { return view_; }
+    const OverlayPlan& last_overlay() const { return overlay_plan_; }
     const DrawStats& last_stats() const { return particles_.stats(); }
 
     OffscreenContext& context() { return context_; }
@@ -65,6 +66,7 @@ private:
     ParticleRenderer particles_;
     ImGuiGlRenderer imgui_renderer_;
     BoxView view_;
+    OverlayPlan overlay_plan_;
 
     template <class Draw>
     void imgui_pass(int width_px, int height_px, Draw&& draw);

@@ -102,6 +102,7 @@ ColorRange resolve_color_range(const pb::State& state, const DrawOptions& option
                 for (const auto& v : state.velocity) top = std::max(top, v.norm());
             }
             range = {0.0, top > 0.0 ? top : 1.0, Colormap::Viridis, "speed", "m/s"};
+            if (options.range_hi > options.range_lo) range.lo = options.range_lo, range.hi = options.range_hi;
             break;
         }
         case ColorMode::Spin: {
@@ -112,6 +113,7 @@ ColorRange resolve_color_range(const pb::State& state, const DrawOptions& option
             }
             if (!(top > 0.0)) top = 1.0;
             range = {-top, top, Colormap::BlueRed, "spin", "rad/s"};
+            if (options.range_hi > options.range_lo) range.lo = options.range_lo, range.hi = options.range_hi;
             break;
         }
     }
@@ -133,13 +135,17 @@ BoxView fit_box(const pb::BoxParams& box, int width_px, int height_px,
     const double bar_w = std::max(8.0, std::round(view.font_px * 0.9));
     const double strip = view.has_color_bar ? bar_w + view.font_px * 5.5 : 0.0;
 
-    const double avail_w = std::max(1.0, width_px - 2 * margin - strip);
-    const double avail_h = std::max(1.0, height_px - 2 * margin);
+    view.margin = margin;
+    const double rl = std::max(0.0, options.reserve_left);
+    const double rt = std::max(0.0, options.reserve_top), rb = std::max(0.0, options.reserve_bottom);
+    const double avail_w = std::max(1.0, width_px - 2 * margin - strip - rl);
+    const double avail_h = std::max(1.0, height_px - 2 * margin - rt - rb);
     const double bw = box.width > 0 ? box.width : 1.0;
     const double bh = box.height > 0 ? box.height : 1.0;
     view.scale = std::min(avail_w / bw, avail_h / bh);
-    view.left = margin + (avail_w - bw * view.scale) / 2;
-    view.top = margin + (avail_h - bh * view.scale) / 2;
+    // with a side panel the pair (panel, box) is centred, not the box alone
+    view.left = margin + rl + (avail_w - bw * view.scale) / 2;
+    view.top = margin + rt + (avail_h - bh * view.scale) / 2;
     view.right = view.left + bw * view.scale;
     view.bottom = view.top + bh * view.scale;
 

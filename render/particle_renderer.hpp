@@ -10,6 +10,7 @@
 #include "core/scene.hpp"
 #include "core/state.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -26,12 +27,17 @@ struct DrawOptions {
     Rgb flat_color{0.30f, 0.62f, 0.92f};
     double speed_max = 0.0;   // m/s, top of the speed scale; 0: the state's largest speed
     double omega_max = 0.0;   // rad/s, half-width of the spin scale; 0: the state's largest |omega|
+    // A fixed scale (both finite, lo < hi): overrides speed_max / omega_max.
+    double range_lo = NAN, range_hi = NAN;
     bool show_spot = true;    // the light spot at half radius in the angle direction
     bool color_bar = true;    // reserve room for (and, with an overlay pass, draw) a colour bar
     Rgb background{0.12f, 0.13f, 0.16f};  // box interior
     Rgb outside{0.06f, 0.06f, 0.08f};     // letterbox around the box
     Rgb wall_color{0.78f, 0.79f, 0.82f};
     float wall_px = 0.0f;     // wall frame thickness; 0: automatic (about 1/200 of the image)
+    // Room kept free outside the box (beyond the margin) for an info panel,
+    // px: the box shrinks or moves so that nothing is drawn there.
+    double reserve_left = 0.0, reserve_top = 0.0, reserve_bottom = 0.0;
 };
 
 // The colour scale actually used for a state: value range and unit.
@@ -54,6 +60,7 @@ struct BoxView {
     double left = 0.0, top = 0.0; // box interior's top-left corner, px
     double right = 0.0, bottom = 0.0;
     double wall_px = 2.0;         // frame thickness, drawn outside the interior
+    double margin = 0.0;          // px kept clear at the image edges
     float font_px = 13.0f;        // text size the overlay uses at this image size
     bool has_color_bar = false;
     double bar_x0 = 0, bar_y0 = 0, bar_x1 = 0, bar_y1 = 0;  // colour bar rect, px

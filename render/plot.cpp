@@ -76,16 +76,17 @@ void axis_limits(const PlotSpec& spec, double& x0, double& x1, double& y0, doubl
     finish(ly, spec.y, 0.05, y0, y1);
 }
 
-std::string linear_label(double v, double step) {
+std::string fixed_label(double v, int decimals) {
     char buf[64];
-    if (std::abs(v) < step * 1e-6) v = 0.0;  // no "-0" or "1e-17"
-    if (std::abs(v) >= 1e5 || step < 1e-4) {
-        std::snprintf(buf, sizeof buf, "%.3g", v);
-    } else {
-        const int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
-        std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    }
-    return buf;
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    std::string out = buf;
+    if (out[0] == '-' && out.find_first_not_of("-0.") == std::string::npos) out.erase(0, 1);  // no "-0.0"
+    return out;
+}
+
+// Decimals that show a step of `step` exactly (1-2-5 steps need at most one more).
+int decimals_for(double step) {
+    return std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
 }
 
 std::string log_label(double v) {
@@ -98,12 +99,52 @@ std::string log_label(double v) {
     return buf;
 }
 
-std::vector<std::string> tick_labels(const std::vector<double>& ticks, bool log) {
-    std::vector<std::string> out;
-    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-    for (double t : ticks) out.push_back(log ? log_label(t) : linear_label(t, step));
+// "10" + superscript digits of k: the multiplier of an axis, "×10⁻⁹".
+std::string power_of_ten(int k) {
+    static const char* sup[] = {"\xE2\x81\xB0", "\xC2\xB9", "\xC2\xB2", "\xC2\xB3", "\xE2\x81\xB4",
+                                "\xE2\x81\xB5", "\xE2\x81\xB6", "\xE2\x81\xB7", "\xE2\x81\xB8", "\xE2\x81\xB9"};
+    std::string out = "\xC3\x97" "10";
+    if (k < 0) out += "\xE2\x81\xBB";
+    for (char c : std::to_string(std::abs(k))) out += sup[c - '0'];
     return out;
 }
+
+}  // namespace
+
+std::vector<std::string> format_ticks(const std::vector<double>& ticks, bool log, int* exponent) {
+    std::vector<std::string> out;
+    if (exponent) *exponent = 0;
+    if (log) {
+        for (double t : ticks) out.push_back(log_label(t));
+        return out;
+    }
+    double big = 0;
+    for (double t : ticks) big = std::max(big, std::abs(t));
+    double step = ticks.size() > 1 ? std::abs(ticks[1] - ticks[0]) : (big > 0 ? big : 1.0);
+    if (!(step > 0)) step = 1.0;
+    const int e = big > 0 ? static_cast<int>(std::floor(std::log10(big) + 1e-9)) : 0;
+    if (big < 1e5 && big >= 1e-3 && step >= 1e-4) {
+        for (double t : ticks) out.push_back(fixed_label(std::abs(t) < step * 1e-6 ? 0.0 : t, decimals_for(step)));
+        return out;
+    }
+    // a common power of ten: "0, 0.5, 1.0, 1.5" with x10^-9 once, or "1.5e-09" each
+    const double scale = std::pow(10.0, e);
+    const int d = decimals_for(step / scale);
+    for (double t : ticks) {
+        const double m = std::abs(t) < step * 1e-6 ? 0.0 : t / scale;
+        if (exponent) {
+            out.push_back(fixed_label(m, d));
+        } else {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.*fe%+03d", d, m, e);
+            out.push_back(buf);
+        }
+    }
+    if (exponent) *exponent = e;
+    return out;
+}
+
+namespace {
 
 // Estimated width of a tick label: digits of DejaVu Sans / ProggyClean are
 // about 0.64 em; estimating keeps plot_transform free of ImGui.
@@ -113,6 +154,7 @@ struct Layout {
     PlotTransform transform;
     std::vector<double> xticks, yticks;
     std::vector<std::string> xlabels, ylabels;
+    int xexp = 0, yexp = 0;  // common powers of ten of the tick numbers (0: none)
     float px = 13;
 };
 
@@ -126,11 +168,12 @@ void custom_ticks(const PlotTicks& given, bool log, double lo, double hi, std::v
         const double v = given.at[i];
         if (!std::isfinite(v) || v < lo - eps || v > hi + eps) continue;
         ticks.push_back(v);
-        labels.push_back(i < given.labels.size() ? given.labels[i] : tick_labels({v}, log).front());
+        labels.push_back(i < given.labels.size() ? given.labels[i] : format_ticks({v}, log).front());
     }
 }
 
-Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
+// right_extra: px kept free right of the data area (an outside legend).
+Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px, float right_extra = 0) {
     Layout L;
     L.px = font_px > 0 ? font_px : plot_font_px(rect);
     const float px = L.px;
@@ -152,7 +195,7 @@ Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
     if (spec.y_ticks.at.empty()) {
         L.yticks = nice_ticks(T.log_y ? std::pow(10.0, ay0) : ay0, T.log_y ? std::pow(10.0, ay1) : ay1,
                               ytarget, T.log_y);
-        L.ylabels = tick_labels(L.yticks, T.log_y);
+        L.ylabels = format_ticks(L.yticks, T.log_y, &L.yexp);
     } else {
         custom_ticks(spec.y_ticks, T.log_y, T.log_y ? std::pow(10.0, ay0) : ay0, T.log_y ? std::pow(10.0, ay1) : ay1, L.yticks,
                      L.ylabels);
@@ -160,7 +203,7 @@ Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
     float ylabel_w = 0;
     for (const auto& s : L.ylabels) ylabel_w = std::max(ylabel_w, estimate_width(s, px));
     const float left = pad + (spec.y.label.empty() ? 0.0f : px * 1.5f) + ylabel_w + tick + px * 0.3f;
-    const float right = pad + px * 1.2f;
+    const float right = pad + px * 1.2f + right_extra;
     T.area.x0 = std::round(rect.x0 + left);
     T.area.x1 = std::round(rect.x1 - right);
     if (T.area.x1 <= T.area.x0) T.area.x1 = T.area.x0 + 1;
@@ -168,7 +211,7 @@ Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
     if (spec.x_ticks.at.empty()) {
         L.xticks = nice_ticks(T.log_x ? std::pow(10.0, ax0) : ax0, T.log_x ? std::pow(10.0, ax1) : ax1,
                               xtarget, T.log_x);
-        L.xlabels = tick_labels(L.xticks, T.log_x);
+        L.xlabels = format_ticks(L.xticks, T.log_x, &L.xexp);
     } else {
         custom_ticks(spec.x_ticks, T.log_x, T.log_x ? std::pow(10.0, ax0) : ax0, T.log_x ? std::pow(10.0, ax1) : ax1, L.xticks,
                      L.xlabels);
@@ -179,6 +222,134 @@ Layout layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
     T.y0 = T.log_y ? std::pow(10.0, ay0) : ay0;
     T.y1 = T.log_y ? std::pow(10.0, ay1) : ay1;
     return L;
+}
+
+// Does segment a-b touch the rectangle? (Liang-Barsky clipping.)
+bool segment_hits(ImVec2 a, ImVec2 b, const PixelRect& r) {
+    double t0 = 0, t1 = 1;
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {a.x - r.x0, r.x1 - a.x, a.y - r.y0, r.y1 - a.y};
+    for (int i = 0; i < 4; ++i) {
+        if (p[i] == 0) {
+            if (q[i] < 0) return false;
+            continue;
+        }
+        const double t = q[i] / p[i];
+        if (p[i] < 0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+// How many curve segments, band edges and dots a rectangle would cover.
+long covered(const PlotSpec& spec, const PlotTransform& T, const PixelRect& box) {
+    long cost = 0;
+    auto series = [&](const std::vector<double>& x, const std::vector<double>& y, float grow) {
+        const PixelRect b{box.x0 - grow, box.y0 - grow, box.x1 + grow, box.y1 + grow};
+        const std::size_t n = std::min(x.size(), y.size());
+        bool have = false;
+        ImVec2 prev;
+        for (std::size_t i = 0; i < n; ++i) {
+            const ImVec2 p = T.to_pixel(x[i], y[i]);
+            if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+                have = false;
+                continue;
+            }
+            if (have ? segment_hits(prev, p, b) : segment_hits(p, p, b)) ++cost;
+            prev = p;
+            have = true;
+        }
+    };
+    for (const auto& c : spec.curves) {
+        const float grow = c.thickness / 2 + std::max(c.point_radius, 1.0f);
+        series(c.x, c.y, grow);
+        series(c.x, c.lower, grow);
+        series(c.x, c.upper, grow);
+        series(c.x, c.err_low, grow);
+        series(c.x, c.err_high, grow);
+    }
+    return cost;
+}
+
+struct LegendBox {
+    std::vector<std::size_t> shown;
+    float w = 0, h = 0, row = 0, sample = 0, pad = 0, small = 13;
+};
+
+// Legend size; estimated text widths when measure is false (no ImGui context).
+LegendBox legend_box(const PlotSpec& spec, float px, bool measure) {
+    LegendBox L;
+    if (!spec.legend) return L;
+    L.small = std::round(px * 0.85f);
+    float w = 0;
+    for (std::size_t i = 0; i < spec.curves.size(); ++i)
+        if (!spec.curves[i].name.empty()) {
+            L.shown.push_back(i);
+            const std::string name = typeset(spec.curves[i].name);
+            w = std::max(w, measure ? text_size(L.small, name).x : estimate_width(name, L.small));
+        }
+    if (L.shown.empty()) return L;
+    L.row = std::round(L.small * 1.35f);
+    L.sample = L.small * 1.8f;
+    L.pad = L.small * 0.5f;
+    L.w = L.pad * 3 + L.sample + w;
+    L.h = L.pad * 2 + L.row * L.shown.size() - (L.row - L.small);
+    return L;
+}
+
+// The layout with the legend placed: the inside corner that covers no curve
+// (the top-right first), else a column right of the data area.
+Layout placed_layout(const PixelRect& rect, const PlotSpec& spec, float font_px) {
+    Layout L = layout(rect, spec, font_px);
+    // real text widths when a font atlas is at hand (drawing), else estimates
+    const bool measure = ImGui::GetCurrentContext() && ImGui::GetIO().Fonts->IsBuilt();
+    const LegendBox box = legend_box(spec, L.px, measure);
+    if (box.shown.empty()) return L;
+    const PixelRect& A = L.transform.area;
+    const float inset = L.px * 0.6f;
+    const ImVec2 corners[4] = {ImVec2(A.x1 - inset - box.w, A.y0 + inset), ImVec2(A.x0 + inset, A.y0 + inset),
+                               ImVec2(A.x1 - inset - box.w, A.y1 - inset - box.h),
+                               ImVec2(A.x0 + inset, A.y1 - inset - box.h)};
+    for (const ImVec2& c : corners) {
+        const PixelRect r{c.x, c.y, c.x + box.w, c.y + box.h};
+        if (r.x0 < A.x0 || r.x1 > A.x1 || r.y0 < A.y0 || r.y1 > A.y1) continue;
+        if (covered(spec, L.transform, r) == 0) {
+            L.transform.legend = r;
+            return L;
+        }
+    }
+    const float gap = L.px * 0.8f;
+    L = layout(rect, spec, font_px, box.w + gap);
+    const PixelRect& B = L.transform.area;
+    L.transform.legend = {B.x1 + gap, B.y0, B.x1 + gap + box.w, B.y0 + box.h};
+    L.transform.legend_outside = true;
+    return L;
+}
+
+// Along a polyline, dash_px on and gap_px off, the pattern running on across
+// vertices. Works in arc length (double) and always advances, so rounding
+// cannot stall it.
+void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 color, float thickness, float dash_px,
+                     float gap_px) {
+    const double period = std::max(1.0, static_cast<double>(dash_px) + gap_px);
+    double base = 0;  // arc length at the start of segment i
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+        const ImVec2 a = pts[i], b = pts[i + 1];
+        const double dx = b.x - a.x, dy = b.y - a.y, len = std::sqrt(dx * dx + dy * dy);
+        if (!(len > 0)) continue;
+        // the dashes [k period, k period + dash) that meet [base, base + len)
+        for (double k = std::floor(base / period); k * period < base + len; k += 1.0) {
+            const double s0 = std::max(base, k * period), s1 = std::min(base + len, k * period + dash_px);
+            if (s1 <= s0) continue;
+            const double u0 = (s0 - base) / len, u1 = (s1 - base) / len;
+            const ImVec2 seg[2] = {ImVec2(static_cast<float>(a.x + dx * u0), static_cast<float>(a.y + dy * u0)),
+                                   ImVec2(static_cast<float>(a.x + dx * u1), static_cast<float>(a.y + dy * u1))};
+            dl->AddPolyline(seg, 2, color, 0, thickness);
+        }
+        base += len;
+    }
 }
 
 // The centre of the pixel column / row a 1 px line at v lands in: crisp lines.
@@ -249,12 +420,12 @@ std::vector<double> nice_ticks(double lo, double hi, int target, bool log) {
 }
 
 PlotTransform plot_transform(const PixelRect& rect, const PlotSpec& spec, float font_px) {
-    return layout(rect, spec, font_px).transform;
+    return placed_layout(rect, spec, font_px).transform;
 }
 
 PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& spec,
                         float font_px) {
-    const Layout L = layout(rect, spec, font_px);
+    const Layout L = placed_layout(rect, spec, font_px);
     const PlotTransform& T = L.transform;
     const float px = L.px;
     const PixelRect& A = T.area;
@@ -341,7 +512,10 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
             }
         if (!c.line) continue;
         auto flush = [&] {
-            if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), colors[ci], 0, c.thickness);
+            if (pts.size() >= 2) {
+                if (c.dashed) dashed_polyline(dl, pts, colors[ci], c.thickness, px * 0.7f, px * 0.45f);
+                else dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), colors[ci], 0, c.thickness);
+            }
             pts.clear();
         };
         for (std::size_t i = 0; i < n; ++i) {
@@ -359,21 +533,49 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
         flush();
     }
 
-    // reference lines and markers; their label boxes steer the legend away
+    // reference lines and markers; labels on a white backing, kept off the
+    // legend, each other and the marker lines
     const float small = std::round(px * 0.85f);
-    std::vector<PixelRect> labels;
+    std::vector<PixelRect> taken;
+    if (T.legend.width() > 0 && !T.legend_outside) taken.push_back(T.legend);
+    auto overlaps = [&](const PixelRect& r) {
+        for (const auto& t : taken)
+            if (r.x0 < t.x1 && r.x1 > t.x0 && r.y0 < t.y1 && r.y1 > t.y0) return true;
+        return false;
+    };
+    std::vector<float> marker_x;
+    for (const auto& m : spec.markers) {
+        const double xx = T.pixel_x(m.x);
+        if (std::isfinite(xx)) marker_x.push_back(snap(xx));
+    }
+    auto backed_text = [&](const PixelRect& r, ImU32 col, const std::string& text) {
+        dl->AddRectFilled(ImVec2(r.x0 - 2, r.y0 - 1), ImVec2(r.x1 + 2, r.y1 + 1), IM_COL32(255, 255, 255, 225));
+        add_text(dl, small, ImVec2(r.x0, r.y0), col, text);
+        taken.push_back({r.x0 - 2, r.y0 - 1, r.x1 + 2, r.y1 + 1});
+    };
+    std::vector<std::pair<PixelRect, std::pair<ImU32, std::string>>> pending;
     for (const auto& r : spec.ref_lines) {
         const double yy = T.pixel_y(r.y);
         if (!std::isfinite(yy)) continue;
         const float y = snap(yy);
         const ImU32 col = r.color ? r.color : kRefDefault;
         add_dashed_line(dl, ImVec2(A.x0, y), ImVec2(A.x1, y), col, 1.5f, px * 0.6f, px * 0.4f);
-        if (!r.label.empty()) {
-            const ImVec2 s = text_size(small, r.label);
-            const ImVec2 at(A.x1 - s.x - px * 0.3f, y - s.y - 2);
-            add_text(dl, small, at, col, r.label);
-            labels.push_back({at.x, at.y, at.x + s.x, at.y + s.y});
-        }
+        if (r.label.empty()) continue;
+        const std::string label = typeset(r.label);
+        const ImVec2 s = text_size(small, label);
+        // the right end unless a marker line or the legend crosses it there
+        PixelRect best{};
+        bool found = false;
+        for (const float at_x : {A.x1 - s.x - px * 0.4f, A.x0 + px * 0.4f})
+            for (const float at_y : {y - s.y - 3, y + 3}) {
+                const PixelRect box{at_x, at_y, at_x + s.x, at_y + s.y};
+                bool crossed = overlaps(box);
+                for (float mx : marker_x) crossed = crossed || (mx > box.x0 - 4 && mx < box.x1 + 4);
+                if (!crossed && !found) best = box, found = true;
+            }
+        if (!found) best = {A.x1 - s.x - px * 0.4f, y - s.y - 3, A.x1 - px * 0.4f, y - 3};
+        pending.push_back({best, {col, label}});
+        taken.push_back(best);
     }
     for (const auto& m : spec.markers) {
         const double xx = T.pixel_x(m.x);
@@ -381,16 +583,17 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
         const float x = snap(xx);
         const ImU32 col = m.color ? m.color : kMarkerDefault;
         add_dashed_line(dl, ImVec2(x, A.y0), ImVec2(x, A.y1), col, 1.5f, px * 0.6f, px * 0.4f);
-        if (!m.label.empty()) {
-            const ImVec2 s = text_size(small, m.label);
-            float tx = x + px * 0.3f;
-            if (tx + s.x > A.x1 - 2) tx = x - px * 0.3f - s.x;  // no room right: to the left
-            const float ty = A.y0 + px * 0.3f;
-            dl->AddRectFilled(ImVec2(tx - 2, ty - 1), ImVec2(tx + s.x + 2, ty + s.y + 1), IM_COL32(255, 255, 255, 210));
-            add_text(dl, small, ImVec2(tx, ty), col, m.label);
-            labels.push_back({tx, ty, tx + s.x, ty + s.y});
-        }
+        if (m.label.empty()) continue;
+        const std::string label = typeset(m.label);
+        const ImVec2 s = text_size(small, label);
+        float tx = x + px * 0.3f;
+        if (tx + s.x > A.x1 - 2) tx = x - px * 0.3f - s.x;  // no room right: to the left
+        PixelRect box{tx, A.y0 + px * 0.3f, tx + s.x, A.y0 + px * 0.3f + s.y};
+        while (overlaps(box) && box.y1 + s.y < A.y1) box.y0 += s.y * 0.5f, box.y1 += s.y * 0.5f;  // below the legend
+        pending.push_back({box, {col, label}});
+        taken.push_back(box);
     }
+    for (const auto& p : pending) backed_text(p.first, p.second.first, p.second.second);
     dl->PopClipRect();
 
     // frame, legend, labels, title
@@ -398,73 +601,42 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
                              ImVec2(A.x1 + 0.5f, A.y1 + 0.5f), ImVec2(A.x0 - 0.5f, A.y1 + 0.5f)};
     dl->AddPolyline(frame, 4, kInk, ImDrawFlags_Closed, 1.0f);
 
-    if (spec.legend) {
-        std::vector<std::size_t> shown;
-        float w = 0;
-        for (std::size_t i = 0; i < spec.curves.size(); ++i)
-            if (!spec.curves[i].name.empty()) {
-                shown.push_back(i);
-                w = std::max(w, text_size(small, spec.curves[i].name).x);
-            }
-        if (!shown.empty()) {
-            const float row = std::round(small * 1.35f), sample = small * 1.8f, pad = small * 0.5f;
-            const float lw = pad * 3 + sample + w;
-            const float lh = pad * 2 + row * shown.size() - (row - small);
-            // the corner that hides the fewest curve points and labels
-            const float inset = px * 0.6f;
-            const ImVec2 corners[4] = {ImVec2(A.x1 - inset - lw, A.y0 + inset), ImVec2(A.x0 + inset, A.y0 + inset),
-                                       ImVec2(A.x1 - inset - lw, A.y1 - inset - lh),
-                                       ImVec2(A.x0 + inset, A.y1 - inset - lh)};
-            int best = 0;
-            long best_cost = -1;
-            for (int k = 0; k < 4; ++k) {
-                const PixelRect box{corners[k].x, corners[k].y, corners[k].x + lw, corners[k].y + lh};
-                auto inside = [&](ImVec2 p) { return p.x >= box.x0 && p.x <= box.x1 && p.y >= box.y0 && p.y <= box.y1; };
-                long cost = 0;
-                for (const auto& c : spec.curves) {
-                    const std::size_t n = std::min(c.x.size(), c.y.size());
-                    const std::size_t stride = std::max<std::size_t>(1, n / 400);
-                    for (std::size_t i = 0; i < n; i += stride) {
-                        if (inside(T.to_pixel(c.x[i], c.y[i]))) ++cost;
-                        if (i < c.lower.size() && inside(T.to_pixel(c.x[i], c.lower[i]))) ++cost;
-                        if (i < c.upper.size() && inside(T.to_pixel(c.x[i], c.upper[i]))) ++cost;
-                    }
-                }
-                for (const auto& l : labels)
-                    if (l.x0 < box.x1 && l.x1 > box.x0 && l.y0 < box.y1 && l.y1 > box.y0) cost += 1000;
-                if (best_cost < 0 || cost < best_cost) {
-                    best_cost = cost;
-                    best = k;
-                }
-            }
-            const float x0 = corners[best].x, y0 = corners[best].y;
-            const float x1 = x0 + lw, y1 = y0 + lh;
-            dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), IM_COL32(255, 255, 255, 230), 3.0f);
-            dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), IM_COL32(190, 190, 190, 255), 3.0f);
-            for (std::size_t k = 0; k < shown.size(); ++k) {
-                const PlotCurve& c = spec.curves[shown[k]];
-                const float ty = y0 + pad + row * k;
-                const float ly = std::round(ty + small * 0.55f) + 0.5f;
-                if (c.line)
-                    line(dl, ImVec2(x0 + pad, ly), ImVec2(x0 + pad + sample, ly), colors[shown[k]], c.thickness);
-                if (c.point_radius > 0.0f)
-                    dl->AddCircleFilled(ImVec2(x0 + pad + sample / 2, ly), c.point_radius, colors[shown[k]], 16);
-                add_text(dl, small, ImVec2(x0 + pad * 2 + sample, ty), kInk, c.name);
-            }
+    const LegendBox lb = legend_box(spec, px, ImGui::GetIO().Fonts->IsBuilt());
+    if (!lb.shown.empty() && T.legend.width() > 0) {
+        const float x0 = T.legend.x0, y0 = T.legend.y0, x1 = T.legend.x1, y1 = T.legend.y1;
+        dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), IM_COL32(255, 255, 255, 230), 3.0f);
+        dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), IM_COL32(190, 190, 190, 255), 3.0f);
+        for (std::size_t k = 0; k < lb.shown.size(); ++k) {
+            const PlotCurve& c = spec.curves[lb.shown[k]];
+            const float ty = y0 + lb.pad + lb.row * k;
+            const float ly = std::round(ty + lb.small * 0.55f) + 0.5f;
+            const ImVec2 a(x0 + lb.pad, ly), b(x0 + lb.pad + lb.sample, ly);
+            if (c.line && c.dashed) dashed_polyline(dl, {a, b}, colors[lb.shown[k]], c.thickness, px * 0.7f * 0.6f, px * 0.45f * 0.6f);
+            else if (c.line) line(dl, a, b, colors[lb.shown[k]], c.thickness);
+            if (c.point_radius > 0.0f)
+                dl->AddCircleFilled(ImVec2(x0 + lb.pad + lb.sample / 2, ly), c.point_radius, colors[lb.shown[k]], 16);
+            add_text(dl, lb.small, ImVec2(x0 + lb.pad * 2 + lb.sample, ty), kInk, typeset(c.name));
         }
     }
+    // common powers of ten of the tick numbers: at the axes' far ends
+    if (L.yexp != 0) add_text(dl, px, ImVec2(A.x0, A.y0 - px * 1.25f), kInk, power_of_ten(L.yexp));
+    if (L.xexp != 0) {
+        const std::string m = power_of_ten(L.xexp);
+        add_text(dl, px, ImVec2(A.x1 - text_size(px, m).x, A.y1 + px * 1.6f), kInk, m);
+    }
     if (!spec.x.label.empty()) {
-        const ImVec2 s = text_size(px, spec.x.label);
-        add_text(dl, px, ImVec2((A.x0 + A.x1) / 2 - s.x / 2, rect.y1 - std::round(px * 0.6f) - s.y), kInk,
-                 spec.x.label);
+        const std::string label = typeset(spec.x.label);
+        const ImVec2 s = text_size(px, label);
+        add_text(dl, px, ImVec2((A.x0 + A.x1) / 2 - s.x / 2, rect.y1 - std::round(px * 0.6f) - s.y), kInk, label);
     }
     if (!spec.y.label.empty())
         add_text_vertical(dl, px, ImVec2(rect.x0 + std::round(px * 0.6f) + px * 0.6f, (A.y0 + A.y1) / 2), kInk,
-                          spec.y.label);
+                          typeset(spec.y.label));
     if (!spec.title.empty()) {
         const float tp = std::round(px * 1.25f);
-        const ImVec2 s = text_size(tp, spec.title);
-        add_text(dl, tp, ImVec2((A.x0 + A.x1) / 2 - s.x / 2, rect.y0 + std::round(px * 0.6f)), kInk, spec.title);
+        const std::string title = typeset(spec.title);
+        const ImVec2 s = text_size(tp, title);
+        add_text(dl, tp, ImVec2((A.x0 + A.x1) / 2 - s.x / 2, rect.y0 + std::round(px * 0.6f)), kInk, title);
     }
     dl->PopClipRect();
     return T;

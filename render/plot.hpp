@@ -43,6 +43,7 @@ struct PlotCurve {
     // segment from err_low[i] to err_high[i] at x[i], with short caps.
     std::vector<double> err_low, err_high;
     float point_radius = 0.0f;   // px; > 0: a filled dot at every point
+    bool dashed = false;         // a dashed line (e.g. a curve drawn over another it may coincide with)
     bool line = true;            // false: no line through the points (dots and bars only)
 };
 
@@ -75,6 +76,8 @@ struct PlotTransform {
     double x0 = 0, x1 = 1;         // axis limits, data units (not log10)
     double y0 = 0, y1 = 1;
     bool log_x = false, log_y = false;
+    PixelRect legend;              // where the legend went (all zero: none)
+    bool legend_outside = false;   // right of the data area: no corner was free of curves
 
     // Continuous pixel coordinates (pixel (i, j) covers [i, i+1) x [j, j+1)).
     ImVec2 to_pixel(double x, double y) const;
@@ -98,6 +101,10 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
 // `target` of them; on a log axis, powers of ten (with 2 and 5 when the range
 // spans less than two decades).
 std::vector<double> nice_ticks(double lo, double hi, int target, bool log);
+// Tick labels, one format per axis: the same number of decimals for all; on a
+// linear axis whose numbers are very large or small, mantissas of a common
+// power of ten, which goes to *exponent (if given; else "2.0e-09" labels).
+std::vector<std::string> format_ticks(const std::vector<double>& ticks, bool log, int* exponent = nullptr);
 // The step nice_ticks uses on a linear axis.
 double nice_step(double span, int target);
 

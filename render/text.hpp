@@ -22,6 +22,14 @@ ImFont* font_for_px(float px);
 // True if the font has its own glyph for the code point (no fallback "?").
 bool has_glyph(const ImFont* font, unsigned int codepoint);
 
+// Plot and overlay text is written with Unicode (U+016A U-macron, plus-minus,
+// superscripts, tau, times). typeset() upgrades the ASCII spellings callers
+// may still use ("Ubar", "+-", "m/s2", "m/s^2", "kg/m3", "tau" as a word);
+// displayable() turns what the font lacks back into ASCII ("Ubar", "+-",
+// "^2") rather than drawing "?". text_size and add_text apply displayable.
+std::string typeset(const std::string& ascii);
+std::string displayable(const ImFont* font, const std::string& text);
+
 ImVec2 text_size(float px, const std::string& text);
 void add_text(ImDrawList* dl, float px, ImVec2 pos, ImU32 color, const std::string& text);
 // Text turned 90 degrees counter-clockwise (reads bottom to top), its box's

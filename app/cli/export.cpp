@@ -87,10 +87,12 @@ std::string shell_quote(const std::string& s) {
     return out + "'";
 }
 
-double max_speed(const State& s) {
-    double m = 0.0;
-    for (const auto& v : s.velocity) m = std::max(m, v.norm());
-    return m;
+// "1x", "2.5x", "0.1x" with the multiplication sign
+std::string times(double speed) { return format("%g\xC3\x97", speed); }
+
+std::string playback_text(double speed) {
+    if (speed == 1.0) return "video: real time";
+    return "video: " + times(speed) + (speed > 1 ? " real time" : " real time (slow motion)");
 }
 
 }  // namespace
@@ -114,6 +116,48 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
 #endif
     if (!opt_.size.empty()) std::tie(width_, height_) = parse_frame_size(opt_.size);
     stride_ = frame_stride(opt_.frame_every, scene_);
+    {
+        const std::string o = opt_.overlay;
+        const char* names[] = {"auto", "side", "top", "bottom", "off"};
+        overlay_place_ = -1;
+        for (int i = 0; i < 5; ++i)
+            if (o == names[i]) overlay_place_ = i;
+        if (overlay_place_ < 0) throw SceneError("--overlay " + o + ": accepted auto, side, top, bottom or off");
+        const char* modes[] = {"flat", "speed", "spin"};
+        color_mode_ = -1;
+        for (int i = 0; i < 3; ++i)
+            if (opt_.color == modes[i]) color_mode_ = i;
+        if (color_mode_ < 0) throw SceneError("--color " + opt_.color + ": accepted flat, speed or spin");
+        if (opt_.color_range != "auto") {
+            static const std::regex re(R"(^\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*:\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*$)");
+            std::smatch m;
+            bool ok = std::regex_match(opt_.color_range, m, re);
+            if (ok) {
+                char* end = nullptr;
+                range_lo_ = std::strtod(m[1].str().c_str(), &end);
+                ok = *end == 0;
+                range_hi_ = std::strtod(m[2].str().c_str(), &end);
+                ok = ok && *end == 0 && std::isfinite(range_lo_) && std::isfinite(range_hi_) && range_hi_ > range_lo_;
+            }
+            if (!ok)
+                throw SceneError("--color-range " + opt_.color_range +
+                                 ": accepted auto or MIN:MAX with MIN < MAX (m/s for speed, rad/s for spin), e.g. 0:0.5");
+        }
+        if (!(opt_.speed > 0.0 && opt_.speed <= 1e6))
+            throw SceneError("--speed " + format("%g", opt_.speed) + ": accepted 0 < X <= 1e6 (simulated seconds per video second)");
+        // Haff-type homogeneous cooling (physics.md 8): periodic, no forces, frictionless, one radius
+        const auto& p = scene_.particles;
+        haff_ = scene_.box.boundary == Boundary::Periodic && scene_.forces.gravity.norm() == 0.0 &&
+                scene_.fluid.preset == "none" && scene_.collision.friction == 0.0 && scene_.explicit_particles.empty() &&
+                !(p.radius_min > 0 && p.radius_max > 0) && scene_.collision.restitution < 1.0;
+        const std::string lg = opt_.plot_log;
+        if (lg == "auto") log_x_ = log_y_ = haff_;
+        else if (lg == "none") log_x_ = log_y_ = false;
+        else if (lg == "x") log_x_ = true;
+        else if (lg == "y") log_y_ = true;
+        else if (lg == "xy" || lg == "x,y" || lg == "yx") log_x_ = log_y_ = true;
+        else throw SceneError("--plot-log " + lg + ": accepted auto, none, x, y or xy");
+    }
     if (opt_.video) {
         if (width_ % 2 || height_ % 2)
             throw SceneError("--size " + std::to_string(width_) + "x" + std::to_string(height_) +
@@ -155,13 +199,17 @@ void Exporter::start(const Simulation& sim) {
         if (!fs::is_directory(out_ / "vtk")) throw std::runtime_error("cannot create " + (out_ / "vtk").string());
         clear(out_ / "vtk", "particles");
     }
-    const double v0 = max_speed(sim.state());
-    if (v0 > 0.0) {
-        speed_max_ = 1.2 * v0;
-    } else {
-        // a scene starting at rest: the speed of a fall through the box height
-        const double g = scene_.forces.gravity.norm();
-        speed_max_ = g > 0.0 ? std::sqrt(2.0 * g * scene_.box.height) : 1.0;
+    if (haff_) {
+        // tau_H = pi sigma / (2 sqrt 2 (1 - e^2) phi g2 U0), physics.md 8.2
+        const State& st = sim.state();
+        double u0 = 0.0;
+        for (const auto& v : st.velocity) u0 += v.norm();
+        const double n = static_cast<double>(st.size());
+        const double r = scene_.particles.radius, e = scene_.collision.restitution;
+        const double phi = n * M_PI * r * r / (scene_.box.width * scene_.box.height);
+        const double g2 = (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi));
+        u0 = n > 0 ? u0 / n : 0.0;
+        if (u0 > 0 && phi > 0) haff_tau_ = M_PI * 2 * r / (2 * std::sqrt(2.0) * (1 - e * e) * phi * g2 * u0);
     }
 #ifdef PARTICLEBOX_HAVE_RENDER
     if (needs_renderer()) renderer_ = std::make_unique<RendererHolder>(width_, height_);
@@ -188,44 +236,106 @@ void Exporter::on_sample(const Simulation& sim, const Sample& s) {
         ke_trans_.push_back(s.kinetic.translational);
         ke_rot_.push_back(s.kinetic.rotational);
         ke_total_.push_back(s.kinetic.total());
+        pe_.push_back(s.potential);
     }
     last_sample_ = s;
     last_framed_ = false;
-    if (sample_index_ % stride_ == 0) take_frame(sim, s);
+    const bool png = sample_index_ % stride_ == 0;
+    // the video frames whose time this sample is nearest to (samples are
+    // output_interval apart); frames past t_max are left to finish()
+    long copies = 0;
+    if (sample_index_ == 0) video_t0_ = s.t;  // a resumed run's video starts where it resumes
+    if (pipe_) {
+        const double reach = s.t - video_t0_ + 0.5 * scene_.run.output_interval;
+        const double cad = video_cadence();
+        while ((video_next_ + copies) * cad <= reach * (1 + 1e-12) &&
+               (video_next_ + copies) * cad < scene_.run.t_max - video_t0_ - 0.5 * cad)
+            ++copies;
+    }
+    if (png || copies > 0) take_frame(sim, s, png, copies);
     ++sample_index_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void Exporter::take_frame(const Simulation& sim, const Sample& s) {
-    last_framed_ = true;
-    const State& state = sim.state();
-    const std::string index = format("%05ld", frame_count_);
-    if (opt_.frames || opt_.video) {
+void Exporter::render_state(const Simulation& sim, const Sample& s) {
 #ifdef PARTICLEBOX_HAVE_RENDER
-        render::DrawOptions draw;
-        draw.color_mode = render::ColorMode::Speed;
-        draw.speed_max = speed_max_;
-        render::OverlayInfo info;
-        info.title = scene_.name;
-        info.time_s = s.t;
-        info.particles = static_cast<long long>(state.size());
-        info.ubar = s.ubar ? *s.ubar : NAN;
-        info.restitution = scene_.collision.restitution;
-        info.friction = scene_.collision.friction;
-        info.fluid = scene_.fluid.preset;
-        auto& r = *renderer_;
-        r.renderer.render_frame_rgba(state, scene_.box, draw, &info, width_, height_, r.rgba);
-        if (opt_.frames)
-            render::write_png((out_ / "frames" / ("frame_" + index + ".png")).string(), width_, height_, r.rgba);
-        if (pipe_) {
-            const std::size_t bytes = std::size_t(width_) * height_ * 4;
-            if (std::fwrite(r.rgba.data(), 1, bytes, pipe_) != bytes)
-                throw std::runtime_error("--video: writing to ffmpeg failed (ffmpeg exited early?)");
+    const State& state = sim.state();
+    render::DrawOptions draw;
+    draw.color_mode = static_cast<render::ColorMode>(color_mode_);
+    if (draw.color_mode != render::ColorMode::Flat) {
+        if (std::isfinite(range_lo_)) {
+            draw.range_lo = range_lo_;
+            draw.range_hi = range_hi_;
+        } else {
+            std::vector<double> values;
+            values.reserve(state.size());
+            if (draw.color_mode == render::ColorMode::Speed)
+                for (const auto& v : state.velocity) values.push_back(v.norm());
+            else
+                for (double w : state.omega) values.push_back(std::abs(w));
+            const double target = render::robust_top(values, 0.98);
+            const double decayed = scale_top_ * std::exp(-std::max(0.0, s.t - scale_t_) / 0.5);
+            scale_top_ = std::max({target, decayed, scale_peak_ / 20});
+            scale_peak_ = std::max(scale_peak_, scale_top_);
+            scale_t_ = s.t;
+            double top = render::round_up_nice(scale_top_);
+            if (!(top > 0)) top = 1.0;  // all at rest
+            if (draw.color_mode == render::ColorMode::Speed) draw.speed_max = top;
+            else draw.omega_max = top;
         }
-#endif
     }
+    render::OverlayInfo info;
+    info.title = scene_.name;
+    info.time_s = s.t;
+    info.particles = static_cast<long long>(state.size());
+    info.ubar = s.ubar ? *s.ubar : NAN;
+    info.restitution = scene_.collision.restitution;
+    info.friction = scene_.collision.friction;
+    info.fluid = scene_.fluid.preset;
+    if (opt_.video) info.playback = playback_text(opt_.speed);
+    info.place = static_cast<render::OverlayPlace>(overlay_place_);
+    auto& r = *renderer_;
+    r.renderer.render_frame_rgba(state, scene_.box, draw, &info, width_, height_, r.rgba);
+#else
+    (void)sim;
+    (void)s;
+#endif
+}
+
+void Exporter::write_video_frames(const std::vector<std::uint8_t>& rgba, long copies) {
+    const std::size_t bytes = std::size_t(width_) * height_ * 4;
+    for (long i = 0; i < copies; ++i) {
+        if (std::fwrite(rgba.data(), 1, bytes, pipe_) != bytes)
+            throw std::runtime_error("--video: writing to ffmpeg failed (ffmpeg exited early?)");
+        ++video_written_;
+    }
+}
+
+void Exporter::flush_video_pending() {
+    if (video_pending_ > 0) write_video_frames(video_rgba_, video_pending_);
+    video_pending_ = 0;
+}
+
+void Exporter::take_frame(const Simulation& sim, const Sample& s, bool png, long video_copies) {
+    const State& state = sim.state();
+    if ((png && opt_.frames) || video_copies > 0) render_state(sim, s);
+#ifdef PARTICLEBOX_HAVE_RENDER
+    if (png && opt_.frames) {
+        const std::string index = format("%05ld", frame_count_);
+        render::write_png((out_ / "frames" / ("frame_" + index + ".png")).string(), width_, height_, renderer_->rgba);
+    }
+    if (video_copies > 0) {
+        // held back one step, so that finish() can make the last frame the final state
+        flush_video_pending();
+        video_rgba_ = renderer_->rgba;
+        video_pending_ = video_copies;
+        video_next_ += video_copies;
+    }
+#endif
+    if (!png) return;
+    last_framed_ = true;
     if (opt_.vtk) {
-        const std::string name = "particles_" + index + ".vtp";
+        const std::string name = "particles_" + format("%05ld", frame_count_) + ".vtp";
         write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state));
         vtk_entries_.emplace_back(s.t, name);
     }
@@ -234,7 +344,18 @@ void Exporter::take_frame(const Simulation& sim, const Sample& s) {
 
 void Exporter::finish(const Simulation& sim, const RunResult& result) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (sample_index_ > 0 && !last_framed_) take_frame(sim, last_sample_);
+    if (sample_index_ > 0 && !last_framed_) take_frame(sim, last_sample_, true, 0);
+    if (pipe_ && sample_index_ > 0) {
+        // round(T fps / speed) frames in all (at least one), the last one the final state
+        const long total = std::max(1L, std::lround((last_sample_.t - video_t0_) / video_cadence()));
+        const long before_last = std::max(0L, total - 1 - video_written_);
+        write_video_frames(video_rgba_, std::min(video_pending_, before_last));
+        video_pending_ = 0;
+        render_state(sim, last_sample_);
+#ifdef PARTICLEBOX_HAVE_RENDER
+        write_video_frames(renderer_->rgba, std::max(1L, total - video_written_));
+#endif
+    }
     if (opt_.vtk) write_file_atomic((out_ / "vtk" / "particles.pvd").string(), pvd_text(vtk_entries_));
     if (opt_.plot) write_plots(result);
     close_video(true);
@@ -244,41 +365,87 @@ void Exporter::finish(const Simulation& sim, const RunResult& result) {
 void Exporter::write_plots(const RunResult& result) {
 #ifdef PARTICLEBOX_HAVE_RENDER
     const int pw = 1200, ph = 800;
-    {
+    const std::string tau_label = result.tau ? "\xCF\x84 = " + format("%.4g", *result.tau) + " s" : "";
+    const std::string haff_name = "Haff's law, \xCF\x84_H = " + format("%.3g", haff_tau_) + " s";
+    const bool haff_curve = haff_ && std::isfinite(haff_tau_);
+    // a Haff curve on log axes: from the first sample after t = 0
+    auto haff_series = [&](double power, double scale, std::vector<double>& x, std::vector<double>& y) {
+        for (double t : t_) {
+            x.push_back(t);
+            y.push_back(scale / std::pow(1 + t / haff_tau_, power));
+        }
+    };
+    std::error_code ec;
+    const bool ubar_defined = std::any_of(ubar_.begin(), ubar_.end(), [](double u) { return std::isfinite(u); });
+    if (!ubar_defined) {
+        fs::remove(out_ / "ubar.png", ec);  // an older run's must not pass for this one's
+        notes_.push_back("plots: ubar.png not written: Ubar is undefined (U(0) = 0: the run starts at rest)");
+    } else {
         render::PlotSpec spec;
-        spec.title = scene_.name + ": mean-speed ratio";
+        spec.title = scene_.name + ": mean-speed ratio \xC5\xAA = U/U(0)";
         spec.x.label = "t (s)";
-        spec.y.label = "Ubar";
+        spec.y.label = "\xC5\xAA";
+        spec.x.log = log_x_;
+        spec.y.log = log_y_;
         // a little room right of the end, where tau and the threshold meet
-        if (!t_.empty() && t_.back() > 0.0) spec.x.min = 0.0, spec.x.max = 1.06 * t_.back();
+        if (!log_x_ && !t_.empty() && t_.back() > 0.0) spec.x.min = 0.0, spec.x.max = 1.06 * t_.back();
         render::PlotCurve c;
-        c.name = "Ubar";
+        c.name = "\xC5\xAA (this run)";
         c.x = t_;
         c.y = ubar_;
         spec.curves.push_back(std::move(c));
+        if (haff_curve) {
+            render::PlotCurve h;
+            h.name = haff_name;
+            haff_series(1.0, 1.0, h.x, h.y);
+            h.dashed = true;
+            h.color = IM_COL32(90, 90, 90, 255);
+            spec.curves.push_back(std::move(h));
+        }
         const double thr = scene_.run.tau_threshold;
-        spec.ref_lines.push_back({thr, "Ubar = " + render::format_number(thr), 0});
-        if (result.tau) spec.markers.push_back({*result.tau, "tau = " + format("%.4g", *result.tau) + " s", 0});
-        spec.legend = false;
+        spec.ref_lines.push_back({thr, "\xC5\xAA = " + render::format_number(thr), 0});
+        if (result.tau) spec.markers.push_back({*result.tau, tau_label, 0});
+        spec.legend = spec.curves.size() > 1;
         renderer_->renderer.render_plot_png(spec, pw, ph, (out_ / "ubar.png").string());
     }
     {
         render::PlotSpec spec;
-        spec.title = scene_.name + ": kinetic energy";
+        const bool has_pe = std::any_of(pe_.begin(), pe_.end(), [](double e) { return e != 0.0; });
+        spec.title = scene_.name + (has_pe ? ": energy" : ": kinetic energy");
         spec.x.label = "t (s)";
         spec.y.label = "energy (J)";
-        render::PlotCurve tr, rot, tot;
-        tr.name = "translational";
-        tr.x = t_;
-        tr.y = ke_trans_;
-        rot.name = "rotational";
-        rot.x = t_;
-        rot.y = ke_rot_;
-        tot.name = "total";
-        tot.x = t_;
-        tot.y = ke_total_;
-        spec.curves = {std::move(tr), std::move(rot), std::move(tot)};
-        if (result.tau) spec.markers.push_back({*result.tau, "tau = " + format("%.4g", *result.tau) + " s", 0});
+        spec.x.log = log_x_;
+        spec.y.log = log_y_;
+        auto curve = [&](const char* name, const std::vector<double>& y, ImU32 color, float thickness, bool dashed) {
+            render::PlotCurve c;
+            c.name = name;
+            c.x = t_;
+            c.y = y;
+            c.color = color;
+            c.thickness = thickness;
+            c.dashed = dashed;
+            spec.curves.push_back(std::move(c));
+        };
+        // drawn in this order: the totals first and wider, the parts over them
+        // (translational dashed: it often coincides with the kinetic total)
+        if (has_pe) {
+            std::vector<double> mech(t_.size());
+            for (std::size_t i = 0; i < t_.size(); ++i) mech[i] = ke_total_[i] + pe_[i];
+            curve("total (kinetic + potential)", mech, IM_COL32(40, 40, 40, 255), 3.0f, false);
+            curve("potential (0 at the floor)", pe_, IM_COL32(148, 103, 189, 255), 2.0f, false);
+        }
+        curve("kinetic", ke_total_, IM_COL32(44, 160, 44, 255), 4.0f, false);
+        curve("translational", ke_trans_, IM_COL32(31, 119, 180, 255), 2.0f, true);
+        curve("rotational", ke_rot_, IM_COL32(255, 127, 14, 255), 2.0f, false);
+        if (haff_curve && !ke_trans_.empty()) {
+            render::PlotCurve h;
+            h.name = haff_name;
+            haff_series(2.0, ke_trans_.front(), h.x, h.y);
+            h.dashed = true;
+            h.color = IM_COL32(90, 90, 90, 255);
+            spec.curves.push_back(std::move(h));
+        }
+        if (result.tau) spec.markers.push_back({*result.tau, tau_label, 0});
         spec.legend = true;
         renderer_->renderer.render_plot_png(spec, pw, ph, (out_ / "energy.png").string());
     }
@@ -316,11 +483,26 @@ std::vector<std::string> Exporter::written() const {
         lines.push_back(format("frames: %s/frames/frame_00000.png .. frame_%05ld.png (%ld, %dx%d, %s)",
                                out_.string().c_str(), frame_count_ - 1, frame_count_, width_, height_,
                                cadence.c_str()));
+    const bool ubar_png = opt_.plot && std::any_of(ubar_.begin(), ubar_.end(), [](double u) { return std::isfinite(u); });
     if (opt_.plot)
-        lines.push_back("plots: " + (out_ / "ubar.png").string() + ", " + (out_ / "energy.png").string());
-    if (opt_.video)
-        lines.push_back(format("video: %s (%ld frames at %g fps, %dx%d)", video_path_.string().c_str(),
-                               frame_count_, opt_.fps, width_, height_));
+        lines.push_back("plots: " + (ubar_png ? (out_ / "ubar.png").string() + ", " : std::string()) +
+                        (out_ / "energy.png").string() +
+                        (log_x_ || log_y_ ? std::string(" (log ") + (log_x_ && log_y_ ? "x and y" : log_x_ ? "x" : "y") +
+                                                " axes" + (haff_ ? ", with Haff's law" : "") + ")"
+                                          : ""));
+    for (const auto& n : notes_) lines.push_back(n);
+    if (opt_.video) {
+        const double length = double(video_written_) / opt_.fps;
+        lines.push_back(format("video: %s (%ld frames at %g fps = %.3f s for %.4g s simulated: %s, %dx%d)",
+                               video_path_.string().c_str(), video_written_, opt_.fps, length,
+                               last_sample_.t - video_t0_,
+                               opt_.speed == 1.0 ? "real time" : format("%gx real time", opt_.speed).c_str(), width_,
+                               height_));
+        if (scene_.run.output_interval > video_cadence() * (1 + 1e-9))
+            lines.push_back(format("video: run.output_interval %g s is longer than a video frame (%.4g s simulated): "
+                                   "frames repeat; a smaller run.output_interval or a larger --speed plays smoother",
+                                   scene_.run.output_interval, video_cadence()));
+    }
     if (opt_.vtk)
         lines.push_back(format("vtk: %s (%ld .vtp files, %s)", (out_ / "vtk" / "particles.pvd").string().c_str(),
                                frame_count_, cadence.c_str()));

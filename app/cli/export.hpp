@@ -3,12 +3,23 @@
 // `run` table). Everything is driven from run_simulation's sample callback,
 // so core stays free of rendering.
 //
-// Cadence: samples arrive every scene.run.output_interval, so the frame
-// interval is rounded to a whole number M >= 1 of output intervals
+// Cadence: samples arrive every scene.run.output_interval, so the PNG frame
+// and .vtp interval is rounded to a whole number M >= 1 of output intervals
 // (default 1/30 s -> with output_interval 0.01 s every 0.03 s; --frame-every K
-// steps -> K*dt rounded to the nearest multiple). Frames, video frames and
-// .vtp files share that cadence; the first is at t = 0 and the final state
-// always gets one, so the last frame shows the state of final_state.csv.
+// steps -> K*dt rounded to the nearest multiple); the first is at t = 0 and
+// the final state always gets one, so the last frame shows final_state.csv.
+//
+// The video plays at an exact, stated speed: video frame k shows the sample
+// nearest to simulated time k * speed / fps (default speed 1: real time), so
+// a run of T simulated seconds gives round(T * fps / speed) frames, a video
+// T / speed long to within one frame; its last frame is the final state.
+// When output_interval is coarser than speed / fps, samples repeat.
+//
+// Colour: speed (default), spin or flat. The automatic scale follows the run:
+// its top is the 98th percentile of the current |v| (|omega| for spin),
+// rising at once, falling with a 0.5 s (simulated) time constant but not below
+// 1/20 of the largest so far, rounded up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or
+// 8 x 10^k; --color-range MIN:MAX fixes it.
 #pragma once
 
 #include "core/metrics.hpp"
@@ -16,6 +27,8 @@
 #include "core/scene.hpp"
 #include "core/simulation.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -33,7 +46,12 @@ struct ExportOptions {
     bool video = false;
     std::string video_file;    // "" : video.mp4; relative to the out dir unless absolute
     double fps = 30.0;
+    double speed = 1.0;        // video playback: simulated seconds per second of video
     bool vtk = false;
+    std::string overlay = "auto";      // auto | side | top | bottom | off
+    std::string color = "speed";       // flat | speed | spin
+    std::string color_range = "auto";  // auto | MIN:MAX (m/s for speed, rad/s for spin)
+    std::string plot_log = "auto";     // auto | none | x | y | xy: log axes of ubar.png and energy.png
 
     bool any() const { return frames || plot || video || vtk; }
 };
@@ -79,21 +97,38 @@ private:
     std::string ffmpeg_;
     std::filesystem::path video_path_, video_tmp_;
     std::FILE* pipe_ = nullptr;
-    double speed_max_ = 0.0;
+
+    int overlay_place_ = 0, color_mode_ = 1;  // render::OverlayPlace, render::ColorMode
+    double range_lo_ = NAN, range_hi_ = NAN;  // a fixed --color-range
+    double scale_top_ = 0.0, scale_peak_ = 0.0, scale_t_ = 0.0;  // the automatic scale's state
+    bool log_x_ = false, log_y_ = false;
+    bool haff_ = false;                       // a Haff-type cooling scene (periodic, no forces, f = 0)
+    double haff_tau_ = NAN;                   // its tau_H from U0 (physics.md 8.2), s
+
+    double video_t0_ = 0.0;                   // simulated time of video frame 0
+    long video_next_ = 0;                     // index of the next video frame
+    long video_written_ = 0;                  // frames handed to ffmpeg
+    long video_pending_ = 0;                  // copies of video_rgba_ still to hand over
+    std::vector<std::uint8_t> video_rgba_;
 
     long sample_index_ = 0;
     bool last_framed_ = false;
     Sample last_sample_;
     long frame_count_ = 0;
     std::vector<std::pair<double, std::string>> vtk_entries_;
-    std::vector<double> t_, ubar_, ke_trans_, ke_rot_, ke_total_;
+    std::vector<double> t_, ubar_, ke_trans_, ke_rot_, ke_total_, pe_;
+    std::vector<std::string> notes_;  // e.g. why ubar.png was not written
     double seconds_ = 0.0;
 
     struct RendererHolder;
     std::unique_ptr<RendererHolder> renderer_;
 
     bool needs_renderer() const { return opt_.frames || opt_.plot || opt_.video; }
-    void take_frame(const Simulation& sim, const Sample& s);
+    void take_frame(const Simulation& sim, const Sample& s, bool png, long video_copies);
+    void render_state(const Simulation& sim, const Sample& s);
+    void write_video_frames(const std::vector<std::uint8_t>& rgba, long copies);
+    void flush_video_pending();
+    double video_cadence() const { return opt_.speed / opt_.fps; }
     void write_plots(const RunResult& result);
     void close_video(bool keep);
 };

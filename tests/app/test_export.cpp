@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -53,6 +54,12 @@ std::string format_frame(int i) {
     return name;
 }
 
+std::string format_number_for_test(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 int count_of(const std::string& s, const std::string& what) {
     int n = 0;
     for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
@@ -84,13 +91,14 @@ TEST_CASE("run --frames --plot --vtk --video writes frames, plots, a video and a
     CHECK(png_size(dir / "ubar.png") == std::make_pair(1200, 800));
     CHECK(png_size(dir / "energy.png") == std::make_pair(1200, 800));
 
-    // video: one frame per PNG frame, at the frame size
+    // video: real time, 0.5 s at 30 fps = 15 frames, at the frame size
     REQUIRE(fs::exists(dir / "video.mp4"));
     CHECK_FALSE(fs::exists(dir / "video.mp4.tmp.mp4"));
     const std::string probe = run_shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                                         "stream=nb_read_frames,width,height -of csv=p=0 " +
                                         (dir / "video.mp4").string());
-    CHECK(probe == "320,240," + std::to_string(frames) + "\n");
+    CHECK(probe == "320,240,15\n");
+    CHECK(r.out.find("real time") != std::string::npos);
 
     // VTK: one .vtp per frame, the .pvd lists each with its time
     const std::string pvd = read_text(dir / "vtk" / "particles.pvd");
@@ -178,5 +186,82 @@ TEST_CASE("run --frame-every in steps and in seconds sets the cadence") {
     REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 0.05 --out " + dir.string()).exit_code == 0);
     CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
     CHECK_FALSE(fs::exists(dir / "vtk" / "particles_00003.vtp"));  // an earlier run's extra files are gone
+    fs::remove_all(dir);
+}
+
+namespace {
+
+double video_seconds(const fs::path& file) {
+    const std::string d = run_shell("ffprobe -v error -show_entries format=duration -of csv=p=0 " + file.string());
+    return d.empty() ? -1.0 : std::stod(d);
+}
+
+}  // namespace
+
+TEST_CASE("run --video plays in real time by default and at --speed X when asked") {
+    const auto dir = scratch_dir("video_speed");
+    struct Case {
+        std::string args;
+        double tmax, speed, fps;
+    };
+    // 0.7 s at 30 fps is 21 frames (the old cadence, rounded to 0.03 s, gave 24 = 0.8 s);
+    // output_interval 0.05 s is coarser than a frame: frames repeat, the length stays exact
+    const Case cases[] = {{"", 0.7, 1.0, 30.0},
+                          {"--speed 2", 1.0, 2.0, 30.0},
+                          {"--speed 0.5 --fps 24", 0.25, 0.5, 24.0},
+                          {"--set run.output_interval=0.05", 0.7, 1.0, 30.0}};
+    int k = 0;
+    for (const Case& c : cases) {
+        CAPTURE(c.args);
+        const fs::path out = dir / ("v" + std::to_string(k++));
+        const auto r = run_particlebox("run friction --tmax " + format_number_for_test(c.tmax) + " --video --size 160x120 " +
+                                           c.args + " --out " + out.string(),
+                                       "video_speed");
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        const double want = c.tmax / c.speed;
+        const double got = video_seconds(out / "video.mp4");
+        CHECK(std::abs(got - want) <= 1.0 / c.fps + 1e-6);
+        CHECK(r.out.find(c.speed == 1.0 ? "real time" : "x real time") != std::string::npos);
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("run --plot writes no ubar.png when Ubar is undefined and says why") {
+    const auto dir = scratch_dir("no_ubar");
+    // an older run's ubar.png must not pass for this one's
+    fs::create_directories(dir);
+    { std::ofstream(dir / "ubar.png") << "old"; }
+    const auto r = run_particlebox("run bounce --tmax 0.3 --plot --force --out " + dir.string(), "no_ubar");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK_FALSE(fs::exists(dir / "ubar.png"));
+    CHECK(png_size(dir / "energy.png") == std::make_pair(1200, 800));
+    CHECK(r.out.find("ubar.png not written: Ubar is undefined") != std::string::npos);
+    // with Ubar defined, it is written
+    const auto r2 = run_particlebox("run friction --tmax 0.2 --plot --force --out " + dir.string(), "no_ubar");
+    REQUIRE(r2.exit_code == 0);
+    CHECK(png_size(dir / "ubar.png") == std::make_pair(1200, 800));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("run --overlay, --color, --color-range, --speed and --plot-log reject bad values with exit 2") {
+    const auto dir = scratch_dir("bad_render_opts");
+    const char* bad[] = {"--frames --overlay left",     "--frames --color rainbow", "--frames --color-range 1:0",
+                         "--frames --color-range fast", "--video --speed 0",        "--plot --plot-log z"};
+    for (const char* b : bad) {
+        CAPTURE(b);
+        const auto r = run_particlebox(std::string("run friction --tmax 0.1 ") + b + " --out " + (dir / "o").string(),
+                                       "bad_render_opts");
+        CHECK(r.exit_code == 2);
+        CHECK_FALSE(fs::exists(dir / "o" / "frames"));
+    }
+    // good ones run
+    const auto ok = run_particlebox("run friction --tmax 0.05 --frames --overlay top --color spin --color-range -1:1 "
+                                    "--plot --plot-log xy --out " + (dir / "ok").string(),
+                                    "bad_render_opts");
+    INFO(ok.err);
+    CHECK(ok.exit_code == 0);
+    CHECK(fs::exists(dir / "ok" / "frames" / "frame_00000.png"));
     fs::remove_all(dir);
 }

@@ -55,10 +55,13 @@ TEST_CASE("a frame PNG reads back with its size and pixels") {
     const pb::Vec2 c = v.to_pixel({0.6, 0.2});
     Image img{w, h, back};
     CHECK(pbtest::near(img.at(c.x(), c.y()), pbtest::to8(o.flat_color)));
-    // the overlay drew light text into its dark box, top-left inside the box
+    // the overlay drew light text into its panel, outside the box
+    float pr[4];
+    overlay_rect(v, r.last_overlay(), pr);
+    CHECK((pr[2] <= v.left - v.wall_px || pr[3] <= v.top - v.wall_px || pr[1] >= v.bottom + v.wall_px));
     int light = 0;
-    for (int y = static_cast<int>(v.top); y < static_cast<int>(v.top) + 60; ++y)
-        for (int x = static_cast<int>(v.left); x < static_cast<int>(v.left) + 80; ++x)
+    for (int y = std::max(0, int(pr[1])); y < std::min(h, int(pr[3])); ++y)
+        for (int x = std::max(0, int(pr[0])); x < std::min(w, int(pr[2])); ++x)
             if (pbtest::brightness(img.at(x, y)) > 500) ++light;
     CHECK(light > 20);
 }
