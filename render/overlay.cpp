@@ -107,9 +107,9 @@ OverlayPlan plan_overlay(const pb::BoxParams& box, int w, int h, const OverlayIn
             params += (params.empty() ? "" : "   ") + std::string("f = ") + format_number(info.friction);
         if (!params.empty()) text(Item::Text, params);
         if (!info.fluid.empty()) text(Item::Text, info.fluid == "none" ? "no fluid" : "fluid: " + info.fluid);
-        if (!info.playback.empty()) text(Item::Text, info.playback);
         for (const auto& e : info.extra) text(Item::Text, e);
     }
+    if (!info.playback.empty()) text(Item::Text, info.playback);  // also compact: a video's speed is always stated
     if (info.scale_bar) plan.items.push_back({Item::Scale, "", scale_item_width(px)});
     if (info.spot_note && !compact && options.show_spot) plan.items.push_back({Item::Spot, "", spot_item_width(px)});
     if (plan.items.empty()) return plan;
@@ -264,9 +264,10 @@ void draw_color_bar(ImDrawList* dl, const BoxView& view, const ColorRange& range
     // 1-2-5 ticks, one number format for all of them
     const int target = std::clamp(static_cast<int>((y1 - y0) / (px * 2.5f)), 2, 6);
     std::vector<double> ticks = nice_ticks(range.lo, range.hi, target, false);
-    // the scale's top is labelled too when it is not a tick and has room
+    // the scale's ends are labelled too when they are not ticks and have room
     const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : range.hi - range.lo;
     if (!ticks.empty() && range.hi - ticks.back() > 0.45 * step) ticks.push_back(range.hi);
+    if (!ticks.empty() && ticks.front() - range.lo > 0.45 * step) ticks.insert(ticks.begin(), range.lo);
     const std::vector<std::string> labels = format_ticks(ticks, false);
     for (std::size_t i = 0; i < ticks.size(); ++i) {
         const float y = static_cast<float>(y1 - (ticks[i] - range.lo) / (range.hi - range.lo) * (y1 - y0));

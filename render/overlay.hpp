@@ -44,7 +44,7 @@ struct OverlayInfo {
 // Where the panel goes and what it holds; from plan_overlay.
 struct OverlayPlan {
     enum Kind { None, Side, Top, Bottom } kind = None;
-    bool compact = false;                // small image: t, N, Ū and the scale bar only
+    bool compact = false;                // small image: t, N, Ū, playback and the scale bar only
     float px = 13.0f;                    // text size
     float line_h = 16.0f;                // px per row
     struct Item {

@@ -120,16 +120,31 @@ std::vector<std::string> format_ticks(const std::vector<double>& ticks, bool log
     }
     double big = 0;
     for (double t : ticks) big = std::max(big, std::abs(t));
-    double step = ticks.size() > 1 ? std::abs(ticks[1] - ticks[0]) : (big > 0 ? big : 1.0);
+    // the largest gap is the tick step (added scale ends make smaller ones)
+    double step = 0;
+    for (std::size_t i = 1; i < ticks.size(); ++i) step = std::max(step, std::abs(ticks[i] - ticks[i - 1]));
+    if (ticks.size() < 2) step = big > 0 ? big : 1.0;
     if (!(step > 0)) step = 1.0;
     const int e = big > 0 ? static_cast<int>(std::floor(std::log10(big) + 1e-9)) : 0;
+    // decimals: the step's, or more if a value (e.g. an added scale end) needs them
+    auto decimals_of = [&](double unit_step, double scale) {
+        int d = decimals_for(unit_step);
+        for (double t : ticks)
+            for (int extra = 0; extra < 3; ++extra) {
+                const double v = t / scale * std::pow(10.0, d);
+                if (std::abs(v - std::round(v)) <= 1e-6 * std::max(1.0, std::abs(v))) break;
+                ++d;
+            }
+        return d;
+    };
     if (big < 1e5 && big >= 1e-3 && step >= 1e-4) {
-        for (double t : ticks) out.push_back(fixed_label(std::abs(t) < step * 1e-6 ? 0.0 : t, decimals_for(step)));
+        const int d = decimals_of(step, 1.0);
+        for (double t : ticks) out.push_back(fixed_label(std::abs(t) < step * 1e-6 ? 0.0 : t, d));
         return out;
     }
     // a common power of ten: "0, 0.5, 1.0, 1.5" with x10^-9 once, or "1.5e-09" each
     const double scale = std::pow(10.0, e);
-    const int d = decimals_for(step / scale);
+    const int d = decimals_of(step / scale, scale);
     for (double t : ticks) {
         const double m = std::abs(t) < step * 1e-6 ? 0.0 : t / scale;
         if (exponent) {
