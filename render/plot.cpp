@@ -608,7 +608,11 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
         pending.push_back({box, {col, label}});
         taken.push_back(box);
     }
-    for (const auto& p : pending) backed_text(p.first, p.second.first, p.second.second);
+    std::vector<PixelRect> drawn_labels;
+    for (const auto& p : pending) {
+        backed_text(p.first, p.second.first, p.second.second);
+        drawn_labels.push_back(p.first);
+    }
     dl->PopClipRect();
 
     // frame, legend, labels, title
@@ -654,7 +658,9 @@ PlotTransform draw_plot(ImDrawList* dl, const PixelRect& rect, const PlotSpec& s
         add_text(dl, tp, ImVec2((A.x0 + A.x1) / 2 - s.x / 2, rect.y0 + std::round(px * 0.6f)), kInk, title);
     }
     dl->PopClipRect();
-    return T;
+    PlotTransform out = T;
+    out.labels = drawn_labels;
+    return out;
 }
 
 }  // namespace pb::render

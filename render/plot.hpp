@@ -78,6 +78,7 @@ struct PlotTransform {
     bool log_x = false, log_y = false;
     PixelRect legend;              // where the legend went (all zero: none)
     bool legend_outside = false;   // right of the data area: no corner was free of curves
+    std::vector<PixelRect> labels; // reference-line and marker labels as drawn (draw_plot only)
 
     // Continuous pixel coordinates (pixel (i, j) covers [i, i+1) x [j, j+1)).
     ImVec2 to_pixel(double x, double y) const;

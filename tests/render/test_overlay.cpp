@@ -293,3 +293,37 @@ TEST_CASE("a legend never covers a curve: an empty corner, else outside the data
         CHECK(drawn > 10);
     }
 }
+
+TEST_CASE("the threshold label moves off the tau line and the legend") {
+    // tau near the right end, where the threshold's label used to sit
+    PlotSpec spec;
+    spec.x.label = "t (s)";
+    spec.y.label = "Ubar";
+    PlotCurve c;
+    c.name = "Ubar";
+    for (int i = 0; i <= 100; ++i) {
+        c.x.push_back(i * 0.1);
+        c.y.push_back(1.0 - 0.08 * i * 0.1);
+    }
+    spec.curves.push_back(c);
+    spec.legend = false;
+    spec.x.min = 0.0;
+    spec.x.max = 10.6;
+    for (double tau : {10.0, 10.3, 0.3, 5.0}) {
+        CAPTURE(tau);
+        spec.ref_lines = {{0.2, "Ubar = 0.2", 0}};
+        spec.markers = {{tau, "tau = " + std::to_string(tau) + " s", 0}};
+        PlotTransform T;
+        pbtest::renderer().render_plot_rgba(spec, 900, 600, &T);
+        REQUIRE(T.labels.size() == 2);
+        const PixelRect& ref = T.labels[0];
+        const double mx = T.pixel_x(tau);
+        CHECK_FALSE((mx > ref.x0 - 2 && mx < ref.x1 + 2));  // the dashed tau line misses the label
+        // the label sits next to its line
+        const double ly = T.pixel_y(0.2);
+        CHECK(std::min(std::abs(ref.y1 - ly), std::abs(ref.y0 - ly)) < 6);
+        // and the two labels do not overlap
+        const PixelRect& m = T.labels[1];
+        CHECK_FALSE((ref.x0 < m.x1 && m.x0 < ref.x1 && ref.y0 < m.y1 && m.y0 < ref.y1));
+    }
+}
