@@ -5,6 +5,7 @@
 
 #include "state.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -76,6 +77,33 @@ struct WallParams {
     Vec2 amplitude = Vec2::Zero();           // m, sinusoidal displacement amplitude * sin(2 pi f t)
     double frequency = 0.0;                  // Hz
 };
+
+// The prescribed motion of a wall (physics.md 10.2), the one definition the
+// steppers, the energy budget and the drawing share: a translation at
+// constant velocity plus a sinusoidal oscillation p(t) = A sin(2 pi f t).
+// Displacement from the wall's scene position at time t (m), and its velocity (m/s).
+inline Vec2 wall_displacement(const WallParams& w, double t) {
+    const double phase = 2.0 * 3.14159265358979323846 * w.frequency * t;
+    return w.velocity * t + w.amplitude * std::sin(phase);
+}
+inline Vec2 wall_velocity(const WallParams& w, double t) {
+    const double omega = 2.0 * 3.14159265358979323846 * w.frequency;
+    return w.velocity + w.amplitude * (omega * std::cos(omega * t));
+}
+// A box side oscillates along its own normal: the displacement of the side
+// towards the inside of the box is amplitude * sin(2 pi f t) (m), and its rate (m/s).
+inline double side_displacement(const SideParams& s, double t) {
+    return s.amplitude * std::sin(2.0 * 3.14159265358979323846 * s.frequency * t);
+}
+inline double side_velocity(const SideParams& s, double t) {
+    const double omega = 2.0 * 3.14159265358979323846 * s.frequency;
+    return s.amplitude * omega * std::cos(omega * t);
+}
+// Peak acceleration of an oscillation in units of g: Gamma = A (2 pi f)^2 / g.
+inline double vibration_gamma(double amplitude, double frequency, double g) {
+    const double omega = 2.0 * 3.14159265358979323846 * frequency;
+    return g > 0.0 ? amplitude * omega * omega / g : 0.0;
+}
 
 // One [[outlet]]: particles whose centre crosses the segment a -> b leave.
 struct OutletParams {

@@ -1,7 +1,7 @@
 // Renders Dear ImGui draw data with OpenGL 3.3 core through GlFunctions, so it
 // works under any context (OSMesa off-screen, SDL in the window). It replaces
 // the OpenGL3 backend of Debian's libimgui, which loads GL through libGL/GLX
-// and fails under OSMesa (design.md, "Known trap").
+// and fails under OSMesa (docs/architecture.md, "The GL trap").
 #pragma once
 
 #include "gl_loader.hpp"

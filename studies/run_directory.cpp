@@ -19,7 +19,7 @@ const char* const kTimeseriesHeader =
     "t,ubar,u_avg,ke_trans,ke_rot,ke_total,collisions,max_overlap,wall_hits,pe_gravity\n";
 
 std::string timeseries_row(const Sample& s) {
-    // Ubar's column is empty when U(0) = 0 (design.md)
+    // Ubar's column is empty when U(0) = 0 (README, the run files)
     const std::string ubar = s.ubar ? format("%.9g", *s.ubar) : "";
     return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),

@@ -1,4 +1,4 @@
-// The run directory, as `particlebox run` writes it (design.md, "The command
+// The run directory, as `particlebox run` writes it (README, "Command
 // line"): timeseries.csv, summary.json, final_state.csv, scene.toml, and
 // checkpoint.txt while a run is unfinished. Every file is written atomically;
 // summary.json last, and "complete": true only for a run that reached its end.

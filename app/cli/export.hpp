@@ -1,5 +1,5 @@
 // What `particlebox run` writes besides the data files: frames (PNG), the
-// plots, a video through ffmpeg and a VTK particle series (design.md, the
+// plots, a video through ffmpeg and a VTK particle series (README "Command line", the
 // `run` table). Everything is driven from run_simulation's sample callback,
 // so core stays free of rendering.
 //

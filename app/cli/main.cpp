@@ -1,4 +1,4 @@
-// particlebox: the command line (design.md, "The command line").
+// particlebox: the command line (README, "Command line").
 #include "commands.hpp"
 #include "app/gui/gui.hpp"
 

@@ -1,5 +1,5 @@
 // particlebox run: a headless run writing timeseries.csv, final_state.csv and
-// summary.json (design.md, "The command line") through the studies library's
+// summary.json (README, "Command line") through the studies library's
 // run-directory writer; here: the options, the exports and the messages.
 #include "commands.hpp"
 #include "export.hpp"

@@ -1,6 +1,6 @@
 // ParaView-readable particle series without a VTK dependency: one XML
 // PolyData file (.vtp, ASCII) per frame and a .pvd collection listing them
-// with their times (design.md, `run --vtk`).
+// with their times (README, `run --vtk`).
 #pragma once
 
 #include "core/state.hpp"

@@ -1,7 +1,7 @@
 // `particlebox gui [SCENE]`: the interactive window (SDL2 + Dear ImGui).
 // The box is drawn by render/'s ParticleRenderer (the code that writes the
 // off-screen frames), the panel by ImGui through render/'s ImGuiGlRenderer
-// (never ImGui's own OpenGL3 backend: design.md, "Known trap"), the plots by
+// (never ImGui's own OpenGL3 backend: docs/architecture.md, "The GL trap"), the plots by
 // render/'s draw_plot (the code that writes ubar.png).
 #pragma once
 

@@ -1,4 +1,4 @@
-// particlebox run --frames --plot --video --vtk: the export files of design.md.
+// particlebox run --frames --plot --video --vtk: the export files of the README.
 #include "app_helpers.hpp"
 
 #include <doctest/doctest.h>

@@ -1,4 +1,4 @@
-// particlebox run / scenes: the file contract of design.md and the exit codes.
+// particlebox run / scenes: the file contract of the README and the exit codes.
 #include "app_helpers.hpp"
 
 #include <doctest/doctest.h>
@@ -8,7 +8,7 @@
 using namespace pbtest;
 namespace fs = std::filesystem;
 
-TEST_CASE("run friction writes the design.md files and prints tau") {
+TEST_CASE("run friction writes the README run files and prints tau") {
     const auto dir = scratch_dir("friction");
     const auto r = run_particlebox("run friction --out " + dir.string(), "friction");
     REQUIRE(r.exit_code == 0);

@@ -123,7 +123,7 @@ TEST_CASE("an empty file gives the Scene defaults") {
     CHECK(s.name == "untitled");
 }
 
-TEST_CASE("the design.md example parses to what it says") {
+TEST_CASE("the default scene example parses to what it says") {
     const Scene s = parse_scene(R"(
 name = "example"
 [box]
