@@ -91,6 +91,10 @@ std::string json_number(std::optional<double> v) { return v ? json_number(*v) : 
 
 std::string json_string(const std::string& s) { return quoted_string(s); }
 
+std::string count_of(long long n, const std::string& noun) {
+    return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 std::string hex_double(double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%a", v);

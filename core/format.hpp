@@ -29,6 +29,9 @@ std::string json_number(double v);
 std::string json_number(std::optional<double> v);
 std::string json_string(const std::string& s);
 
+// "1 particle", "2 particles": a count with its noun (regular plurals).
+std::string count_of(long long n, const std::string& noun);
+
 // Every bit of a double, as C's %a (hexadecimal): for checkpoints.
 std::string hex_double(double v);
 

@@ -1,5 +1,7 @@
 #include "generator.hpp"
 
+#include "boundary.hpp"
+
 #include "pair_search.hpp"
 
 #include <algorithm>
@@ -96,10 +98,7 @@ bool Occupancy::overlaps(const Vec2& centre, double radius) const {
     const bool periodic = box_.boundary == Boundary::Periodic;
     auto touches = [&](std::int32_t j) {
         Vec2 d = centres_[j] - centre;
-        if (periodic) {
-            d.x() -= W * std::round(d.x() / W);
-            d.y() -= H * std::round(d.y() / H);
-        }
+        if (periodic) d = minimum_image(d, W, H, true, true);
         const double sigma = radius + radii_[j];
         return d.squaredNorm() < sigma * sigma * (1.0 + kPlacementGap);
     };

@@ -2,6 +2,7 @@
 
 #include "studies/run.hpp"
 
+#include "core/boundary.hpp"
 #include "core/scene_file.hpp"
 
 #include <algorithm>
@@ -13,17 +14,17 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool inside_box(const State& s, const BoxParams& box) {
+// Every centre in the box and, on a walled axis, no deeper into a wall than
+// round-off (the report's wall rule lets centres come within r of it).
+bool inside_box(const State& s, const Scene& scene) {
+    const BoundaryModel boundary(scene);
     for (std::size_t i = 0; i < s.size(); ++i) {
         const Vec2& x = s.position[i];
-        if (box.boundary == Boundary::Periodic) {
-            if (x.x() < 0.0 || x.x() > box.width || x.y() < 0.0 || x.y() > box.height) return false;
-        } else {
-            const double r = box.wall_model == WallModel::Report ? 0.0 : s.radius[i];
-            const double tol = 1e-9 * r + 1e-12;
-            if (x.x() < r - tol || x.x() > box.width - r + tol || x.y() < r - tol || x.y() > box.height - r + tol)
-                return false;
-        }
+        if (!boundary.inside(x)) return false;
+        const double r = boundary.report_walls() ? 0.0 : s.radius[i];
+        Vec2 at_contact = x;
+        boundary.clamp_to_walls(at_contact, r);
+        if ((at_contact - x).lpNorm<Eigen::Infinity>() > 1e-9 * r + 1e-12) return false;
     }
     return true;
 }
@@ -71,7 +72,7 @@ TradeoffOutcome run_setting(const Scene& base, const TradeoffSetting& st, std::u
         out.fast_steps = run.counters.fast_steps;
         out.max_overlap = run.counters.max_overlap;
         out.finite = all_finite(run.final_state);
-        out.inside = inside_box(run.final_state, sc.box);
+        out.inside = inside_box(run.final_state, sc);
     } catch (const std::exception& e) {
         out.error = e.what();
     }

@@ -67,8 +67,9 @@ int main(int argc, char** argv) {
     auto& ex = run.exports;
     run_cmd->add_flag("--frames", ex.frames, "write frames/frame_00000.png ... (off-screen rendering)");
     run_cmd->add_option("--frame-every", ex.frame_every,
-                        "frame cadence: K (steps) or T with a decimal point or 's' (simulated seconds); "
-                        "default 1/30 s; rounded to a whole number of run.output_interval");
+                        "cadence of PNG frames and .vtp files: K (steps) or T with a decimal point or 's' "
+                        "(simulated seconds); default 1/30 s; rounded to a whole number of run.output_interval "
+                        "(the video follows --fps and --speed instead)");
     run_cmd->add_option("--size", ex.size, "frame size WxH (default 1280x720; 16..8192)");
     run_cmd->add_flag("--plot", ex.plot, "write ubar.png and energy.png (1200x800)");
     run_cmd->add_flag("--video", ex.video, "write video.mp4 through ffmpeg (needs ffmpeg on PATH)");

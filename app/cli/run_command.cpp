@@ -96,8 +96,9 @@ int run_command(const RunOptions& options) {
                         result.t_end);
         else
             std::printf("tau undefined: the scene starts at rest (U(0) = 0)\n");
-        std::printf("%zu particles, %lld steps to t = %.6g s, %.3g s wall, %.3g particle-steps/s\n",
-                    done.particles, static_cast<long long>(result.steps), result.t_end, wall_seconds,
+        std::printf("%s, %s to t = %.6g s, %.3g s wall, %.3g particle-steps/s\n",
+                    count_of(static_cast<long long>(done.particles), "particle").c_str(),
+                    count_of(result.steps, "step").c_str(), result.t_end, wall_seconds,
                     result.stepping_seconds > 0.0 ? n * double(result.steps) / result.stepping_seconds : 0.0);
         std::printf("outputs in %s/ (timeseries.csv, final_state.csv, summary.json, scene.toml)\n",
                     out.string().c_str());

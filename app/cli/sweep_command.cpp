@@ -192,10 +192,12 @@ int run_sweep(const SweepOptions& o, const Sweep& sw) {
     const int jobs = std::max(1, std::min<int>(o.jobs > 0 ? o.jobs : hardware_threads(),
                                                int(std::max<std::size_t>(1, todo))));
     if (!o.quiet) {
-        std::printf("sweep %s: %zu runs (%zu combination%s x %d seed%s); %zu to do", sw.scene_name.c_str(),
-                    specs.size(), sw.combos(), sw.combos() > 1 ? "s" : "", sw.seeds, sw.seeds > 1 ? "s" : "", todo);
+        std::printf("sweep %s: %s (%s x %s); %zu to do", sw.scene_name.c_str(),
+                    count_of(static_cast<long long>(specs.size()), "run").c_str(),
+                    count_of(static_cast<long long>(sw.combos()), "combination").c_str(),
+                    count_of(sw.seeds, "seed").c_str(), todo);
         if (todo < specs.size()) std::printf(" (%zu finished before)", specs.size() - todo);
-        std::printf(", %d job%s\n", jobs, jobs > 1 ? "s" : "");
+        std::printf(", %s\n", count_of(jobs, "job").c_str());
         std::fflush(stdout);
     }
 
