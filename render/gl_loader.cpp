@@ -30,20 +30,28 @@ std::string gl_description(const GlFunctions& gl) {
 
 namespace {
 
+// A shader's or program's status flag; false: its info log, the object deleted.
+template <class GetIv, class GetLog, class Delete>
+bool succeeded(GLuint object, GLenum status, GetIv get_iv, GetLog get_log, Delete destroy, std::string& log) {
+    GLint ok = 0;
+    get_iv(object, status, &ok);
+    if (ok) return true;
+    char text[2048] = {};
+    get_log(object, sizeof text, nullptr, text);
+    destroy(object);
+    log = text;
+    return false;
+}
+
 GLuint compile(const GlFunctions& gl, GLenum kind, const char* src, const char* what) {
     const GLuint shader = gl.CreateShader(kind);
     gl.ShaderSource(shader, 1, &src, nullptr);
     gl.CompileShader(shader);
-    GLint ok = 0;
-    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {};
-        gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-        gl.DeleteShader(shader);
+    std::string log;
+    if (!succeeded(shader, GL_COMPILE_STATUS, gl.GetShaderiv, gl.GetShaderInfoLog, gl.DeleteShader, log))
         throw std::runtime_error(std::string(what) +
                                  (kind == GL_VERTEX_SHADER ? ": vertex" : ": fragment") +
                                  " shader does not compile: " + log);
-    }
     return shader;
 }
 
@@ -67,14 +75,9 @@ GLuint build_program(const GlFunctions& gl, const char* vertex_src,
     gl.DetachShader(program, fs);
     gl.DeleteShader(vs);
     gl.DeleteShader(fs);
-    GLint ok = 0;
-    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {};
-        gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-        gl.DeleteProgram(program);
+    std::string log;
+    if (!succeeded(program, GL_LINK_STATUS, gl.GetProgramiv, gl.GetProgramInfoLog, gl.DeleteProgram, log))
         throw std::runtime_error(std::string(what) + ": program does not link: " + log);
-    }
     return program;
 }
 
