@@ -113,17 +113,42 @@ struct WallGap {
     double gap = 0.0;  // m
 };
 
-// One element of the boundary a particle collides with. Today every element
-// is a box side; the kinds of the next stage (segment, capsule, polyline
-// vertex chains, moving and vibrating walls) add their data here and a case
-// to BoundaryModel::contact.
+// One element of the boundary a particle collides with: a box side, or one
+// segment of a [[wall]] obstacle (physics.md 10.1; a lone segment, or a piece
+// of a polyline / polygon chain), possibly thick (a capsule of radius
+// `thickness`). Each carries the velocity of its surface points for the
+// impulse's relative velocity G = v - V_w - s_w t_w (physics.md 10.2).
 struct WallElement {
-    enum class Kind : std::int8_t { BoxSide };
+    enum class Kind : std::int8_t { BoxSide, Segment };
     Kind kind = Kind::BoxSide;
     BoxSide side = BoxSide::Floor;  // kind BoxSide
     double restitution = 1.0;       // e_w of impacts on this element
     double friction = 0.0;          // f_w
+    // kind Segment: the end points now (m), the core's thickness (m) and the
+    // chain neighbours. A vertex shared by two segments belongs to the one that
+    // ends there (its b); the one that starts there (its a) never reports it,
+    // so a chain gives one contact per vertex (no ghost collisions).
+    Vec2 a = Vec2::Zero(), b = Vec2::Zero();
+    double thickness = 0.0;
+    bool has_prev = false, has_next = false;  // a is shared with the previous segment, b with the next
+    Vec2 next = Vec2::Zero();                 // the next segment's far end (when has_next)
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // bounding box, thickness included (m)
+    std::int32_t obstacle = -1;               // index into Scene::walls (kind Segment)
+    // Motion (physics.md 10.2): the surface point velocity V_w + s_w t_w (m/s),
+    // zero for a wall at rest; t_w is the side's t0 (physics.md 3.1 table) or a
+    // segment's direction a -> b.
+    double surface_speed = 0.0;             // s_w, m/s
+    Vec2 point_velocity = Vec2::Zero();     // m/s, at the current time
+    Vec2 step_shift = Vec2::Zero();         // how far the element moved in the last step (m)
+    bool moving = false;                    // point_velocity may be non-zero
 };
+
+// The side of the line through a segment a centre is on: the signed distance
+// along the segment's left normal (m).
+inline double segment_side(const WallElement& w, const Vec2& x) {
+    const Vec2 d = w.b - w.a;
+    return (d.x() * (x.y() - w.a.y()) - d.y() * (x.x() - w.a.x())) / d.norm();
+}
 
 // Particles rest on at most this many wall elements at once (the event-driven
 // stepper keeps a bit mask per particle).
@@ -132,8 +157,14 @@ constexpr std::size_t kMaxRestingWalls = 8;
 class BoundaryModel {
 public:
     BoundaryModel() = default;
-    explicit BoundaryModel(const Scene& scene) { build(scene); }
-    void build(const Scene& scene);
+    explicit BoundaryModel(const Scene& scene, double t = 0.0) { build(scene, t); }
+    // The elements of the scene, the moving ones placed where they are at time
+    // t (s), with no step behind them (step_shift zero).
+    void build(const Scene& scene, double t = 0.0);
+    // Moves the moving elements to where the scene's motion law puts them at
+    // time t (s), recording how far each moved (step_shift). Nothing without
+    // moving walls.
+    void move_to(double t);
 
     double width() const { return width_; }    // m
     double height() const { return height_; }  // m
@@ -145,15 +176,23 @@ public:
 
     const std::vector<WallElement>& walls() const { return walls_; }
     std::size_t wall_count() const { return walls_.size(); }
+    // [[wall]] obstacles are present (elements from first_obstacle() on).
+    bool has_obstacles() const { return first_obstacle_ < walls_.size(); }
+    std::size_t first_obstacle() const { return first_obstacle_; }
+    // Some element moves or has a surface speed (physics.md 10.2).
+    bool moving() const { return moving_; }
 
-    // Normal towards element k and the gap of a particle at x with radius r.
+    // Normal towards box side k and the gap of a particle at x with radius r.
     WallGap contact(std::size_t k, const Vec2& x, double r) const {
         const WallElement& w = walls_[k];
-        return {side_normal(w.side), side_gap(w.side, x, r, width_, height_)};
+        return {side_normal(w.side), gap(k, x, r)};
     }
-    // The gap alone.
+    // The gap alone (box sides).
     double gap(std::size_t k, const Vec2& x, double r) const {
-        return side_gap(walls_[k].side, x, r, width_, height_);
+        const BoxSide side = walls_[k].side;
+        if (!moving_planes_) return side_gap(side, x, r, width_, height_);
+        return side == BoxSide::Left || side == BoxSide::Floor ? x[side_axis(side)] - r - plane_[int(side)]
+                                                                : plane_[int(side)] - r - x[side_axis(side)];
     }
     // The contact search of a time step: calls penetrating(k, gap) for every
     // element k the particle penetrates (gap < 0), in element order. The box
@@ -163,15 +202,55 @@ public:
     template <class Penetrating>
     void for_each_penetration(const Vec2& x, double r, Penetrating&& penetrating) const {
         if (!box_sides_) return;
+        if (moving_planes_) {
+            // a vibrating side: its plane is where move_to put it
+            const double gap[4] = {x.x() - r - plane_[0], plane_[1] - r - x.x(), x.y() - r - plane_[2],
+                                   plane_[3] - r - x.y()};
+            for (int side = 0; side < 4; ++side)
+                if (gap[side] < 0.0 && side_element_[side] >= 0)
+                    penetrating(std::size_t(side_element_[side]), gap[side]);
+            return;
+        }
         const double gap[4] = {x.x() - r, width_ - r - x.x(), x.y() - r, height_ - r - x.y()};
         for (int side = 0; side < 4; ++side)
             if (gap[side] < 0.0 && side_element_[side] >= 0) penetrating(std::size_t(side_element_[side]), gap[side]);
+    }
+
+    // The contact of a particle of radius r with obstacle segment k
+    // (physics.md 10.1), its centre at x now and at x_prev at the start of the
+    // step. Swept, so that no centre passes through a segment at any speed or
+    // dt: if the centre's path crossed the segment (in the segment's frame),
+    // the contact is on the side the centre came from, as deep as it went
+    // (out.gap < 0, possibly below -r); otherwise the nearest point: the
+    // segment's normal in its interior, the end point's direction at an end
+    // (a corner of infinite mass) -- reported only by the segment that owns
+    // the vertex, and only when the centre projects onto neither segment's
+    // interior, so a chain gives one contact per vertex (a concave corner two
+    // interior ones). False when apart (gap >= 0).
+    bool segment_contact(std::size_t k, const Vec2& x_prev, const Vec2& x, double r, WallGap& out) const;
+    // Calls touching(k, WallGap) for every obstacle segment the particle
+    // touches, in element order. A bounding-box test per segment first: the
+    // cost is O(segments) cheap tests per particle, right for tens of segments
+    // (hundreds would want a grid of segments).
+    template <class Touching>
+    void for_each_obstacle_contact(const Vec2& x_prev, const Vec2& x, double r, Touching&& touching) const {
+        for (std::size_t k = first_obstacle_; k < walls_.size(); ++k) {
+            const WallElement& w = walls_[k];
+            const Vec2 start = x_prev + w.step_shift;  // the start of the step in the segment's frame
+            if (std::max(x.x(), start.x()) + r < w.lo.x() || std::min(x.x(), start.x()) - r > w.hi.x() ||
+                std::max(x.y(), start.y()) + r < w.lo.y() || std::min(x.y(), start.y()) - r > w.hi.y())
+                continue;
+            WallGap contact;
+            if (segment_contact(k, x_prev, x, r, contact)) touching(k, contact);
+        }
     }
     Vec2 normal(std::size_t k, const Vec2& /*x*/) const { return side_normal(walls_[k].side); }
     // A particle put exactly at contact with element k.
     void put_at_contact(std::size_t k, Vec2& x, double r) const {
         put_at_side(walls_[k].side, x, r, width_, height_);
     }
+    // The velocity of element k's surface point under a contact, m/s.
+    const Vec2& point_velocity(std::size_t k) const { return walls_[k].point_velocity; }
 
     // Separation through the nearest periodic image, axis by axis.
     Vec2 min_image(const Vec2& d) const { return minimum_image(d, width_, height_, periodic_x_, periodic_y_); }
@@ -184,6 +263,13 @@ public:
     // `margin` from the walls (margin r: back to contact; 0: inside the box).
     // An axis shorter than 2 margin has no such position: left alone.
     void clamp_to_walls(Vec2& x, double margin) const {
+        if (moving_planes_) {
+            if (!periodic_x_ && plane_[1] - plane_[0] >= 2.0 * margin)
+                x.x() = std::clamp(x.x(), plane_[0] + margin, plane_[1] - margin);
+            if (!periodic_y_ && plane_[3] - plane_[2] >= 2.0 * margin)
+                x.y() = std::clamp(x.y(), plane_[2] + margin, plane_[3] - margin);
+            return;
+        }
         if (!periodic_x_ && width_ >= 2.0 * margin) x.x() = std::clamp(x.x(), margin, width_ - margin);
         if (!periodic_y_ && height_ >= 2.0 * margin) x.y() = std::clamp(x.y(), margin, height_ - margin);
     }
@@ -198,7 +284,11 @@ public:
     // it back (and the report's rule lets centres sit within r of a wall), so
     // only a centre beyond a wall's plane -- or beyond a periodic edge, which
     // the wrap prevents -- is outside.
+    // A vibrating side counts where it is now.
     bool inside(const Vec2& x) const {
+        if (moving_planes_)
+            return x.x() >= std::min(0.0, plane_[0]) && x.y() >= std::min(0.0, plane_[2]) &&
+                   x.x() <= std::max(width_, plane_[1]) && x.y() <= std::max(height_, plane_[3]);
         return x.x() >= 0.0 && x.y() >= 0.0 && x.x() <= width_ && x.y() <= height_;
     }
 
@@ -209,6 +299,22 @@ private:
     std::vector<WallElement> walls_;
     bool box_sides_ = false;                    // some side of the box is a wall
     std::int32_t side_element_[4] = {-1, -1, -1, -1};  // element of each BoxSide (-1: not a wall)
+    std::size_t first_obstacle_ = 0;            // elements from here on are obstacle segments
+    // motion (physics.md 10.2)
+    bool moving_ = false;                       // some element moves or has a surface speed
+    bool moving_planes_ = false;                // some box side vibrates: its plane is plane_
+    double plane_[4] = {0.0, 0.0, 0.0, 0.0};    // where each side's plane is now (x or y, m)
+    SideParams side_params_[4];                 // the scene's sides, in BoxSide order
+    std::vector<WallParams> obstacles_;         // the scene's [[wall]] entries
+    struct SegmentBase {
+        Vec2 a, b, next;  // at the scene position (displacement zero), m
+    };
+    std::vector<SegmentBase> base_;             // per obstacle element (index k - first_obstacle_)
+    void place(double t, bool record_shift);
 };
+
+// The scene has a moving wall: a box side or an obstacle with a velocity, a
+// surface speed or an oscillation (physics.md 10.2).
+bool has_moving_walls(const Scene& scene);
 
 }  // namespace pb

@@ -22,13 +22,17 @@ struct Impulse {
 // Unit tangent t0 = z x n (n turned by +90 degrees).
 inline Vec2 tangent_of(const Vec2& n) { return Vec2(-n.y(), n.x()); }
 
-// The impulses a contact has received so far in a step, for the sequential
-// (Gauss-Seidel) resolution of many contacts at once.
+// The impulses of one binary collision of a contact. The steppers give every
+// collision a fresh accumulator: each Gauss-Seidel pass of
+// Simulation::resolve_velocities applies a new, complete collision to a
+// contact found approaching, and nothing is carried across passes.
+// (solve_contact's accumulated form only lets a caller repeat updates of the
+// same collision; repeated updates change nothing.)
 struct ContactAccumulator {
-    double push = 0.0;        // accumulated normal impulse magnitude, N s (>= 0; J_n = -push)
-    double tangential = 0.0;  // accumulated J_t along t0, N s, |J_t| <= f push
+    double push = 0.0;        // normal impulse magnitude, N s (>= 0; J_n = -push)
+    double tangential = 0.0;  // J_t along t0, N s, |J_t| <= f push
     // The normal relative velocity n.G the contact is driven to: -e g_n, set at
-    // its first approach in the step (0 below the rest velocity); NaN before.
+    // its approach (0 below the rest velocity); NaN before.
     double target = std::numeric_limits<double>::quiet_NaN();
     bool impact = false;      // the first approach was at least the rest velocity
 };
@@ -38,13 +42,16 @@ struct ContactAccumulator {
 // pulls (push >= 0); the tangential impulse brings the slip to zero within the
 // Coulomb limit |J_t| <= f push. For an isolated pair, one update from zero is
 // exactly the collision of physics.md 2.5; repeated updates change nothing.
-// Particle 2 is a wall (infinite mass, at rest, flat) when v2 is null.
+// Particle 2 is a wall (infinite mass, flat) when v2 is null; its surface
+// point under the contact moves with wall_velocity = V_w + s_w t_w (physics.md
+// 10.2: G = v - V_w - s_w t_w; zero for a wall at rest, which leaves every
+// result bit for bit as before).
 // n: unit normal from 1 to 2. Returns the largest impulse change (N s).
 inline double solve_contact(Vec2& v1, double& omega1, Vec2* v2, double* omega2, const Vec2& n, double r1,
                             double r2, double inv_m1, double inv_m2, double inv_I1, double inv_I2,
                             double restitution, double friction, double rest_velocity,
-                            ContactAccumulator& acc) {
-    const Vec2 G = v2 ? Vec2(v1 - *v2) : v1;
+                            ContactAccumulator& acc, const Vec2& wall_velocity = Vec2::Zero()) {
+    const Vec2 G = v2 ? Vec2(v1 - *v2) : Vec2(v1 - wall_velocity);
     const double gn = n.dot(G);
     if (std::isnan(acc.target)) {
         if (!(gn > 0.0)) return 0.0;  // touching but separating: nothing
@@ -62,7 +69,7 @@ inline double solve_contact(Vec2& v1, double& omega1, Vec2* v2, double* omega2, 
         // the normal impulse does not change the slip (physics.md 2.4)
         const Vec2 t0 = tangent_of(n);
         const double slip =
-            (v2 ? Vec2(v1 - *v2) : v1).dot(t0) + r1 * omega1 + (v2 ? r2 * *omega2 : 0.0);
+            (v2 ? Vec2(v1 - *v2) : Vec2(v1 - wall_velocity)).dot(t0) + r1 * omega1 + (v2 ? r2 * *omega2 : 0.0);
         const double kt = inv_m1 + inv_m2 + r1 * r1 * inv_I1 + r2 * r2 * inv_I2;
         const double limit = friction * acc.push;
         const double tangential = std::clamp(acc.tangential - slip / kt, -limit, limit);
@@ -96,14 +103,15 @@ inline Impulse collide_pair(Vec2& v1, double& omega1, Vec2& v2, double& omega2, 
     return out;
 }
 
-// Particle-wall collision: the wall is a partner of infinite mass at rest
-// (physics.md 3.1). n: unit vector from the centre towards the wall.
+// Particle-wall collision: the wall is a partner of infinite mass (physics.md
+// 3.1), its surface point moving with wall_velocity (10.2; zero: at rest).
+// n: unit vector from the centre towards the wall.
 inline Impulse collide_wall(Vec2& v, double& omega, const Vec2& n, double r, double inv_m,
                             double inv_I, double restitution, double friction,
-                            double rest_velocity = 0.0) {
+                            double rest_velocity = 0.0, const Vec2& wall_velocity = Vec2::Zero()) {
     ContactAccumulator acc;
     solve_contact(v, omega, nullptr, nullptr, n, r, 0.0, inv_m, 0.0, inv_I, 0.0, restitution, friction,
-                  rest_velocity, acc);
+                  rest_velocity, acc, wall_velocity);
     Impulse out;
     out.applied = !std::isnan(acc.target);
     out.normal = -acc.push;

@@ -173,6 +173,13 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
             "event-driven stepping needs free flight between events: turn off fluid.drag, fluid.lift and "
             "fluid.spin_drag, or use a time-stepped integrator");
     boundary_.build(scene);
+    if (boundary_.moving())
+        throw std::runtime_error(
+            "event-driven stepping needs walls at rest: remove the box sides' surface_speed / amplitude and the "
+            "[[wall]] velocity / surface_speed / amplitude, or use a time-stepped integrator");
+    if (boundary_.has_obstacles())
+        throw std::runtime_error(
+            "event-driven stepping does not handle [[wall]] obstacles yet: use a time-stepped integrator");
     if (boundary_.wall_count() > kMaxRestingWalls)
         throw std::runtime_error("event-driven stepping: more than " + std::to_string(kMaxRestingWalls) +
                                  " wall elements");

@@ -32,6 +32,7 @@ struct Sample {
     std::int64_t collisions = 0;  // pair impacts so far
     std::int64_t wall_hits = 0;   // wall impacts so far
     double max_overlap = 0.0;   // largest overlap in the interval, relative to the smaller radius
+    double wall_work = 0.0;     // J, work the moving walls did so far (physics.md 10.2; 0 without)
 };
 
 // Watches Ubar step by step and records the first crossing of the threshold.

@@ -17,6 +17,7 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     out.collisions = sim.counters().collisions;
     out.wall_hits = sim.counters().wall_hits;
     out.max_overlap = sim.counters().interval_max_overlap;
+    out.wall_work = sim.counters().total_wall_work();
     return out;
 }
 

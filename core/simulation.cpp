@@ -46,6 +46,7 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
     state_ = std::move(state);
     rebuild();
     counters_ = counters;
+    counters_.wall_work.resize(boundary_.wall_count(), 0.0);
     previous_pairs_ = std::move(report_contacts);
     inlet_rng_ = std::move(inlet_rng);
     if (event_driven_) {
@@ -58,7 +59,9 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
 
 void Simulation::rebuild() {
     forces_.build(scene_, state_);
-    boundary_.build(scene_);
+    boundary_.build(scene_, state_.time);
+    counters_.wall_work.resize(boundary_.wall_count(), 0.0);
+    if (!boundary_.has_obstacles()) step_start_.clear();
     finder_.invalidate();
     const auto& c = scene_.collision;
     const bool report_walls = boundary_.report_walls();
@@ -119,6 +122,7 @@ void Simulation::step() {
 void Simulation::substep() {
     const double h = scene_.step_dt();
     if (state_.size() >= kReorderMinParticles && state_.steps % kReorderInterval == 0) reorder_by_cell();
+    if (boundary_.has_obstacles()) step_start_ = state_.position;  // for the swept obstacle test
     switch (scene_.integrator.method) {
         case Integrator::Euler:  // forward Euler: move with the old velocity, then kick
             drift(h);
@@ -138,6 +142,7 @@ void Simulation::substep() {
     }
     forces_.spin_decay(state_, h);
     wrap_periodic();
+    boundary_.move_to(state_.time + h);  // moving walls (nothing without)
     find_contacts();
     if (scene_.collision.model == CollisionModel::ReportOriginal) resolve_report_original_pairs();
     resolve_velocities();
@@ -213,6 +218,7 @@ void Simulation::find_contacts() {
     if (boundary_.wall_count() > 0) {
         // each worker finds the wall contacts of its range; joined in range order
         worker_walls_.resize(std::max(1, threads_));
+        const bool obstacles = boundary_.has_obstacles();
         parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
             auto& found = worker_walls_[w];
             found.clear();
@@ -223,12 +229,18 @@ void Simulation::find_contacts() {
                     found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
                                      boundary_.normal(k, x), -gap});
                 });
+                if (obstacles)
+                    boundary_.for_each_obstacle_contact(step_start(i), x, r, [&](std::size_t k, const WallGap& c) {
+                        found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k), c.normal, -c.gap});
+                    });
             }
         });
         for (auto& found : worker_walls_) {
             walls_.insert(walls_.end(), found.begin(), found.end());
             found.clear();
         }
+        // (a swept obstacle contact of a centre that crossed a segment counts
+        // as deep as it went)
         for (const auto& w : walls_) worst = std::max(worst, w.overlap / s.radius[w.i]);
     }
     counters_.max_overlap = std::max(counters_.max_overlap, worst);
@@ -284,12 +296,15 @@ void Simulation::resolve_velocities() {
             const WallElement& element = elements[w.wall];
             const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal,
                                            s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
-                                           element.restitution, element.friction, rest_velocity, collision);
+                                           element.restitution, element.friction, rest_velocity, collision,
+                                           element.point_velocity);
+            if (element.moving) add_wall_work(w.wall, w.normal, collision, element.point_velocity);
             wall_impact_[k] |= collision.impact;
             changed |= d * s.inv_mass[w.i] > velocity_tolerance;
         }
     }
-    if (rest_velocity > 0.0 && changed) propagate_support();
+    // (the support pass orders contacts along gravity: none without it)
+    if (rest_velocity > 0.0 && changed && scene_.forces.gravity != Vec2::Zero()) propagate_support();
 
     for (char impact : pair_impact_) counters_.collisions += impact;
     for (char impact : wall_impact_) counters_.wall_hits += impact;
@@ -304,11 +319,16 @@ void Simulation::propagate_support() {
     // approaches, and kinetic energy can only go down.
     auto& s = state_;
     const Vec2 up = -scene_.forces.gravity.normalized();
+    // walls are immovable: the approach relative to the wall's surface goes
+    // (a vibrating floor carries its bed)
+    const auto& elements = boundary_.walls();
     for (std::size_t k = 0; k < walls_.size(); ++k) {
         const auto& w = walls_[k];
+        const WallElement& element = elements[w.wall];
         ContactAccumulator acc;
         solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal, s.radius[w.i], 0.0,
-                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc);
+                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc, element.point_velocity);
+        if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
     }
     support_order_.resize(pairs_.size());
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -358,6 +378,8 @@ void Simulation::remove_overlaps() {
     auto& s = state_;
     const auto& c = scene_.collision;
     // the report's exchange never separated overlapping pairs
+    const bool obstacles = boundary_.has_obstacles();
+    if (obstacles) moved_.assign(s.size(), 0);
     if (c.model == CollisionModel::Crowe) {
         for (int pass = 0; pass < c.position_iterations; ++pass) {
             bool moved = false;
@@ -375,6 +397,7 @@ void Simulation::remove_overlaps() {
                 s.position[j] += n * (share * wj);
                 clamp_to_walls(i);
                 clamp_to_walls(j);
+                if (obstacles) moved_[i] = moved_[j] = 1;
                 moved = true;
             }
             if (!moved) break;
@@ -382,7 +405,56 @@ void Simulation::remove_overlaps() {
     }
     // only particles that touched a wall, or were just moved (clamped above), can be outside
     for (const auto& w : walls_) clamp_to_walls(w.i);
+    if (obstacles) {
+        for (const auto& w : walls_) moved_[w.i] = 1;
+        for (std::size_t i = 0; i < s.size(); ++i)
+            if (moved_[i]) keep_off_obstacles(i);
+    }
     wrap_periodic();
+}
+
+Vec2 Simulation::step_start(std::size_t i) const {
+    // the start of the step, as the nearest image of the centre now
+    const Vec2& x = state_.position[i];
+    return boundary_.periodic() ? Vec2(x - boundary_.min_image(x - step_start_[i])) : step_start_[i];
+}
+
+void Simulation::keep_off_obstacles(std::size_t i) {
+    // Positions only, like the box sides' clamp: a centre in an obstacle goes
+    // back to contact along the contact's normal (to the side it came from if
+    // it crossed). Two segments of a concave corner may push in turn: a few
+    // passes; a centre still beyond a segment after them goes back to where the
+    // step started (outside every segment), so none ever passes through.
+    Vec2& x = state_.position[i];
+    const double r = state_.radius[i];
+    const Vec2 start = step_start(i);
+    for (int pass = 0; pass < 4; ++pass) {
+        bool pushed = false;
+        boundary_.for_each_obstacle_contact(start, x, r, [&](std::size_t, const WallGap& c) {
+            x -= c.normal * -c.gap;
+            pushed = true;
+        });
+        clamp_to_walls(i);
+        if (!pushed) return;
+    }
+    const auto& elements = boundary_.walls();
+    bool crossed = false;
+    Vec2 back = start;
+    boundary_.for_each_obstacle_contact(start, x, r, [&](std::size_t k, const WallGap& c) {
+        if (c.gap < -(r + elements[k].thickness)) {
+            crossed = true;
+            back = start + elements[k].step_shift;
+        }
+    });
+    if (crossed) x = back;
+}
+
+void Simulation::add_wall_work(std::int32_t wall, const Vec2& normal, const ContactAccumulator& collision,
+                               const Vec2& wall_velocity) {
+    // the impulse on the particle, J = J_n n + J_t t0 with J_n = -push
+    if (std::isnan(collision.target)) return;
+    const Vec2 impulse = normal * -collision.push + tangent_of(normal) * collision.tangential;
+    counters_.wall_work[wall] += impulse.dot(wall_velocity);
 }
 
 void Simulation::clamp_to_walls(std::size_t i) {

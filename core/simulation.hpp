@@ -37,6 +37,16 @@ struct Counters {
     double max_overlap = 0.0;         // largest overlap of the run, relative to the smaller radius
     double interval_max_overlap = 0.0;  // the same since reset_interval()
     std::int64_t fast_steps = 0;      // steps in which a particle moved more than the smallest radius
+    // The work each wall element did on the particles, W = sum J . (V_w + s_w t_w)
+    // over its impacts and contact impulses (physics.md 10.2), J, indexed like
+    // BoundaryModel::walls(); zero for walls at rest. (Not in checkpoints of
+    // format 2: a resumed run counts from zero.)
+    std::vector<double> wall_work;
+    double total_wall_work() const {
+        double sum = 0.0;
+        for (double w : wall_work) sum += w;
+        return sum;
+    }
 };
 
 // A particle touching a wall element of the boundary (BoundaryModel::walls()).
@@ -124,6 +134,10 @@ private:
     void resolve_report_original_pairs();
     void remove_overlaps();
     void clamp_to_walls(std::size_t i);
+    void keep_off_obstacles(std::size_t i);
+    void add_wall_work(std::int32_t wall, const Vec2& normal, const ContactAccumulator& collision,
+                       const Vec2& wall_velocity);
+    Vec2 step_start(std::size_t i) const;
 
     Scene scene_;
     State state_;
@@ -138,6 +152,11 @@ private:
     std::vector<char> pair_impact_, wall_impact_;  // (contacts) got an impact this step
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
+    // with obstacles: the centres at the start of the step, for the swept
+    // contact test (BoundaryModel::segment_contact), and the particles the
+    // overlap removal moved
+    std::vector<Vec2> step_start_;
+    std::vector<char> moved_;
     Counters counters_;
     std::vector<std::uint64_t> inlet_rng_;  // reserved (see inlet_rng())
     // integrator.method = "event-driven": the stepper (created by rebuild())

@@ -29,6 +29,14 @@ std::string timeseries_row(const Sample& s) {
 
 namespace {
 
+// A scene with a moving wall gets one more column at the end of each row,
+// wall_work (J, physics.md 10.2); every other scene's file is unchanged.
+std::string with_wall_work(std::string line, bool moving_walls, const Sample* s) {
+    if (!moving_walls) return line;
+    line.pop_back();  // the newline
+    return line + (s ? format(",%.9g\n", s->wall_work) : std::string(",wall_work\n"));
+}
+
 std::string read_or_throw(const fs::path& p) {
     auto text = read_text_file(p.string());
     if (!text) throw SceneError(p.string() + ": cannot read it");
@@ -69,6 +77,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
                             const RunDirectoryOptions& options) {
     const auto wall_start = std::chrono::steady_clock::now();
     Simulation sim = checkpoint ? Simulation(scene, checkpoint->state) : Simulation(scene);
+    const bool moving_walls = has_moving_walls(scene);
     sim.set_threads(options.threads);
 
     std::error_code ec;
@@ -91,7 +100,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         restore_checkpoint(sim, *checkpoint);
         resume_progress = &checkpoint->progress;
     } else {
-        timeseries.write(kTimeseriesHeader);
+        timeseries.write(with_wall_work(kTimeseriesHeader, moving_walls, nullptr));
         write_file_atomic((out / "scene.toml").string(), scene_to_toml(scene));
     }
 
@@ -104,7 +113,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
 
     RunHooks hooks;
     hooks.on_sample = [&](const Sample& s) {
-        timeseries.write(timeseries_row(s));
+        timeseries.write(with_wall_work(timeseries_row(s), moving_walls, &s));
         if (options.on_sample) options.on_sample(sim, s);
     };
     const Cancellation* cancel = options.cancel;
