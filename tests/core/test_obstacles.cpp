@@ -154,14 +154,18 @@ TEST_CASE("obstacles: a particle hitting the tip of a segment is deflected along
 
 TEST_CASE("obstacles: rolling along a polyline of collinear segments keeps the speed (no ghost collisions)") {
     // Ten collinear segments at y = 0.3 under gravity; a sphere rolling at
-    // 0.5 m/s crosses nine joints. A vertex reported as a corner as well as
-    // the neighbour's interior would tilt the normal by ~sqrt(2 r g dt^2)/r and
-    // knock ~1e-4 off the speed at each joint; with one contact per vertex the
-    // motion is the level floor's, so the speed is kept to round-off (1e-9).
+    // 0.5 m/s crosses nine joints. A coarse step (dt = 1e-3 s) sinks it
+    // g dt^2 = 1e-5 m a step, so a vertex reported as a corner as well as the
+    // neighbour's interior would be met at a joint with the normal tilted by up
+    // to sqrt(2 r g dt^2)/r ~ 0.04 and knock ~1e-3 m/s off the speed; with one
+    // contact per vertex the motion is the level floor's, so the speed is kept
+    // to round-off (1e-9).
     const double r = 0.01, v0 = 0.5;
-    pb::Scene scene = pbtest::single_particle_scene(r, 2500.0, Vec2(0.1, 0.3 + r), Vec2(v0, 0.0), -v0 / r, 1.2);
+    // started so that a step ends 0.27 mm before each joint (inside that
+    // window), not on it, where any normal would be vertical
+    pb::Scene scene = pbtest::single_particle_scene(r, 2500.0, Vec2(0.10023, 0.3 + r), Vec2(v0, 0.0), -v0 / r, 1.2);
     scene.forces.gravity = Vec2(0.0, -9.81);
-    scene.integrator.dt = 1e-4;
+    scene.integrator.dt = 1e-3;
     pb::WallParams chain;
     chain.kind = pb::WallShape::Polyline;
     for (int k = 0; k <= 10; ++k) chain.points.push_back(Vec2(0.05 + 0.1 * k, 0.3));
@@ -173,7 +177,7 @@ TEST_CASE("obstacles: rolling along a polyline of collinear segments keeps the s
     while (sim.state().position[0].x() < 0.95 && sim.state().time < 3.0) sim.step();
     REQUIRE(sim.state().position[0].x() - start.x() > 0.8);  // it crossed the joints
     CHECK(std::abs(sim.state().velocity[0].x() - v0) < 1e-9 * v0);
-    CHECK(std::abs(sim.state().velocity[0].y()) < 1e-9 * v0 + 9.81 * 1e-4);
+    CHECK(std::abs(sim.state().velocity[0].y()) < 1e-9 * v0 + 9.81 * 1e-3);
     CHECK(std::abs(sim.state().position[0].y() - (0.3 + r)) < 1e-6);
 }
 
