@@ -21,7 +21,14 @@ void BoundaryModel::build(const Scene& scene) {
     box_sides_ = false;
     for (auto& k : side_element_) k = -1;
     // the sides of the walled axes, in the order of physics.md 3.1's table
+    open_sides_ = false;
+    const SideParams* sides[4] = {&scene.box.left, &scene.box.right, &scene.box.floor, &scene.box.ceiling};
     auto add_side = [&](BoxSide side) {
+        // an open side is no wall element: particles cross it and leave (open_boundaries.hpp)
+        if (sides[static_cast<int>(side)]->kind == SideKind::Open) {
+            open_sides_ = true;
+            return;
+        }
         WallElement w;
         w.kind = WallElement::Kind::BoxSide;
         w.side = side;

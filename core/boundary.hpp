@@ -183,10 +183,14 @@ public:
     // A centre moved back along each walled axis so that it is at least
     // `margin` from the walls (margin r: back to contact; 0: inside the box).
     // An axis shorter than 2 margin has no such position: left alone.
+    // An open side (physics.md 10.4) holds nothing back: only the wall sides clamp.
     void clamp_to_walls(Vec2& x, double margin) const {
+        if (open_sides_) return clamp_to_wall_sides(x, margin);
         if (!periodic_x_ && width_ >= 2.0 * margin) x.x() = std::clamp(x.x(), margin, width_ - margin);
         if (!periodic_y_ && height_ >= 2.0 * margin) x.y() = std::clamp(x.y(), margin, height_ - margin);
     }
+    // Some side of the box is open (box.<side>.kind = "open").
+    bool open_sides() const { return open_sides_; }
     // A centre a round-off outside [0, L) of a periodic axis put back inside.
     void clamp_periodic(Vec2& x) const {
         if (periodic_x_) x.x() = std::clamp(x.x(), 0.0, std::nextafter(width_, 0.0));
@@ -203,7 +207,20 @@ public:
     }
 
 private:
+    void clamp_to_wall_sides(Vec2& x, double margin) const {
+        auto wall = [&](BoxSide side) { return side_element_[static_cast<int>(side)] >= 0; };
+        if (width_ >= 2.0 * margin) {
+            if (wall(BoxSide::Left)) x.x() = std::max(x.x(), margin);
+            if (wall(BoxSide::Right)) x.x() = std::min(x.x(), width_ - margin);
+        }
+        if (height_ >= 2.0 * margin) {
+            if (wall(BoxSide::Floor)) x.y() = std::max(x.y(), margin);
+            if (wall(BoxSide::Ceiling)) x.y() = std::min(x.y(), height_ - margin);
+        }
+    }
+
     double width_ = 0.0, height_ = 0.0;
+    bool open_sides_ = false;
     bool periodic_x_ = false, periodic_y_ = false;
     bool report_walls_ = false;
     std::vector<WallElement> walls_;

@@ -2,6 +2,7 @@
 
 #include "format.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -24,14 +25,27 @@ public:
 
     void line(const char* expected_key) {
         std::string l;
-        if (!std::getline(in_, l)) fail(std::string("ends early, before '") + expected_key + "'");
-        ++line_no_;
+        if (!next(l)) fail(std::string("ends early, before '") + expected_key + "'");
         fields_.clear();
         fields_.str(l);
         fields_.clear();
         std::string key;
         fields_ >> key;
         if (key != expected_key) fail("expected '" + std::string(expected_key) + "', got '" + key + "'");
+    }
+    // Reads the line if its key is `key`; otherwise leaves it for the next line().
+    bool line_if(const char* key) {
+        std::string l;
+        if (!next(l)) return false;
+        std::istringstream probe(l);
+        std::string first;
+        probe >> first;
+        pending_ = l;
+        has_pending_ = true;
+        --line_no_;
+        if (first != key) return false;
+        line(key);
+        return true;
     }
     double real() {
         std::string f;
@@ -62,6 +76,18 @@ public:
     }
 
 private:
+    bool next(std::string& l) {
+        ++line_no_;
+        if (has_pending_) {
+            has_pending_ = false;
+            l = pending_;
+            return true;
+        }
+        return static_cast<bool>(std::getline(in_, l));
+    }
+
+    std::string pending_;
+    bool has_pending_ = false;
     std::istringstream in_;
     std::istringstream fields_;
     std::string source_;
@@ -117,6 +143,20 @@ std::string checkpoint_to_text(const Simulation& sim, const RunProgress& progres
             out << "q " << hex(e.t) << " " << e.i << " " << e.j << " " << e.seq << " " << e.cj << " " << int(e.type)
                 << "\n";
     }
+    if (sim.open_boundaries().active()) {
+        // open sides, outlets, inlets (written only for such scenes, so others' files are as before)
+        const OpenBoundaryState& o = sim.open_boundaries().state();
+        out << "open " << s.next_id << " " << o.discharged << " " << hex(o.discharged_mass) << " " << o.inserted << " "
+            << (o.first_outflow ? 1 : 0) << " " << hex(o.first_outflow.value_or(0.0)) << "\n";
+        out << "open_made " << o.made.size();
+        for (auto m : o.made) out << " " << m;
+        out << "\n";
+        // the queue in order: id, inlet, radius, mass, inertia
+        out << "open_queue " << o.queue.size() << "\n";
+        for (const QueuedParticle& q : o.queue)
+            out << "oq " << q.id << " " << q.inlet << " " << hex(q.radius) << " " << hex(q.mass) << " "
+                << hex(q.inertia) << "\n";
+    }
     out << "end\n";
     return out.str();
 }
@@ -164,7 +204,7 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
     for (std::int64_t k = 0; k < words; ++k) cp.inlet_rng.push_back(r.unsigned_integer());
     r.line("particles");
     const auto n = r.integer();
-    if (n < 1) r.fail("has no particles");
+    if (n < 0) r.fail("has a negative count");
     State& s = cp.state;
     for (std::int64_t k = 0; k < n; ++k) {
         r.line("p");
@@ -238,6 +278,42 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
         }
         cp.event_driven = std::move(ed);
     }
+    if (r.line_if("open")) {
+        OpenBoundaryState o;
+        const std::int64_t next_id = r.integer();
+        o.discharged = r.integer();
+        o.discharged_mass = r.real();
+        o.inserted = r.integer();
+        const bool has_first = r.integer() != 0;
+        const double first = r.real();
+        if (has_first) o.first_outflow = first;
+        for (std::int32_t id : s.id)
+            if (id >= next_id) r.fail("has a particle id at or beyond the next id");
+        if (next_id > 0x7fffffff || o.discharged < 0 || o.inserted < 0) r.fail("has a count out of range");
+        s.next_id = static_cast<std::int32_t>(next_id);
+        r.line("open_made");
+        const auto inlets = r.integer();
+        if (inlets < 0) r.fail("has a negative count");
+        for (std::int64_t k = 0; k < inlets; ++k) o.made.push_back(r.integer());
+        r.line("open_queue");
+        const auto queued = r.integer();
+        if (queued < 0) r.fail("has a negative count");
+        for (std::int64_t k = 0; k < queued; ++k) {
+            r.line("oq");
+            QueuedParticle q;
+            q.id = static_cast<std::int32_t>(r.integer());
+            q.inlet = static_cast<std::int32_t>(r.integer());
+            q.radius = r.real();
+            q.mass = r.real();
+            q.inertia = r.real();
+            o.queue.push_back(q);
+        }
+        cp.open_boundaries = std::move(o);
+    } else {
+        if (n == 0) r.fail("has no particles");
+        // a closed box: no particle ever left, the next id follows the largest
+        for (std::int32_t id : s.id) s.next_id = std::max(s.next_id, id + 1);
+    }
     r.line("end");
     return cp;
 }
@@ -249,7 +325,7 @@ void restore_checkpoint(Simulation& sim, Checkpoint cp) {
                                       : "checkpoint: has an event-driven state, the scene is time-stepped");
     try {
         sim.restore(std::move(cp.state), cp.counters, std::move(cp.report_contacts), cp.event_driven,
-                    std::move(cp.inlet_rng));
+                    std::move(cp.inlet_rng), cp.open_boundaries);
     } catch (const std::runtime_error& e) {
         throw SceneError(std::string("checkpoint: ") + e.what());
     }

@@ -6,7 +6,10 @@
 // state, and the run loop's progress -- as text with every double in
 // hexadecimal (%a), so that nothing is rounded. The scene itself is kept
 // beside it (scene.toml). Version 2 (the magic line); version 1 files, which
-// had no event-driven state, are refused with a message that says so.
+// had no event-driven state, are refused with a message that says so. Scenes
+// with open sides, outlets or inlets add "open" lines before "end" (the next
+// id, the flow counts, the inlets' counts and the recirculation queue); a file
+// without them is read as before, its next id one past its largest.
 #pragma once
 
 #include "run_loop.hpp"
@@ -24,7 +27,9 @@ struct Checkpoint {
     Counters counters;
     std::vector<std::uint64_t> report_contacts;    // sorted id keys
     std::optional<EventDrivenState> event_driven;  // with integrator.method = "event-driven"
-    std::vector<std::uint64_t> inlet_rng;          // reserved: Simulation::inlet_rng(), empty today
+    std::vector<std::uint64_t> inlet_rng;          // Simulation::inlet_rng(): empty without inlets
+    // with open sides, outlets or inlets (the "open" lines; next_id is in state)
+    std::optional<OpenBoundaryState> open_boundaries;
     RunProgress progress;
     std::int64_t timeseries_bytes = 0;  // length of timeseries.csv when it was taken
 };

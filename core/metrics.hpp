@@ -1,6 +1,8 @@
 // What a run measures (physics.md 1): the mean speed U = (1/N) sum |v_i|, the
 // ratio Ubar = U / U(0), kinetic energies, and tau, the first time Ubar <= 0.2,
-// interpolated linearly between the two steps that bracket it.
+// interpolated linearly between the two steps that bracket it. With open
+// boundaries N is the number present at each time: U(t) and U(0) may average
+// over different particles, and U = 0 in an empty box.
 #pragma once
 
 #include "state.hpp"
@@ -32,6 +34,10 @@ struct Sample {
     std::int64_t collisions = 0;  // pair impacts so far
     std::int64_t wall_hits = 0;   // wall impacts so far
     double max_overlap = 0.0;   // largest overlap in the interval, relative to the smaller radius
+    // open boundaries (physics.md 10.4): U and Ubar above are over the particles present
+    std::int64_t n = 0;         // particles in the box now
+    std::int64_t outflow = 0;   // particles discharged so far (recirculated ones included)
+    std::int64_t inflow = 0;    // particles inserted so far (re-inserted ones included)
 };
 
 // Watches Ubar step by step and records the first crossing of the threshold.

@@ -17,6 +17,9 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     out.collisions = sim.counters().collisions;
     out.wall_hits = sim.counters().wall_hits;
     out.max_overlap = sim.counters().interval_max_overlap;
+    out.n = static_cast<std::int64_t>(s.size());
+    out.outflow = sim.open_boundaries().state().discharged;
+    out.inflow = sim.open_boundaries().state().inserted;
     return out;
 }
 
@@ -29,7 +32,7 @@ std::string find_invalid_particle(const Simulation& sim) {
         const char* what = nullptr;
         if (!finite(x) || !finite(s.velocity[i]) || !std::isfinite(s.omega[i]) || !std::isfinite(angle_at(s, i)))
             what = "a value is not finite";
-        else if (!boundary.inside(x))
+        else if (!boundary.inside(x) && !sim.open_boundaries().beyond_open_side(x))  // leaving: removed this step
             what = "its centre left the box";
         if (!what) continue;
         std::ostringstream msg;

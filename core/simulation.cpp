@@ -42,12 +42,15 @@ void Simulation::state_changed() {
 }
 
 void Simulation::restore(State state, const Counters& counters, std::vector<std::uint64_t> report_contacts,
-                         const std::optional<EventDrivenState>& event_driven, std::vector<std::uint64_t> inlet_rng) {
+                         const std::optional<EventDrivenState>& event_driven, std::vector<std::uint64_t> inlet_rng,
+                         const std::optional<OpenBoundaryState>& open_boundaries) {
     state_ = std::move(state);
     rebuild();
     counters_ = counters;
     previous_pairs_ = std::move(report_contacts);
-    inlet_rng_ = std::move(inlet_rng);
+    if (open_boundaries) open_.restore(*open_boundaries, inlet_rng);
+    else if (open_.active() || !inlet_rng.empty())
+        throw std::runtime_error("restore: a scene with open sides, outlets or inlets needs their state");
     if (event_driven_) {
         // the queue as it was, not predicted again: resumes bit for bit
         if (!event_driven)
@@ -60,6 +63,9 @@ void Simulation::rebuild() {
     forces_.build(scene_, state_);
     boundary_.build(scene_);
     finder_.invalidate();
+    open_.configure(scene_);
+    if (open_.active() && scene_.integrator.method == Integrator::EventDriven)
+        throw SceneError(scene_.source + ": open sides, outlets and inlets need a time-stepped integrator, not event-driven");
     const auto& c = scene_.collision;
     const bool report_walls = boundary_.report_walls();
     const bool crowe_pairs = c.model == CollisionModel::Crowe;
@@ -119,6 +125,7 @@ void Simulation::step() {
 void Simulation::substep() {
     const double h = scene_.step_dt();
     if (state_.size() >= kReorderMinParticles && state_.steps % kReorderInterval == 0) reorder_by_cell();
+    if (open_.active()) open_.begin_step(state_);
     switch (scene_.integrator.method) {
         case Integrator::Euler:  // forward Euler: move with the old velocity, then kick
             drift(h);
@@ -145,6 +152,8 @@ void Simulation::substep() {
     state_.time += h;
     if (rotation_active_) state_.angle_time = state_.time;  // drift turned the angles
     ++state_.steps;
+    // particles leave and enter between steps; what was derived from them is rebuilt
+    if (open_.active() && open_.end_step(state_, boundary_)) rebuild();
 }
 
 void Simulation::reorder_by_cell() {

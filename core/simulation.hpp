@@ -20,6 +20,7 @@
 #include "collision.hpp"
 #include "event_driven.hpp"
 #include "forces.hpp"
+#include "open_boundaries.hpp"
 #include "pair_search.hpp"
 #include "scene.hpp"
 #include "state.hpp"
@@ -85,15 +86,18 @@ public:
     const Counters& counters() const { return counters_; }
     const std::vector<std::uint64_t>& report_contacts() const { return previous_pairs_; }
     const EventDrivenState* event_driven_state() const { return event_driven_ ? &event_driven_->state() : nullptr; }
-    // Reserved for the inlets of the next stage: the state of their random
-    // generator (core/rng.hpp: the mt19937_64 words, then the Box-Muller spare
-    // as bits and its flag). Empty today: no random number is drawn after t = 0.
-    const std::vector<std::uint64_t>& inlet_rng() const { return inlet_rng_; }
+    // The state of the inlets' random generator (core/rng.hpp: the mt19937_64
+    // words, then the Box-Muller spare's flag and bits); empty without inlets.
+    std::vector<std::uint64_t> inlet_rng() const { return open_.rng_words(); }
+    // Open sides, outlets and inlets: their counts and queue (open_boundaries.hpp).
+    const OpenBoundaries& open_boundaries() const { return open_; }
     // Throws std::runtime_error if the event-driven state does not fit the
-    // particles (or is missing for an event-driven scene).
+    // particles (or is missing for an event-driven scene), or the open-boundary
+    // state the scene's inlets.
     void restore(State state, const Counters& counters, std::vector<std::uint64_t> report_contacts,
                  const std::optional<EventDrivenState>& event_driven = std::nullopt,
-                 std::vector<std::uint64_t> inlet_rng = {});
+                 std::vector<std::uint64_t> inlet_rng = {},
+                 const std::optional<OpenBoundaryState>& open_boundaries = std::nullopt);
     void reset_interval() { counters_.interval_max_overlap = 0.0; }
     const ForceModel& forces() const { return forces_; }
     const std::vector<PairContact>& pair_contacts() const { return pairs_; }
@@ -139,7 +143,7 @@ private:
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     Counters counters_;
-    std::vector<std::uint64_t> inlet_rng_;  // reserved (see inlet_rng())
+    OpenBoundaries open_;  // particles leaving and entering at step ends
     // integrator.method = "event-driven": the stepper (created by rebuild())
     std::unique_ptr<EventDrivenStepper> event_driven_;
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct State {
     std::vector<double> inertia;      // (N) kg m^2 about the centre
     std::vector<double> inv_inertia;  // (N) 1/(kg m^2)
     std::vector<std::int32_t> id;     // (N) stable identity (rows of final_state.csv)
+    // The id the next new particle gets. Ids are never reused, also once
+    // particles have left (open boundaries); while none has left, ids are
+    // 0 .. N-1 as they always were.
+    std::int32_t next_id = 0;
 
     std::size_t size() const { return position.size(); }
 
@@ -50,7 +55,9 @@ struct State {
         const double I = kappa * mass_kg * radius_m * radius_m;
         inertia.push_back(I);
         inv_inertia.push_back(1.0 / I);
-        id.push_back(static_cast<std::int32_t>(id.size()));
+        // a state assembled array by array (tests) may not have set next_id
+        next_id = std::max(next_id, static_cast<std::int32_t>(id.size()));
+        id.push_back(next_id++);
     }
 
     // Removes particle i by moving the last one into its place (ids are kept).

@@ -3,6 +3,7 @@
 #include "studies/output_files.hpp"
 #include "studies/run.hpp"
 
+#include "core/open_boundaries.hpp"
 #include "core/scene_file.hpp"
 
 #include <algorithm>
@@ -18,13 +19,23 @@ const char* const kCheckpointFile = "checkpoint.txt";
 const char* const kTimeseriesHeader =
     "t,ubar,u_avg,ke_trans,ke_rot,ke_total,collisions,max_overlap,wall_hits,pe_gravity\n";
 
-std::string timeseries_row(const Sample& s) {
+std::string timeseries_header(const Scene& scene) {
+    std::string header = kTimeseriesHeader;
+    if (OpenBoundaries::in_scene(scene)) header.insert(header.size() - 1, ",n,outflow,inflow");
+    return header;
+}
+
+std::string timeseries_row(const Sample& s, bool flow_columns) {
     // Ubar's column is empty when U(0) = 0 (README, the run files)
     const std::string ubar = s.ubar ? format("%.9g", *s.ubar) : "";
-    return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g\n", s.t, ubar.c_str(), s.u_avg,
+    const std::string flow = flow_columns ? format(",%lld,%lld,%lld", static_cast<long long>(s.n),
+                                                   static_cast<long long>(s.outflow),
+                                                   static_cast<long long>(s.inflow))
+                                          : "";
+    return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g%s\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
                   static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
-                  s.potential);
+                  s.potential, flow.c_str());
 }
 
 namespace {
@@ -91,7 +102,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         restore_checkpoint(sim, *checkpoint);
         resume_progress = &checkpoint->progress;
     } else {
-        timeseries.write(kTimeseriesHeader);
+        timeseries.write(timeseries_header(scene));
         write_file_atomic((out / "scene.toml").string(), scene_to_toml(scene));
     }
 
@@ -102,9 +113,10 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
                           checkpoint_to_text(s, progress, timeseries.flushed_size()));
     };
 
+    const bool open = OpenBoundaries::in_scene(scene);
     RunHooks hooks;
     hooks.on_sample = [&](const Sample& s) {
-        timeseries.write(timeseries_row(s));
+        timeseries.write(timeseries_row(s, open));
         if (options.on_sample) options.on_sample(sim, s);
     };
     const Cancellation* cancel = options.cancel;
@@ -159,8 +171,24 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         .add("wall_hits", static_cast<long long>(counters.wall_hits))
         .add("max_overlap", counters.max_overlap)
         .add("fast_steps", static_cast<long long>(counters.fast_steps))
-        .add("energy_drift", out_result.energy_drift)
-        .raw("parameters", scene_to_json(scene));
+        .add("energy_drift", out_result.energy_drift);
+    if (open) {
+        // the flow (physics.md 10.4): rates averaged from the first outflow to the end
+        const OpenBoundaryState& flow = sim.open_boundaries().state();
+        std::optional<double> rate, mass_rate;
+        if (flow.first_outflow && result.t_end > *flow.first_outflow) {
+            const double span = result.t_end - *flow.first_outflow;
+            rate = double(flow.discharged) / span;
+            mass_rate = flow.discharged_mass / span;
+        }
+        summary.add("discharged", static_cast<long long>(flow.discharged))
+            .add("discharged_mass", flow.discharged_mass)
+            .add("inserted", static_cast<long long>(flow.inserted))
+            .add("queued", static_cast<long long>(sim.open_boundaries().queued()))
+            .add("discharge_rate", rate)
+            .add("discharge_mass_rate", mass_rate);
+    }
+    summary.raw("parameters", scene_to_json(scene));
     write_file_atomic((out / "summary.json").string(), summary.str() + "\n");
     return out_result;
 }

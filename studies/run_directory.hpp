@@ -20,9 +20,12 @@ namespace pb::studies {
 
 extern const char* const kCheckpointFile;  // "checkpoint.txt"
 
-// One row of timeseries.csv, and its header.
+// One row of timeseries.csv, and its header. A scene with open sides, outlets
+// or inlets (OpenBoundaries::in_scene) adds the columns n,outflow,inflow at
+// the end of each row; every other scene's file is as it always was.
 extern const char* const kTimeseriesHeader;
-std::string timeseries_row(const Sample& s);
+std::string timeseries_header(const Scene& scene);
+std::string timeseries_row(const Sample& s, bool flow_columns = false);
 // final_state.csv: one row per particle in id order, every double exact (%.17g).
 std::string final_state_csv(const State& s);
 void write_final_state(const std::string& path, const State& s);
