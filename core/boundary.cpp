@@ -53,8 +53,14 @@ void BoundaryModel::build(const Scene& scene, double t) {
     plane_[2] = 0.0;
     plane_[3] = height_;
     // the sides of the walled axes, in the order of physics.md 3.1's table
+    open_sides_ = false;
     auto add_side = [&](BoxSide side) {
         const SideParams& params = side_params_[static_cast<int>(side)];
+        // an open side is no wall element: particles cross it and leave (open_boundaries.hpp)
+        if (params.kind == SideKind::Open) {
+            open_sides_ = true;
+            return;
+        }
         WallElement w;
         w.kind = WallElement::Kind::BoxSide;
         w.side = side;

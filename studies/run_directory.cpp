@@ -3,6 +3,7 @@
 #include "studies/output_files.hpp"
 #include "studies/run.hpp"
 
+#include "core/open_boundaries.hpp"
 #include "core/scene_file.hpp"
 
 #include <algorithm>
@@ -18,24 +19,38 @@ const char* const kCheckpointFile = "checkpoint.txt";
 const char* const kTimeseriesHeader =
     "t,ubar,u_avg,ke_trans,ke_rot,ke_total,collisions,max_overlap,wall_hits,pe_gravity\n";
 
-std::string timeseries_row(const Sample& s) {
+TimeseriesColumns timeseries_columns(const Scene& scene) {
+    TimeseriesColumns c;
+    c.wall_work = has_moving_walls(scene);
+    c.flow = OpenBoundaries::in_scene(scene);
+    return c;
+}
+
+// The columns a scene does not use are not written, so the files of scenes
+// without moving walls or open boundaries stay as they always were.
+std::string timeseries_header(const TimeseriesColumns& c) {
+    std::string header = kTimeseriesHeader;
+    header.pop_back();  // the newline
+    if (c.wall_work) header += ",wall_work";
+    if (c.flow) header += ",n,outflow,inflow";
+    return header + "\n";
+}
+
+std::string timeseries_row(const Sample& s, const TimeseriesColumns& c) {
     // Ubar's column is empty when U(0) = 0 (README, the run files)
     const std::string ubar = s.ubar ? format("%.9g", *s.ubar) : "";
-    return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g\n", s.t, ubar.c_str(), s.u_avg,
+    std::string extra;
+    if (c.wall_work) extra += format(",%.9g", s.wall_work);
+    if (c.flow)
+        extra += format(",%lld,%lld,%lld", static_cast<long long>(s.n), static_cast<long long>(s.outflow),
+                        static_cast<long long>(s.inflow));
+    return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g%s\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
                   static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
-                  s.potential);
+                  s.potential, extra.c_str());
 }
 
 namespace {
-
-// A scene with a moving wall gets one more column at the end of each row,
-// wall_work (J, physics.md 10.2); every other scene's file is unchanged.
-std::string with_wall_work(std::string line, bool moving_walls, const Sample* s) {
-    if (!moving_walls) return line;
-    line.pop_back();  // the newline
-    return line + (s ? format(",%.9g\n", s->wall_work) : std::string(",wall_work\n"));
-}
 
 std::string read_or_throw(const fs::path& p) {
     auto text = read_text_file(p.string());
@@ -77,7 +92,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
                             const RunDirectoryOptions& options) {
     const auto wall_start = std::chrono::steady_clock::now();
     Simulation sim = checkpoint ? Simulation(scene, checkpoint->state) : Simulation(scene);
-    const bool moving_walls = has_moving_walls(scene);
+    const TimeseriesColumns columns = timeseries_columns(scene);
     sim.set_threads(options.threads);
 
     std::error_code ec;
@@ -100,7 +115,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         restore_checkpoint(sim, *checkpoint);
         resume_progress = &checkpoint->progress;
     } else {
-        timeseries.write(with_wall_work(kTimeseriesHeader, moving_walls, nullptr));
+        timeseries.write(timeseries_header(columns));
         write_file_atomic((out / "scene.toml").string(), scene_to_toml(scene));
     }
 
@@ -113,7 +128,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
 
     RunHooks hooks;
     hooks.on_sample = [&](const Sample& s) {
-        timeseries.write(with_wall_work(timeseries_row(s), moving_walls, &s));
+        timeseries.write(timeseries_row(s, columns));
         if (options.on_sample) options.on_sample(sim, s);
     };
     const Cancellation* cancel = options.cancel;
@@ -168,8 +183,24 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         .add("wall_hits", static_cast<long long>(counters.wall_hits))
         .add("max_overlap", counters.max_overlap)
         .add("fast_steps", static_cast<long long>(counters.fast_steps))
-        .add("energy_drift", out_result.energy_drift)
-        .raw("parameters", scene_to_json(scene));
+        .add("energy_drift", out_result.energy_drift);
+    if (columns.flow) {
+        // the flow (physics.md 10.4): rates averaged from the first outflow to the end
+        const OpenBoundaryState& flow = sim.open_boundaries().state();
+        std::optional<double> rate, mass_rate;
+        if (flow.first_outflow && result.t_end > *flow.first_outflow) {
+            const double span = result.t_end - *flow.first_outflow;
+            rate = double(flow.discharged) / span;
+            mass_rate = flow.discharged_mass / span;
+        }
+        summary.add("discharged", static_cast<long long>(flow.discharged))
+            .add("discharged_mass", flow.discharged_mass)
+            .add("inserted", static_cast<long long>(flow.inserted))
+            .add("queued", static_cast<long long>(sim.open_boundaries().queued()))
+            .add("discharge_rate", rate)
+            .add("discharge_mass_rate", mass_rate);
+    }
+    summary.raw("parameters", scene_to_json(scene));
     write_file_atomic((out / "summary.json").string(), summary.str() + "\n");
     return out_result;
 }

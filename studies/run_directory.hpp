@@ -20,9 +20,18 @@ namespace pb::studies {
 
 extern const char* const kCheckpointFile;  // "checkpoint.txt"
 
-// One row of timeseries.csv, and its header.
+// One row of timeseries.csv, and its header. A scene with open sides, outlets
+// or inlets (OpenBoundaries::in_scene) adds the columns n,outflow,inflow at
+// the end of each row; every other scene's file is as it always was.
 extern const char* const kTimeseriesHeader;
-std::string timeseries_row(const Sample& s);
+// The optional columns at the end of each row, by what the scene has.
+struct TimeseriesColumns {
+    bool wall_work = false;  // moving walls: wall_work (J, physics.md 10.2)
+    bool flow = false;       // open sides, outlets, inlets: n, outflow, inflow (physics.md 10.4)
+};
+TimeseriesColumns timeseries_columns(const Scene& scene);
+std::string timeseries_header(const TimeseriesColumns& columns = {});
+std::string timeseries_row(const Sample& s, const TimeseriesColumns& columns = {});
 // final_state.csv: one row per particle in id order, every double exact (%.17g).
 std::string final_state_csv(const State& s);
 void write_final_state(const std::string& path, const State& s);
