@@ -105,6 +105,9 @@ std::string checkpoint_to_text(const Simulation& sim, const RunProgress& progres
     out << "time " << hex(s.time) << " " << s.steps << " " << hex(s.angle_time) << "\n";
     out << "counters " << c.collisions << " " << c.wall_hits << " " << hex(c.max_overlap) << " "
         << hex(c.interval_max_overlap) << " " << c.fast_steps << "\n";
+    out << "wall_work " << c.wall_work.size();
+    for (double w : c.wall_work) out << " " << hex(w);
+    out << "\n";
     out << "tracker " << hex(t.threshold) << " " << hex(t.u_initial) << " " << hex(t.t_prev) << " "
         << hex(t.ubar_prev) << " " << (t.tau ? 1 : 0) << " " << hex(t.tau.value_or(0.0)) << "\n";
     out << "progress " << hex(progress.next_output) << " " << hex(progress.last_output) << " "
@@ -180,6 +183,10 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
     cp.counters.max_overlap = r.real();
     cp.counters.interval_max_overlap = r.real();
     cp.counters.fast_steps = r.integer();
+    r.line("wall_work");
+    const auto walls = r.integer();
+    if (walls < 0 || walls > 1000000) r.fail("has a wall count out of range");
+    for (std::int64_t k = 0; k < walls; ++k) cp.counters.wall_work.push_back(r.real());
     r.line("tracker");
     cp.progress.tracker.threshold = r.real();
     cp.progress.tracker.u_initial = r.real();

@@ -244,3 +244,35 @@ TEST_CASE("guard: a state that turns invalid stops the run before it is written"
         CHECK(pb::find_invalid_particle(sim) == r.failure);
     }
 }
+
+TEST_CASE("checkpoint: the work of moving walls carries over a resume") {
+    // A vibrated floor and a belt floor do work on the particles (physics.md
+    // 10.2); the running total is part of the counters, so a run resumed from
+    // a checkpoint reports the same wall_work as one that never stopped.
+    pb::Scene scene = pb::load_scene("pile", {"particles.count=60", "run.t_max=0.3"});
+    scene.box.floor.amplitude = 0.002;
+    scene.box.floor.frequency = 20.0;
+    scene.box.floor.surface_speed = 0.3;
+    pb::Simulation whole(scene);
+    pb::run_simulation(whole, [](const pb::Sample&) {});
+    REQUIRE(whole.counters().total_wall_work() != 0.0);
+
+    pb::Simulation first(scene);
+    std::string saved;
+    pb::RunHooks hooks;
+    hooks.checkpoint_interval = 0.1;
+    hooks.on_checkpoint = [&](const pb::Simulation& s, const pb::RunProgress& p) {
+        if (saved.empty()) saved = pb::checkpoint_to_text(s, p, 0);
+    };
+    hooks.should_stop = [&] { return !saved.empty(); };
+    pb::run_simulation_with_hooks(first, hooks);
+    REQUIRE(!saved.empty());
+    pb::Checkpoint cp = pb::checkpoint_from_text(saved, "test");
+    CHECK(cp.counters.total_wall_work() == first.counters().total_wall_work());
+    pb::Simulation second(scene, cp.state);
+    const pb::RunProgress progress = cp.progress;
+    pb::restore_checkpoint(second, std::move(cp));
+    pb::run_simulation_with_hooks(second, pb::RunHooks{}, &progress);
+    CHECK(pbtest::identical(whole.state(), second.state()));
+    CHECK(second.counters().total_wall_work() == whole.counters().total_wall_work());
+}
