@@ -1,5 +1,7 @@
-// The window's internals, shared by gui_window.cpp (SDL, the loop, drawing,
-// input) and gui_panel.cpp (the ImGui control panel, plots and status line).
+// The window's internals, shared by gui_window.cpp (SDL, layout, drawing),
+// gui_loop.cpp (the frame loop), gui_input.cpp (keys, mouse), gui_panel.cpp
+// (the control panel), gui_plots.cpp (plots, status line, box overlay) and
+// gui_control.cpp (the simulation controls the panel calls).
 // Private to the app: include only from app/gui*.cpp.
 #pragma once
 
@@ -62,11 +64,13 @@ public:
     int run();  // the loop; returns the exit code
 
 private:
-    // ---- gui_window.cpp ----
+    // ---- gui_input.cpp ----
     void handle_event(const SDL_Event& event);
     void handle_key(int sym);
-    void advance_simulation(double real_dt);
     void apply_drag(double h_s);
+    // ---- gui_loop.cpp ----
+    void advance_simulation(double real_dt);
+    // ---- gui_window.cpp ----
     void draw_frame();
     void take_screenshot(const std::string& path);
     void save_on_exit();
@@ -76,12 +80,13 @@ private:
     // ---- gui_panel.cpp ----
     void build_ui();
     void build_panel();
+    void log_widget(const char* key);  // records the last item's rect for the layout log
+    // ---- gui_plots.cpp ----
     void build_plots();
     void build_status();
     void build_box_overlay();
-    void log_widget(const char* key);  // records the last item's rect for the layout log
 
-    // ---- simulation control (gui_panel.cpp) ----
+    // ---- simulation control (gui_control.cpp) ----
     // Validates `edited` and applies it live (set_scene), logging `key` =
     // value; on SceneError shows the message in red and keeps the old scene.
     bool apply_scene(const Scene& edited, const std::string& key, const std::string& value_json,

@@ -1,0 +1,117 @@
+// The simulation controls the panel calls: every applied change goes
+// through apply_scene (validate, then Simulation::set_scene) and is logged.
+#include "gui_app.hpp"
+#include "gui_widgets.hpp"
+
+#include "core/parallel.hpp"
+#include "core/init.hpp"
+#include "core/scene_file.hpp"
+
+#include <SDL.h>
+
+#include <algorithm>
+
+namespace pb::gui {
+
+bool GuiApp::apply_scene(const Scene& edited, const std::string& key, const std::string& value_json,
+                         const std::string& mark_label) {
+    try {
+        validate_scene(edited);
+    } catch (const SceneError& e) {
+        error_ = e.what();
+        return false;
+    }
+    error_.clear();
+    sim_->set_scene(edited);
+    log_.event("set", "\"key\":" + json_string(key) + ",\"value\":" + value_json);
+    mark_change(mark_label);
+    return true;
+}
+
+void GuiApp::scene_slider(const char* label, double* value, double lo, double hi, const char* format,
+                          bool log_scale, const char* key, const char* mark, const char* mark_format) {
+    if (slider_double(label, value, lo, hi, format, log_scale))
+        apply_scene(edit_, key, json_short(*value), std::string(mark) + " = " + num(*value, mark_format));
+    log_widget(key);
+}
+
+void GuiApp::mark_change(const std::string& label) {
+    // one plot mark per burst of edits (a slider drag makes many)
+    const auto now = Clock::now();
+    if (history_.marks.empty() || now - last_change_ > std::chrono::milliseconds(700))
+        history_.marks.push_back({sim_->state().time, label});
+    else
+        history_.marks.back().label = label;
+    last_change_ = now;
+}
+
+void GuiApp::set_count(long n, const char* source) {
+    n = std::max(1L, n);
+    const CountChange c = set_particle_count(*sim_, static_cast<std::size_t>(n), count_rng_);
+    edit_.particles.count = static_cast<int>(c.after);
+    // the scene's count follows (a reset regenerates this many)
+    Scene applied = sim_->scene();
+    applied.particles.count = static_cast<int>(c.after);
+    try {
+        validate_scene(applied);
+        sim_->set_scene(applied);
+    } catch (const SceneError& e) {
+        error_ = e.what();
+    }
+    if (!c.fitted)
+        error_ = "particles.count = " + std::to_string(n) + ": only " + std::to_string(c.after) +
+                 " fit without overlaps (random placement)";
+    else if (error_.rfind("particles.count", 0) == 0)
+        error_.clear();
+    if (c.after != c.before) {
+        log_.event("count", "\"from\":" + std::to_string(c.before) + ",\"to\":" + std::to_string(c.after) +
+                                ",\"requested\":" + std::to_string(n) + ",\"source\":" + json_string(source));
+        mark_change("N = " + std::to_string(c.after));
+    }
+}
+
+void GuiApp::reset(const char* why) {
+    // the initial state of the panel's scene (its current values and seed)
+    Scene scene = edit_;
+    try {
+        validate_scene(scene);
+        State s = make_initial_state(scene);
+        sim_ = std::make_unique<Simulation>(scene, std::move(s));
+        sim_->set_threads(hardware_threads());
+    } catch (const SceneError& e) {
+        error_ = std::string("reset: ") + e.what();
+        return;
+    }
+    error_.clear();
+    count_rng_ = count_rng_for(scene);
+    restart_tracking();
+    log_.set_clock(frame_, sim_->state().time);
+    log_.event("reset", "\"why\":" + json_string(why) + ",\"particles\":" + std::to_string(sim_->state().size()));
+}
+
+bool GuiApp::load_new_scene(const std::string& name_or_path) {
+    Scene scene;
+    try {
+        scene = load_scene(name_or_path);
+        sim_ = std::make_unique<Simulation>(scene);
+        sim_->set_threads(hardware_threads());
+    } catch (const SceneError& e) {
+        error_ = e.what();
+        return false;
+    }
+    error_.clear();
+    scene_ref_ = name_or_path;
+    edit_ = scene;
+    seed_input_ = static_cast<int>(scene.particles.seed);
+    count_rng_ = count_rng_for(scene);
+    gravity_g_ = scene.forces.gravity.norm() > 0 ? scene.forces.gravity.norm() : 9.81;
+    restart_tracking();
+    SDL_SetWindowTitle(window_, ("particlebox - " + scene.name).c_str());
+    log_.set_clock(frame_, sim_->state().time);
+    log_.event("scene", "\"scene\":" + json_string(scene.name) + ",\"source\":" + json_string(name_or_path) +
+                            ",\"particles\":" + std::to_string(sim_->state().size()));
+    return true;
+}
+
+// ---- the UI -----------------------------------------------------------------------
+}  // namespace pb::gui
