@@ -66,6 +66,33 @@ void OffscreenRenderer::render_frame_rgba(const pb::State& state, const pb::BoxP
                                           const DrawOptions& options, const OverlayInfo* overlay,
                                           int width_px, int height_px,
                                           std::vector<std::uint8_t>& rgba) {
+    frame(state, box, nullptr, options, overlay, width_px, height_px, rgba);
+}
+
+void OffscreenRenderer::render_frame_rgba(const pb::State& state, const pb::Scene& scene,
+                                          const DrawOptions& options, const OverlayInfo* overlay,
+                                          int width_px, int height_px,
+                                          std::vector<std::uint8_t>& rgba) {
+    frame(state, scene.box, &scene, options, overlay, width_px, height_px, rgba);
+}
+
+std::vector<std::uint8_t> OffscreenRenderer::render_frame_rgba(
+    const pb::State& state, const pb::Scene& scene, const DrawOptions& options,
+    const OverlayInfo* overlay, int width_px, int height_px) {
+    std::vector<std::uint8_t> rgba;
+    frame(state, scene.box, &scene, options, overlay, width_px, height_px, rgba);
+    return rgba;
+}
+
+void OffscreenRenderer::render_state_png(const pb::State& state, const pb::Scene& scene,
+                                         const DrawOptions& options, const OverlayInfo* overlay,
+                                         int width_px, int height_px, const std::string& path) {
+    write_png(path, width_px, height_px, render_frame_rgba(state, scene, options, overlay, width_px, height_px));
+}
+
+void OffscreenRenderer::frame(const pb::State& state, const pb::BoxParams& box, const pb::Scene* scene,
+                              const DrawOptions& options, const OverlayInfo* overlay, int width_px,
+                              int height_px, std::vector<std::uint8_t>& rgba) {
     context_.resize(width_px, height_px);
     // the panel's room is decided (text measured) before the box is placed
     DrawOptions used = options;
@@ -75,7 +102,8 @@ void OffscreenRenderer::render_frame_rgba(const pb::State& state, const pb::BoxP
         plan = plan_overlay(box, width_px, height_px, *overlay, used);
     }
     overlay_plan_ = plan;
-    view_ = particles_.draw(state, box, used, width_px, height_px);
+    view_ = scene ? particles_.draw(state, *scene, used, width_px, height_px)
+                  : particles_.draw(state, box, used, width_px, height_px);
     if (overlay || view_.has_color_bar) {
         const ColorRange range = resolve_color_range(state, used);
         imgui_pass(width_px, height_px, [&](ImDrawList* dl) {

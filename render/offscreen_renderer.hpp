@@ -40,8 +40,18 @@ public:
     void render_frame_rgba(const pb::State& state, const pb::BoxParams& box,
                            const DrawOptions& options, const OverlayInfo* overlay,
                            int width_px, int height_px, std::vector<std::uint8_t>& rgba);
+    // The same with the scene's walls, outlets and inlets at state.time.
+    void render_frame_rgba(const pb::State& state, const pb::Scene& scene,
+                           const DrawOptions& options, const OverlayInfo* overlay,
+                           int width_px, int height_px, std::vector<std::uint8_t>& rgba);
+    std::vector<std::uint8_t> render_frame_rgba(const pb::State& state, const pb::Scene& scene,
+                                                const DrawOptions& options, const OverlayInfo* overlay,
+                                                int width_px, int height_px);
     // The frame written to a PNG (atomically). Throws PngError on I/O failure.
     void render_state_png(const pb::State& state, const pb::BoxParams& box,
+                          const DrawOptions& options, const OverlayInfo* overlay,
+                          int width_px, int height_px, const std::string& path);
+    void render_state_png(const pb::State& state, const pb::Scene& scene,
                           const DrawOptions& options, const OverlayInfo* overlay,
                           int width_px, int height_px, const std::string& path);
 
@@ -68,6 +78,9 @@ private:
     BoxView view_;
     OverlayPlan overlay_plan_;
 
+    void frame(const pb::State& state, const pb::BoxParams& box, const pb::Scene* scene,
+               const DrawOptions& options, const OverlayInfo* overlay, int width_px, int height_px,
+               std::vector<std::uint8_t>& rgba);
     template <class Draw>
     void imgui_pass(int width_px, int height_px, Draw&& draw);
 };

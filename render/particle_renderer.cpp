@@ -1,5 +1,7 @@
 #include "particle_renderer.hpp"
 
+#include "wall_renderer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -160,6 +162,7 @@ BoxView fit_box(const pb::BoxParams& box, int width_px, int height_px,
     return view;
 }
 
+ParticleRenderer::ParticleRenderer() = default;
 ParticleRenderer::~ParticleRenderer() { shutdown(); }
 
 void ParticleRenderer::init(const GlFunctions& gl) {
@@ -226,10 +229,13 @@ void ParticleRenderer::init(const GlFunctions& gl) {
                       table.data());
     }
     gl.BindTexture(GL_TEXTURE_2D, 0);
+    walls_ = std::make_unique<WallRenderer>();
+    walls_->init(gl);
 }
 
 void ParticleRenderer::shutdown() {
     if (!gl_) return;
+    walls_.reset();
     const GlFunctions& gl = *gl_;
     gl.DeleteProgram(disk_program_);
     gl.DeleteProgram(rect_program_);
@@ -259,6 +265,16 @@ void ParticleRenderer::draw_rects(const float* xy_px, int vertex_count, const Rg
 
 BoxView ParticleRenderer::draw(const pb::State& state, const pb::BoxParams& box,
                                const DrawOptions& options, int vw, int vh) {
+    return draw_scene(state, box, nullptr, options, vw, vh);
+}
+
+BoxView ParticleRenderer::draw(const pb::State& state, const pb::Scene& scene,
+                               const DrawOptions& options, int vw, int vh) {
+    return draw_scene(state, scene.box, &scene, options, vw, vh);
+}
+
+BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams& box, const pb::Scene* scene,
+                                     const DrawOptions& options, int vw, int vh) {
     if (!gl_) throw std::runtime_error("particle renderer: draw() before init()");
     const GlFunctions& gl = *gl_;
     const BoxView view = fit_box(box, vw, vh, options);
@@ -280,6 +296,8 @@ BoxView ParticleRenderer::draw(const pb::State& state, const pb::BoxParams& box,
     std::vector<float> rects;
     push_rect(rects, view.left, view.top, view.right, view.bottom);
     draw_rects(rects.data(), 6, options.background, vw, vh);
+    const WallShapes shapes = wall_shapes(box, scene, state.time, view, options);
+    stats_.draw_calls += walls_->draw(shapes.under, vw, vh);
 
     // instance stream: x, y, r, angle, value; periodic boxes add the images
     // of disks that cross an edge, and clip to the interior
@@ -341,19 +359,17 @@ BoxView ParticleRenderer::draw(const pb::State& state, const pb::BoxParams& box,
         gl.Disable(GL_SCISSOR_TEST);
     }
 
-    // the walls: a frame around the interior, drawn last so it covers any
-    // sub-pixel overlap of a disk resting on a wall
-    rects.clear();
-    const double t = view.wall_px;
-    push_rect(rects, view.left - t, view.top - t, view.right + t, view.top);
-    push_rect(rects, view.left - t, view.bottom, view.right + t, view.bottom + t);
-    push_rect(rects, view.left - t, view.top, view.left, view.bottom);
-    push_rect(rects, view.right, view.top, view.right + t, view.bottom);
-    Rgb wall = options.wall_color;
-    if (periodic)  // an open edge: dimmer
-        wall = {0.5f * (wall.r + options.background.r), 0.5f * (wall.g + options.background.g),
-                0.5f * (wall.b + options.background.b)};
-    draw_rects(rects.data(), 24, wall, vw, vh);
+    // the walls, drawn last so they cover any sub-pixel overlap of a disk
+    // resting on one: obstacles, the frame around the interior, then open
+    // sides and outlets on top
+    auto triangles = [&](const std::vector<float>& xy, const Rgb& color) {
+        if (!xy.empty()) draw_rects(xy.data(), static_cast<int>(xy.size() / 2), color, vw, vh);
+    };
+    triangles(shapes.fill, shapes.fill_color);
+    stats_.draw_calls += walls_->draw(shapes.obstacles, vw, vh);
+    triangles(shapes.frame, shapes.frame_color);
+    triangles(shapes.frame_dim, shapes.frame_dim_color);
+    stats_.draw_calls += walls_->draw(shapes.top, vw, vh);
     gl.BindVertexArray(0);
     gl.UseProgram(0);
     return view;

@@ -11,6 +11,7 @@
 #include "core/state.hpp"
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,8 @@ BoxView fit_box(const pb::BoxParams& box, int width_px, int height_px,
 // Text size for overlays at an image size (ImGui font pixels).
 float frame_font_px(int width_px, int height_px);
 
+class WallRenderer;
+
 struct DrawStats {
     int draw_calls = 0;   // GL draw calls of the last draw()
     int instances = 0;    // disks drawn (periodic ghosts included)
@@ -89,7 +92,7 @@ struct DrawStats {
 
 class ParticleRenderer {
 public:
-    ParticleRenderer() = default;
+    ParticleRenderer();
     ~ParticleRenderer();  // frees GL objects: destroy while the context is alive
     ParticleRenderer(const ParticleRenderer&) = delete;
     ParticleRenderer& operator=(const ParticleRenderer&) = delete;
@@ -103,6 +106,10 @@ public:
     // Draws into the current framebuffer over its whole viewport_w x
     // viewport_h and returns the layout used. Leaves blending on.
     BoxView draw(const pb::State& state, const pb::BoxParams& box,
+                 const DrawOptions& options, int viewport_w, int viewport_h);
+    // The same with the scene's walls, outlets and inlets (wall_renderer.hpp),
+    // moving ones where they are at state.time.
+    BoxView draw(const pb::State& state, const pb::Scene& scene,
                  const DrawOptions& options, int viewport_w, int viewport_h);
 
     const DrawStats& stats() const { return stats_; }
@@ -119,7 +126,10 @@ private:
     GLint u_rect_viewport_ = -1, u_rect_color_ = -1;
     std::vector<float> instances_;  // (M x 5): x m, y m, r m, angle rad, colour value
     DrawStats stats_;
+    std::unique_ptr<WallRenderer> walls_;
 
+    BoxView draw_scene(const pb::State& state, const pb::BoxParams& box, const pb::Scene* scene,
+                       const DrawOptions& options, int vw, int vh);
     void draw_rects(const float* xy_px, int vertex_count, const Rgb& color, int vw, int vh);
 };
 

@@ -295,7 +295,7 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     if (opt_.video) info.playback = playback_text(opt_.speed);
     info.place = static_cast<render::OverlayPlace>(overlay_place_);
     auto& r = *renderer_;
-    r.renderer.render_frame_rgba(state, scene_.box, draw, &info, width_, height_, r.rgba);
+    r.renderer.render_frame_rgba(state, scene_, draw, &info, width_, height_, r.rgba);
 #else
     (void)sim;
     (void)s;

@@ -248,7 +248,7 @@ void GuiApp::draw_frame() {
     g_box_x = bx;
     g_box_y = dh - (by + bh);
     // clears the whole window (the panels cover the rest), then the box
-    view_ = particles_.draw(sim_->state(), sim_->scene().box, draw_options(), bw, bh);
+    view_ = particles_.draw(sim_->state(), sim_->scene(), draw_options(), bw, bh);
     gl_.Viewport(0, 0, dw, dh);
     imgui_renderer_.render(ImGui::GetDrawData());
 }
