@@ -198,6 +198,7 @@ void Exporter::start(const Simulation& sim) {
         fs::create_directories(out_ / "vtk", ec);
         if (!fs::is_directory(out_ / "vtk")) throw std::runtime_error("cannot create " + (out_ / "vtk").string());
         clear(out_ / "vtk", "particles");
+        clear(out_ / "vtk", "walls_");
     }
     if (haff_) {
         // tau_H = pi sigma / (2 sqrt 2 (1 - e^2) phi g2 U0), physics.md 8.2
@@ -295,7 +296,7 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     if (opt_.video) info.playback = playback_text(opt_.speed);
     info.place = static_cast<render::OverlayPlace>(overlay_place_);
     auto& r = *renderer_;
-    r.renderer.render_frame_rgba(state, scene_, draw, &info, width_, height_, r.rgba);
+    r.renderer.render_frame_rgba(state, sim.scene(), draw, &info, width_, height_, r.rgba);
 #else
     (void)sim;
     (void)s;
@@ -338,6 +339,9 @@ void Exporter::take_frame(const Simulation& sim, const Sample& s, bool png, long
         const std::string name = "particles_" + format("%05ld", frame_count_) + ".vtp";
         write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state));
         vtk_entries_.emplace_back(s.t, name);
+        const std::string walls = "walls_" + format("%05ld", frame_count_) + ".vtp";
+        write_file_atomic((out_ / "vtk" / walls).string(), walls_vtp_text(sim.scene(), state.time));
+        wall_entries_.emplace_back(s.t, walls);
     }
     ++frame_count_;
 }
@@ -356,7 +360,7 @@ void Exporter::finish(const Simulation& sim, const RunResult& result) {
         write_video_frames(renderer_->rgba, std::max(1L, total - video_written_));
 #endif
     }
-    if (opt_.vtk) write_file_atomic((out_ / "vtk" / "particles.pvd").string(), pvd_text(vtk_entries_));
+    if (opt_.vtk) write_file_atomic((out_ / "vtk" / "particles.pvd").string(), pvd_text(vtk_entries_, wall_entries_));
     if (opt_.plot) write_plots(result);
     close_video(true);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -504,7 +508,7 @@ std::vector<std::string> Exporter::written() const {
                                    scene_.run.output_interval, video_cadence()));
     }
     if (opt_.vtk)
-        lines.push_back(format("vtk: %s (%ld .vtp files, %s)", (out_ / "vtk" / "particles.pvd").string().c_str(),
+        lines.push_back(format("vtk: %s (%ld frames of particles and walls, %s)", (out_ / "vtk" / "particles.pvd").string().c_str(),
                                frame_count_, cadence.c_str()));
     return lines;
 }

@@ -116,6 +116,7 @@ private:
     Sample last_sample_;
     long frame_count_ = 0;
     std::vector<std::pair<double, std::string>> vtk_entries_;
+    std::vector<std::pair<double, std::string>> wall_entries_;  // vtk/walls_NNNNN.vtp
     std::vector<double> t_, ubar_, ke_trans_, ke_rot_, ke_total_, pe_;
     std::vector<std::string> notes_;  // e.g. why ubar.png was not written
     double seconds_ = 0.0;

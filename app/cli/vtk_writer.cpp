@@ -58,4 +58,91 @@ std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries)
     return out;
 }
 
+// ---- walls ------------------------------------------------------------------------
+
+std::string walls_vtp_text(const Scene& scene, double t) {
+    struct Chain {
+        std::vector<Vec2> points;
+        int kind;
+        double thickness;
+    };
+    std::vector<Chain> chains;
+    const BoxParams& box = scene.box;
+    const double W = box.width, H = box.height;
+    // a side moves along its inward normal by side_displacement
+    auto side = [&](const SideParams& sp, Vec2 a, Vec2 b, Vec2 inward) {
+        if (sp.kind != SideKind::Wall || box.boundary == Boundary::Periodic) return;
+        const Vec2 d = inward * side_displacement(sp, t);
+        chains.push_back({{a + d, b + d}, 0, 0.0});
+    };
+    side(box.left, {0, 0}, {0, H}, {1, 0});
+    side(box.right, {W, 0}, {W, H}, {-1, 0});
+    side(box.floor, {0, 0}, {W, 0}, {0, 1});
+    side(box.ceiling, {0, H}, {W, H}, {0, -1});
+    for (const WallParams& w : scene.walls) {
+        const Vec2 d = wall_displacement(w, t);
+        Chain c{{}, 1, w.thickness};
+        const std::size_t n = w.kind == WallShape::Segment ? std::min<std::size_t>(w.points.size(), 2) : w.points.size();
+        for (std::size_t i = 0; i < n; ++i) c.points.push_back(w.points[i] + d);
+        if (w.kind == WallShape::Polygon && n >= 3) c.points.push_back(w.points[0] + d);
+        if (!c.points.empty()) chains.push_back(std::move(c));
+    }
+    for (const OutletParams& o : scene.outlets) chains.push_back({{o.a, o.b}, 2, 0.0});
+
+    std::size_t n_points = 0;
+    for (const Chain& c : chains) n_points += c.points.size();
+    std::string out = "<?xml version=\"1.0\"?>\n";
+    out += "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+    out += "  <PolyData>\n";
+    out += format("    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"0\" NumberOfLines=\"%zu\" "
+                  "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+                  n_points, chains.size());
+    out += "      <CellData Scalars=\"kind\">\n";
+    out += "        <DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n";
+    for (const Chain& c : chains) out += format("          %d\n", c.kind);
+    out += "        </DataArray>\n";
+    out += "        <DataArray type=\"Float64\" Name=\"thickness\" format=\"ascii\">\n";
+    for (const Chain& c : chains) out += format("          %.17g\n", c.thickness);
+    out += "        </DataArray>\n";
+    out += "      </CellData>\n";
+    out += "      <Points>\n";
+    out += "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const Chain& c : chains)
+        for (const Vec2& p : c.points) out += format("          %.17g %.17g 0\n", p.x(), p.y());
+    out += "        </DataArray>\n";
+    out += "      </Points>\n";
+    out += "      <Lines>\n";
+    out += "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    std::size_t next = 0;
+    for (const Chain& c : chains) {
+        out += "         ";
+        for (std::size_t i = 0; i < c.points.size(); ++i) out += format(" %zu", next++);
+        out += "\n";
+    }
+    out += "        </DataArray>\n";
+    out += "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    next = 0;
+    for (const Chain& c : chains) out += format("          %zu\n", next += c.points.size());
+    out += "        </DataArray>\n";
+    out += "      </Lines>\n";
+    out += "    </Piece>\n";
+    out += "  </PolyData>\n";
+    out += "</VTKFile>\n";
+    return out;
+}
+
+std::string pvd_text(const std::vector<std::pair<double, std::string>>& particles,
+                     const std::vector<std::pair<double, std::string>>& walls) {
+    std::string out = "<?xml version=\"1.0\"?>\n";
+    out += "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+    out += "  <Collection>\n";
+    for (int part = 0; part < 2; ++part)
+        for (const auto& [t, file] : part == 0 ? particles : walls)
+            out += format("    <DataSet timestep=\"%.17g\" group=\"\" part=\"%d\" file=\"%s\"/>\n", t, part,
+                          file.c_str());
+    out += "  </Collection>\n";
+    out += "</VTKFile>\n";
+    return out;
+}
+
 }  // namespace pb

@@ -3,6 +3,7 @@
 // with their times (README, `run --vtk`).
 #pragma once
 
+#include "core/scene.hpp"
 #include "core/state.hpp"
 
 #include <string>
@@ -17,5 +18,17 @@ std::string vtp_text(const State& s);
 
 // The .pvd text: one DataSet per (time, file name relative to the .pvd).
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries);
+
+// The .vtp text of a scene's walls at time t, as lines (moving ones where
+// core/scene.hpp's motion law puts them): the box sides of kind wall, each
+// [[wall]] as a segment or a chain (a polygon closed by its first point) and
+// each outlet. CellData: kind (0 box side, 1 obstacle, 2 outlet) and
+// thickness (m, the capsule radius).
+std::string walls_vtp_text(const Scene& scene, double t);
+
+// The .pvd text of the particle series (part 0) and the walls series
+// (part 1): ParaView reads both, in step, from the one collection.
+std::string pvd_text(const std::vector<std::pair<double, std::string>>& particles,
+                     const std::vector<std::pair<double, std::string>>& walls);
 
 }  // namespace pb

@@ -1,6 +1,11 @@
 // particlebox run --frames --plot --video --vtk: the export files of the README.
 #include "app_helpers.hpp"
 
+// The walls writer is tested in process as well, with Scenes built in code
+// (no scene file has [[wall]] keys yet): test_app links only pbcore, so its
+// one file is compiled here.
+#include "app/cli/vtk_writer.cpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -100,16 +105,34 @@ TEST_CASE("run --frames --plot --vtk --video writes frames, plots, a video and a
     CHECK(probe == "320,240,15\n");
     CHECK(r.out.find("real time") != std::string::npos);
 
-    // VTK: one .vtp per frame, the .pvd lists each with its time
+    // VTK: one .vtp of particles (part 0) and one of walls (part 1) per
+    // frame, the .pvd lists each with its time
     const std::string pvd = read_text(dir / "vtk" / "particles.pvd");
-    CHECK(count_of(pvd, "<DataSet ") == frames);
+    CHECK(count_of(pvd, "<DataSet ") == 2 * frames);
+    CHECK(count_of(pvd, "part=\"0\"") == frames);
+    CHECK(count_of(pvd, "part=\"1\"") == frames);
     for (int i = 0; i < frames; ++i) {
-        char name[64];
+        char name[64], walls[64];
         std::snprintf(name, sizeof name, "particles_%05d.vtp", i);
+        std::snprintf(walls, sizeof walls, "walls_%05d.vtp", i);
         CHECK_MESSAGE(fs::exists(dir / "vtk" / name), name);
         CHECK_MESSAGE(pvd.find(std::string("file=\"") + name + "\"") != std::string::npos, name);
+        CHECK_MESSAGE(fs::exists(dir / "vtk" / walls), walls);
+        CHECK_MESSAGE(pvd.find(std::string("part=\"1\" file=\"") + walls + "\"") != std::string::npos, walls);
     }
     CHECK(pvd.find("timestep=\"0\"") != std::string::npos);
+    {
+        // friction's walls: the four sides of its 0.8 m box, as four lines
+        const std::string w = read_text(dir / "vtk" / "walls_00000.vtp");
+        CHECK(w.find("NumberOfLines=\"4\"") != std::string::npos);
+        const auto pts = vtp_array(w, "Points");
+        REQUIRE(pts.size() == 24);
+        double x_max = 0, y_max = 0;
+        for (std::size_t k = 0; k < pts.size(); k += 3) x_max = std::max(x_max, pts[k]), y_max = std::max(y_max, pts[k + 1]);
+        CHECK(x_max == doctest::Approx(0.8));
+        CHECK(y_max == doctest::Approx(0.8));
+        CHECK(vtp_array(w, "kind") == std::vector<double>{0, 0, 0, 0});
+    }
 
     // the last .vtp is the final state: same positions and radii as final_state.csv
     char last[64];
@@ -178,14 +201,15 @@ TEST_CASE("run --frame-every in steps and in seconds sets the cadence") {
     const auto dir = scratch_dir("cadence");
     // friction: dt 1e-4 s, output_interval 0.01 s; 0.1 s every 0.05 s -> t = 0, 0.05, 0.1: 3 files
     REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 500 --out " + dir.string()).exit_code == 0);
-    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "part=\"0\"") == 3);
     REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 100 --out " + dir.string()).exit_code == 0);
-    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 11);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "part=\"0\"") == 11);
     REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 0.05s --out " + dir.string()).exit_code == 0);
-    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "part=\"0\"") == 3);
     REQUIRE(run_particlebox("run friction --tmax 0.1 --vtk --force --frame-every 0.05 --out " + dir.string()).exit_code == 0);
-    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "<DataSet ") == 3);
+    CHECK(count_of(read_text(dir / "vtk" / "particles.pvd"), "part=\"0\"") == 3);
     CHECK_FALSE(fs::exists(dir / "vtk" / "particles_00003.vtp"));  // an earlier run's extra files are gone
+    CHECK_FALSE(fs::exists(dir / "vtk" / "walls_00003.vtp"));
     fs::remove_all(dir);
 }
 
@@ -264,4 +288,54 @@ TEST_CASE("run --overlay, --color, --color-range, --speed and --plot-log reject 
     CHECK(ok.exit_code == 0);
     CHECK(fs::exists(dir / "ok" / "frames" / "frame_00000.png"));
     fs::remove_all(dir);
+}
+
+TEST_CASE("walls_NNNNN.vtp: obstacles as lines and chains at their displaced position, outlets, open sides left out") {
+    pb::Scene sc;
+    sc.box.width = 1.0;
+    sc.box.height = 0.5;
+    sc.box.left.kind = pb::SideKind::Open;      // not a wall: not written
+    sc.box.floor.amplitude = 0.01;              // vibrating floor
+    sc.box.floor.frequency = 10.0;
+    pb::WallParams seg;
+    seg.points = {{0.1, 0.2}, {0.3, 0.2}};
+    seg.thickness = 0.005;
+    seg.amplitude = {0.0, 0.05};
+    seg.frequency = 10.0;
+    pb::WallParams poly;
+    poly.kind = pb::WallShape::Polygon;
+    poly.points = {{0.5, 0.1}, {0.7, 0.1}, {0.6, 0.3}};
+    poly.velocity = {0.1, 0.0};
+    sc.walls = {seg, poly};
+    pb::OutletParams out;
+    out.a = {0.4, 0.0};
+    out.b = {0.6, 0.0};
+    sc.outlets.push_back(out);
+
+    const double t = 1.0 / (4.0 * 10.0);  // a quarter period: sin = 1
+    const std::string w = pb::walls_vtp_text(sc, t);
+    // right, floor, ceiling; the segment; the triangle closed (4 points); the outlet
+    CHECK(w.find("NumberOfPoints=\"14\"") != std::string::npos);
+    CHECK(w.find("NumberOfLines=\"6\"") != std::string::npos);
+    CHECK(vtp_array(w, "kind") == std::vector<double>{0, 0, 0, 1, 1, 2});
+    CHECK(vtp_array(w, "offsets") == std::vector<double>{2, 4, 6, 8, 12, 14});
+    const auto th = vtp_array(w, "thickness");
+    REQUIRE(th.size() == 6);
+    CHECK(th[3] == doctest::Approx(0.005));
+    const auto p = vtp_array(w, "Points");
+    REQUIRE(p.size() == 14 * 3);
+    auto point = [&](int i) { return std::make_pair(p[3 * i], p[3 * i + 1]); };
+    CHECK(point(2).second == doctest::Approx(0.01));             // the floor raised by its amplitude
+    CHECK(point(6).second == doctest::Approx(0.25));             // the segment at 0.2 + 0.05
+    CHECK(point(8).first == doctest::Approx(0.5 + 0.1 * t));     // the triangle translated
+    CHECK(point(11).first == point(8).first);                    // and closed
+    CHECK(point(12).first == doctest::Approx(0.4));              // the outlet
+    // the connectivity is 0..13 in order
+    const auto conn = vtp_array(w, "connectivity");
+    REQUIRE(conn.size() == 14);
+    for (int i = 0; i < 14; ++i) CHECK(conn[i] == i);
+
+    const std::string pvd = pb::pvd_text({{0.0, "particles_00000.vtp"}}, {{0.0, "walls_00000.vtp"}});
+    CHECK(pvd.find("part=\"0\" file=\"particles_00000.vtp\"") != std::string::npos);
+    CHECK(pvd.find("part=\"1\" file=\"walls_00000.vtp\"") != std::string::npos);
 }
