@@ -200,6 +200,44 @@ WallShapes wall_shapes(const pb::BoxParams& box, const pb::Scene* scene, double 
     return S;
 }
 
+long wall_at(const pb::Scene& scene, double t, const pb::Vec2& p, double slack_m) {
+    long best = -1;
+    double best_d = 1e300;
+    for (std::size_t k = 0; k < scene.walls.size(); ++k) {
+        const pb::WallParams& w = scene.walls[k];
+        if (w.points.empty()) continue;
+        const pb::Vec2 q = p - wall_displacement(w, t);  // p in the wall's own frame
+        const std::size_t n = w.kind == pb::WallShape::Segment ? std::min<std::size_t>(w.points.size(), 2)
+                                                               : w.points.size();
+        const bool closed = w.kind == pb::WallShape::Polygon && n >= 3;
+        double d = (q - w.points[0]).norm();
+        const std::size_t edges = closed ? n : n - 1;
+        bool in = false;
+        for (std::size_t i = 0; i < edges; ++i) {
+            const pb::Vec2& a = w.points[i];
+            const pb::Vec2& b = w.points[(i + 1) % n];
+            const pb::Vec2 ab = b - a;
+            const double len2 = ab.squaredNorm();
+            const double s = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            d = std::min(d, (q - (a + s * ab)).norm());
+            // crossing number: a ray towards +x
+            if (closed && ((a.y() > q.y()) != (b.y() > q.y())) &&
+                q.x() < a.x() + (q.y() - a.y()) * ab.x() / ab.y())
+                in = !in;
+        }
+        d = in ? 0.0 : std::max(0.0, d - w.thickness);
+        if (d <= slack_m && d < best_d) {
+            best_d = d;
+            best = static_cast<long>(k);
+        }
+    }
+    return best;
+}
+
+void translate_wall(pb::WallParams& wall, const pb::Vec2& delta) {
+    for (pb::Vec2& p : wall.points) p += delta;
+}
+
 WallRenderer::~WallRenderer() { shutdown(); }
 
 void WallRenderer::init(const GlFunctions& gl) {

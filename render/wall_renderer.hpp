@@ -52,6 +52,13 @@ std::vector<int> triangulate_polygon(const std::vector<pb::Vec2>& points);
 void dashed_line(std::vector<WallLine>& out, const pb::Vec2& a, const pb::Vec2& b, double dash_px,
                  double gap_px, double half_width, const Rgb& color, float alpha);
 
+// Picking, for dragging an obstacle: the index of the [[wall]] of scene.walls
+// drawn under p (box metres) at time t -- within slack_m of a segment's
+// capsule or inside a polygon -- the nearest if several; -1 if none.
+long wall_at(const pb::Scene& scene, double t, const pb::Vec2& p, double slack_m);
+// Moves every point of a wall by delta (m): the drag of an obstacle.
+void translate_wall(pb::WallParams& wall, const pb::Vec2& delta);
+
 // Draws WallLines with one instanced call: a quad per line, the coverage of
 // the capsule computed per pixel (antialiased edges, round caps).
 class WallRenderer {

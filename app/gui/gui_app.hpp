@@ -68,6 +68,8 @@ private:
     void handle_event(const SDL_Event& event);
     void handle_key(int sym);
     void apply_drag(double h_s);
+    void apply_wall_drag();          // the dragged obstacle follows the mouse (set_scene)
+    Vec2 mouse_box() const;          // the mouse in box metres
     // ---- gui_loop.cpp ----
     void advance_simulation(double real_dt);
     // ---- gui_window.cpp ----
@@ -80,6 +82,7 @@ private:
     // ---- gui_panel.cpp ----
     void build_ui();
     void build_panel();
+    void build_boundaries();         // floor vibration, outlets, obstacles
     void log_widget(const char* key);  // records the last item's rect for the layout log
     // ---- gui_plots.cpp ----
     void build_plots();
@@ -98,6 +101,10 @@ private:
     // A plot mark at the current time; edits in quick succession share one.
     void mark_change(const std::string& label);
     void set_count(long n, const char* source);
+    // Opens or shuts outlet i of the loaded scene: shut ones are left out of
+    // the scene given to set_scene.
+    void set_outlet_open(std::size_t i, bool open);
+    void reset_outlets(const Scene& loaded);
     void reset(const char* why);
     bool load_new_scene(const std::string& name_or_path);
     void set_paused(bool paused);
@@ -160,6 +167,12 @@ private:
     render::BoxView view_;          // in box-viewport pixels
     std::int32_t drag_id_ = -1;
     Vec2 drag_target_ = Vec2::Zero();
+    long wall_drag_ = -1;                 // index into edit_.walls of the obstacle being dragged
+    Vec2 wall_grab_ = Vec2::Zero();       // where it was grabbed, box m
+    std::vector<Vec2> wall_grab_points_;  // its points then
+    bool wall_moved_ = false;             // the mouse moved since the last apply
+    std::vector<OutletParams> all_outlets_;  // every outlet of the loaded scene
+    std::vector<char> outlet_open_;          // which of them are open
     float mouse_x_ = -1, mouse_y_ = -1;
     std::string pending_screenshot_;
 

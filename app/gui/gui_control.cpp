@@ -70,6 +70,22 @@ void GuiApp::set_count(long n, const char* source) {
     }
 }
 
+void GuiApp::reset_outlets(const Scene& loaded) {
+    all_outlets_ = loaded.outlets;
+    outlet_open_.assign(all_outlets_.size(), 1);
+}
+
+void GuiApp::set_outlet_open(std::size_t i, bool open) {
+    if (i >= all_outlets_.size()) return;
+    outlet_open_[i] = open;
+    // the scene keeps the loaded order of the open ones
+    edit_.outlets.clear();
+    for (std::size_t k = 0; k < all_outlets_.size(); ++k)
+        if (outlet_open_[k]) edit_.outlets.push_back(all_outlets_[k]);
+    apply_scene(edit_, "outlets[" + std::to_string(i) + "].open", open ? "true" : "false",
+                "outlet " + std::to_string(i) + (open ? " open" : " shut"));
+}
+
 void GuiApp::reset(const char* why) {
     // the initial state of the panel's scene (its current values and seed)
     Scene scene = edit_;
@@ -102,6 +118,7 @@ bool GuiApp::load_new_scene(const std::string& name_or_path) {
     error_.clear();
     scene_ref_ = name_or_path;
     edit_ = scene;
+    reset_outlets(scene);
     seed_input_ = static_cast<int>(scene.particles.seed);
     count_rng_ = count_rng_for(scene);
     gravity_g_ = scene.forces.gravity.norm() > 0 ? scene.forces.gravity.norm() : 9.81;

@@ -3,6 +3,7 @@
 #include "gui_app.hpp"
 
 #include "core/init.hpp"
+#include "render/wall_renderer.hpp"
 
 #include <SDL.h>
 #include <imgui.h>
@@ -62,6 +63,7 @@ void GuiApp::handle_event(const SDL_Event& e) {
         case SDL_MOUSEMOTION:
             mouse_x_ = static_cast<float>(e.motion.x);
             mouse_y_ = static_cast<float>(e.motion.y);
+            if (wall_drag_ >= 0) wall_moved_ = true;
             break;
         case SDL_MOUSEBUTTONDOWN:
             mouse_x_ = static_cast<float>(e.button.x);
@@ -77,10 +79,25 @@ void GuiApp::handle_event(const SDL_Event& e) {
                     drag_id_ = s.id[i];
                     drag_target_ = p;
                     log_.event("drag", "\"id\":" + std::to_string(drag_id_));
+                } else {
+                    // no particle there: an obstacle, moved as a whole
+                    const long k = render::wall_at(sim_->scene(), s.time, p, 3.0 * fb_scale_ / view_.scale);
+                    if (k >= 0 && static_cast<std::size_t>(k) < edit_.walls.size()) {
+                        wall_drag_ = k;
+                        wall_grab_ = p;
+                        wall_grab_points_ = edit_.walls[k].points;
+                        wall_moved_ = false;
+                        log_.event("wall_drag", "\"wall\":" + std::to_string(k));
+                    }
                 }
             }
             break;
         case SDL_MOUSEBUTTONUP:
+            if (e.button.button == SDL_BUTTON_LEFT && wall_drag_ >= 0) {
+                apply_wall_drag();
+                log_.event("wall_release", "\"wall\":" + std::to_string(wall_drag_));
+                wall_drag_ = -1;
+            }
             if (e.button.button == SDL_BUTTON_LEFT && drag_id_ >= 0) {
                 const long i = index_of_id(sim_->state(), drag_id_);
                 const double v = i >= 0 ? sim_->state().velocity[i].norm() : 0.0;
@@ -90,6 +107,26 @@ void GuiApp::handle_event(const SDL_Event& e) {
             break;
         default: break;
     }
+}
+
+Vec2 GuiApp::mouse_box() const {
+    return view_.to_box(Vec2((mouse_x_ - layout_.box.x0) * fb_scale_, (mouse_y_ - layout_.box.y0) * fb_scale_));
+}
+
+void GuiApp::apply_wall_drag() {
+    if (wall_drag_ < 0 || !wall_moved_) return;
+    wall_moved_ = false;
+    if (static_cast<std::size_t>(wall_drag_) >= edit_.walls.size()) {
+        wall_drag_ = -1;
+        return;
+    }
+    WallParams& w = edit_.walls[wall_drag_];
+    w.points = wall_grab_points_;
+    const Vec2 delta = mouse_box() - wall_grab_;
+    render::translate_wall(w, delta);
+    apply_scene(edit_, "walls[" + std::to_string(wall_drag_) + "].points",
+                "{\"dx\":" + json_short(delta.x()) + ",\"dy\":" + json_short(delta.y()) + "}",
+                "wall " + std::to_string(wall_drag_) + " moved");
 }
 
 void GuiApp::apply_drag(double h_s) {

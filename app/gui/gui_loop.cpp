@@ -100,6 +100,7 @@ int GuiApp::run() {
             handle_event(e);
         }
         if (frame_ == opt_.set_count_frame) set_count(opt_.set_count_value, "option");
+        apply_wall_drag();
 
         int ww = 0, wh = 0, dw = 0, dh = 0;
         SDL_GetWindowSize(window_, &ww, &wh);

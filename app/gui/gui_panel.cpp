@@ -191,6 +191,9 @@ void GuiApp::build_panel() {
     }
 
     ImGui::SetNextItemOpen(true, open_cond);
+    if (ImGui::CollapsingHeader("Boundaries")) build_boundaries();
+
+    ImGui::SetNextItemOpen(true, open_cond);
     if (ImGui::CollapsingHeader("Time step")) {
         scene_slider("dt", &e.integrator.dt, 1e-6, 1e-2, "%.2e s", true, "integrator.dt", "dt", "%.2g");
         if (ImGui::SliderInt("substeps", &e.integrator.substeps, 1, 50, "%d", ImGuiSliderFlags_AlwaysClamp))
@@ -226,11 +229,49 @@ void GuiApp::build_panel() {
     if (ImGui::CollapsingHeader("Keys and mouse")) {
         ImGui::PushStyleColor(ImGuiCol_Text, kDimColor);
         ImGui::TextWrapped("space pause/play, S single step (paused), R reset, P screenshot, Esc quit. "
-                           "Drag a particle with the left button (a spring pulls it; release to throw); "
+                           "Drag a particle with the left button (a spring pulls it; release to throw), "
+                           "or an obstacle (it moves with the mouse); "
                            "hover one to see its speed and spin.");
         ImGui::PopStyleColor();
     }
     ImGui::PopItemWidth();
     ImGui::End();
 }
+void GuiApp::build_boundaries() {
+    Scene& e = edit_;
+    // the floor's vibration, live; Gamma = A (2 pi f)^2 / g says whether a
+    // resting layer leaves the floor (> 1)
+    const double g = e.forces.gravity.norm();
+    auto vibration = [&](const char* label, double* value, double hi, const char* fmt, const char* key,
+                         const char* mark) {
+        if (slider_double(label, value, 0.0, hi, fmt, false)) {
+            const double gamma = vibration_gamma(e.box.floor.amplitude, e.box.floor.frequency, g);
+            if (apply_scene(e, key, json_short(*value), std::string(mark) + " = " + num(*value, "%.3g")))
+                log_.event("vibration", "\"amplitude\":" + json_short(e.box.floor.amplitude) +
+                                            ",\"frequency\":" + json_short(e.box.floor.frequency) +
+                                            ",\"g\":" + json_short(g) + ",\"gamma\":" + json_short(gamma));
+        }
+        log_widget(key);
+    };
+    const double a_max = 0.1 * std::min(e.box.width, e.box.height);
+    vibration("floor A", &e.box.floor.amplitude, a_max, "%.4f m", "box.floor.amplitude", "A");
+    vibration("floor f", &e.box.floor.frequency, 100.0, "%.3g Hz", "box.floor.frequency", "f");
+    if (g > 0)
+        ImGui::TextColored(kDimColor, "Gamma = A (2 pi f)^2 / g = %.3g",
+                           vibration_gamma(e.box.floor.amplitude, e.box.floor.frequency, g));
+    else
+        ImGui::TextColored(kDimColor, "Gamma: - (no gravity)");
+    help_marker("the floor oscillates along its normal, A sin(2 pi f t); a resting layer leaves it once Gamma > 1");
+
+    for (std::size_t i = 0; i < all_outlets_.size(); ++i) {
+        bool open = outlet_open_[i] != 0;
+        const std::string label = "outlet " + std::to_string(i) + " open";
+        if (ImGui::Checkbox(label.c_str(), &open)) set_outlet_open(i, open);
+        log_widget(("outlets[" + std::to_string(i) + "].open").c_str());
+    }
+    if (!e.walls.empty())
+        ImGui::TextColored(kDimColor, "%zu obstacle%s: drag one in the box to move it", e.walls.size(),
+                           e.walls.size() == 1 ? "" : "s");
+}
+
 }  // namespace pb::gui

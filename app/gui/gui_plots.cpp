@@ -6,6 +6,7 @@
 #include "core/init.hpp"
 #include "render/overlay.hpp"
 #include "render/plot.hpp"
+#include "render/wall_renderer.hpp"
 
 #include <imgui.h>
 
@@ -158,6 +159,24 @@ void GuiApp::build_box_overlay() {
 
     const State& s = sim_->state();
     const ImGuiIO& io = ImGui::GetIO();
+    auto at = [&](const Vec2& m) { return to_window(view_.to_pixel(m)); };
+    // shut outlets: not in the simulated scene, drawn dim and thin
+    for (std::size_t i = 0; i < all_outlets_.size(); ++i)
+        if (!outlet_open_[i])
+            dl->AddLine(at(all_outlets_[i].a), at(all_outlets_[i].b), IM_COL32(150, 110, 70, 200), 1.5f);
+    // the obstacle under the mouse or being dragged: outlined
+    long hot = wall_drag_;
+    if (hot < 0 && drag_id_ < 0 && !io.WantCaptureMouse && B.contains(mouse_x_, mouse_y_) &&
+        particle_at(s, mouse_box(), 3.0 * fb_scale_ / view_.scale) < 0)
+        hot = render::wall_at(sim_->scene(), s.time, mouse_box(), 3.0 * fb_scale_ / view_.scale);
+    if (hot >= 0 && static_cast<std::size_t>(hot) < sim_->scene().walls.size()) {
+        const WallParams& w = sim_->scene().walls[hot];
+        const Vec2 d = wall_displacement(w, s.time);
+        const std::size_t n = w.kind == WallShape::Segment ? std::min<std::size_t>(w.points.size(), 2) : w.points.size();
+        const bool closed = w.kind == WallShape::Polygon && n >= 3;
+        for (std::size_t i = 0; i + 1 < n + (closed ? 1 : 0); ++i)
+            dl->AddLine(at(w.points[i] + d), at(w.points[(i + 1) % n] + d), IM_COL32(255, 210, 80, 230), 2.0f);
+    }
     if (drag_id_ >= 0) {
         const long i = index_of_id(s, drag_id_);
         if (i >= 0) {

@@ -101,6 +101,7 @@ void GuiApp::open() {
     sim_ = std::make_unique<Simulation>(scene);
     sim_->set_threads(hardware_threads());  // the particle loops on all cores
     edit_ = scene;
+    reset_outlets(scene);
     seed_input_ = static_cast<int>(scene.particles.seed);
     count_rng_ = count_rng_for(scene);
     restart_tracking();
@@ -215,6 +216,7 @@ void GuiApp::restart_tracking() {
     sim_debt_ = 0;
     rate_samples_.clear();
     drag_id_ = -1;
+    wall_drag_ = -1;
 }
 
 Layout GuiApp::compute_layout(float width, float height) const {

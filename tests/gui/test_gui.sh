@@ -14,6 +14,8 @@
 #    down: every particle inside the box, none overlapping, ids 0..N-1
 # 4. remembered settings: window size and scene written to
 #    $XDG_CONFIG_HOME/particlebox and used by the next run
+# 5. the floor's vibration: the A and f sliders change box.floor live; the
+#    log's Gamma is A (2 pi f)^2 / g and the dumped state is still valid
 set -euo pipefail
 
 PB=${1:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
@@ -49,13 +51,13 @@ export XDG_CONFIG_HOME="$work/config"
 
 fail() {
     echo "FAIL: $*"
-    [ -f ev.jsonl ] && { echo "--- event log:"; tail -n 40 ev.jsonl; }
+    [ -f "${EVLOG:-ev.jsonl}" ] && { echo "--- event log:"; tail -n 40 "${EVLOG:-ev.jsonl}"; }
     exit 1
 }
 
 # waits up to $2 s for a line matching $1 (grep -E) in file $3
 wait_for() {
-    local pattern=$1 seconds=$2 file=${3:-ev.jsonl}
+    local pattern=$1 seconds=$2 file=${3:-${EVLOG:-ev.jsonl}}
     local tries=$((seconds * 10))
     for ((i = 0; i < tries; ++i)); do
         grep -qE "$pattern" "$file" 2>/dev/null && return 0
@@ -64,9 +66,9 @@ wait_for() {
     fail "no line matching '$pattern' in $file after ${seconds}s"
 }
 
-# prints "x0 y0 x1 y1" of a widget from the layout log
+# prints "x0 y0 x1 y1" of a widget from the layout log ($EVLOG, default ev.jsonl)
 widget() {
-    grep "\"event\":\"widget\",\"key\":\"$1\"" ev.jsonl | tail -n 1 |
+    grep "\"event\":\"widget\",\"key\":\"$1\"" "${EVLOG:-ev.jsonl}" | tail -n 1 |
         sed -E 's/.*"x0":([-0-9.]+),"y0":([-0-9.]+),"x1":([-0-9.]+),"y1":([-0-9.]+).*/\1 \2 \3 \4/'
 }
 
@@ -174,5 +176,51 @@ grep -q '"event":"start","scene":"haff"' ev_again.jsonl || fail "last scene not 
 grep -q '"event":"layout","width":1000,"height":700' ev_again.jsonl || fail "window size not reused"
 [ ! -e gui.ini ] && [ ! -e imgui.ini ] || fail "settings written to the working directory"
 echo "ok: window size and scene remembered in \$XDG_CONFIG_HOME/particlebox"
+
+# ---- 5. floor vibration ------------------------------------------------------------
+# bounce: one sphere under g = 9.81 in a 0.8 m box; A in [0, 0.08 m], f in [0, 100 Hz]
+"$PB" gui bounce --panel-layout test --log-events ev_vib.jsonl --exit-after-frames 3000 --max-fps 60 \
+    --dump-state state_vib.csv >app.out 2>app.err &
+app=$!
+EVLOG=ev_vib.jsonl  # read by widget, wait_for and fail
+wait_for '"event":"layout"' 20
+xdotool search --sync --name '^particlebox' windowfocus --sync
+# drags a slider from $2 to $3 of its width
+drag_slider() {
+    local x0 y0 x1 y1
+    read -r x0 y0 x1 y1 <<<"$(widget "$1")"
+    [ -n "${x0:-}" ] || fail "no widget $1 in the log"
+    local y
+    y=$(px "($y0 + $y1) / 2")
+    xdotool mousemove "$(px "$x0 + $2 * ($x1 - $x0)")" "$y"
+    sleep 0.2
+    xdotool mousedown 1
+    sleep 0.2
+    for f in 0.3 0.4; do
+        xdotool mousemove "$(px "$x0 + (1 - $f) * $2 * ($x1 - $x0) + $f * $3 * ($x1 - $x0)")" "$y"
+        sleep 0.1
+    done
+    xdotool mousemove "$(px "$x0 + $3 * ($x1 - $x0)")" "$y"
+    sleep 0.2
+    xdotool mouseup 1
+}
+drag_slider box.floor.amplitude 0.02 0.5
+wait_for '"key":"box.floor.amplitude"' 5
+drag_slider box.floor.frequency 0.02 0.3
+wait_for '"key":"box.floor.frequency"' 5
+sleep 0.3
+xdotool key Escape
+wait "$app" || fail "the vibration run exited with status $?"
+last_vib=$(grep '"event":"vibration"' ev_vib.jsonl | tail -n 1)
+[ -n "$last_vib" ] || fail "no vibration event"
+A=$(sed -E 's/.*"amplitude":([-0-9.eE+]+).*/\1/' <<<"$last_vib")
+F=$(sed -E 's/.*"frequency":([-0-9.eE+]+).*/\1/' <<<"$last_vib")
+G=$(sed -E 's/.*"gamma":([-0-9.eE+]+).*/\1/' <<<"$last_vib")
+is "$A > 0.025 && $A < 0.055" || fail "floor amplitude $A after the drag, expected about 0.04 m"
+is "$F > 15 && $F < 45" || fail "floor frequency $F after the drag, expected about 30 Hz"
+is "$G > 0 && (($G - $A * (2 * 3.14159265358979 * $F)^2 / 9.81) / $G)^2 < 1e-6" ||
+    fail "Gamma $G is not A (2 pi f)^2 / g for A = $A, f = $F"
+"$CHECK" state state_vib.csv 0.8 0.8 1 || fail "state after the vibration run"
+echo "ok: floor vibration A = $A m, f = $F Hz, Gamma = $G"
 
 echo "gui test: all passed"

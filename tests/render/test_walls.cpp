@@ -194,3 +194,28 @@ TEST_CASE("a concave polygon is triangulated into n - 2 triangles covering its a
         CHECK(area == doctest::Approx(0.05));
     }
 }
+
+TEST_CASE("picking a wall for a drag: on a capsule, inside a polygon, at its moved position; translation") {
+    pb::Scene sc = obstacle_scene();  // 0: triangle, 1: thick segment y = 0.6, 2: thin segment
+    const double slack = 0.005;
+    CHECK(wall_at(sc, 0.0, {0.225, 0.18}, slack) == 0);         // inside the triangle
+    CHECK(wall_at(sc, 0.0, {0.65, 0.6 + 0.018}, slack) == 1);   // within the capsule's radius 0.02
+    CHECK(wall_at(sc, 0.0, {0.65, 0.6 + 0.024}, slack) == 1);   // within the slack beyond it
+    CHECK(wall_at(sc, 0.0, {0.65, 0.6 + 0.03}, slack) == -1);
+    CHECK(wall_at(sc, 0.0, {0.65, 0.25 + 0.003}, slack) == 2);  // the thin one, by the slack
+    CHECK(wall_at(sc, 0.0, {0.9, 0.45}, slack) == -1);          // empty space
+    CHECK(wall_at(sc, 0.0, {0.2, 0.62}, slack) == -1);          // an inlet is not a wall
+
+    // a wall oscillating in x: picked where it is drawn at t = 1/(4f)
+    sc.walls[1].amplitude = {0.1, 0.0};
+    sc.walls[1].frequency = 1.0;
+    CHECK(wall_at(sc, 0.25, {0.85, 0.6}, slack) == 1);
+    CHECK(wall_at(sc, 0.25, {0.55, 0.6}, slack) == -1);
+
+    // the drag: every point moves by the mouse's displacement
+    translate_wall(sc.walls[0], {0.3, 0.2});
+    CHECK(sc.walls[0].points[0].x() == doctest::Approx(0.4));
+    CHECK(sc.walls[0].points[2].y() == doctest::Approx(0.55));
+    CHECK(wall_at(sc, 0.0, {0.225, 0.18}, slack) == -1);
+    CHECK(wall_at(sc, 0.0, {0.525, 0.38}, slack) == 0);
+}
