@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -218,4 +219,30 @@ TEST_CASE("picking a wall for a drag: on a capsule, inside a polygon, at its mov
     CHECK(sc.walls[0].points[2].y() == doctest::Approx(0.55));
     CHECK(wall_at(sc, 0.0, {0.225, 0.18}, slack) == -1);
     CHECK(wall_at(sc, 0.0, {0.525, 0.38}, slack) == 0);
+}
+
+TEST_CASE("obstacles are drawn over the particles, inlets under them") {
+    pb::Scene sc = obstacle_scene();
+    pb::State s;
+    // a disk straddling the thick segment (y = 0.6), one inside the inlet region
+    s.add({0.65, 0.6}, {0.0, 0.0}, 0.04, 1.0, 0.4, 0.0, 0.0);
+    s.add({0.2, 0.62}, {0.0, 0.0}, 0.04, 1.0, 0.4, 0.0, 0.0);
+    s.add({0.07, 0.75}, {0.0, 0.0}, 0.03, 1.0, 0.4, 0.0, 0.0);  // on the inlet's edge
+    DrawOptions o;
+    o.show_spot = false;
+    const int w = 500, h = 400;
+    Image img;
+    img.w = w;
+    img.h = h;
+    img.rgba = pbtest::renderer().render_frame_rgba(s, sc, o, nullptr, w, h);
+    const auto dir = std::filesystem::temp_directory_path() / "pb_test_render";
+    write_png((dir / "walls_particles.png").string(), w, h, img.rgba);
+    const BoxView v = pbtest::renderer().last_view();
+    auto at = [&](double x, double y) { return img.at(v.to_pixel({x, y}).x(), v.to_pixel({x, y}).y()); };
+    const auto disk = pbtest::to8(o.flat_color), wall = pbtest::to8(o.wall_color);
+    CHECK(pbtest::near(at(0.65, 0.6), wall));          // the wall covers the disk
+    CHECK(pbtest::near(at(0.65, 0.6 + 0.03), disk));   // beyond the capsule, the disk
+    CHECK(pbtest::near(at(0.2, 0.62), disk));
+    CHECK(pbtest::near(at(0.07, 0.75), disk));          // the inlet's dashes are beneath
+    CHECK(pbtest::renderer().last_stats().instances == 3);
 }
