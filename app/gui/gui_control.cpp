@@ -82,8 +82,11 @@ void GuiApp::set_outlet_open(std::size_t i, bool open) {
     edit_.outlets.clear();
     for (std::size_t k = 0; k < all_outlets_.size(); ++k)
         if (outlet_open_[k]) edit_.outlets.push_back(all_outlets_[k]);
-    apply_scene(edit_, "outlets[" + std::to_string(i) + "].open", open ? "true" : "false",
-                "outlet " + std::to_string(i) + (open ? " open" : " shut"));
+    if (!apply_scene(edit_, "outlets[" + std::to_string(i) + "].open", open ? "true" : "false",
+                     "outlet " + std::to_string(i) + (open ? " open" : " shut"))) {
+        outlet_open_[i] = !open;  // rejected: as it was
+        edit_.outlets = sim_->scene().outlets;
+    }
 }
 
 void GuiApp::reset(const char* why) {

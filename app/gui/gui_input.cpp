@@ -124,9 +124,12 @@ void GuiApp::apply_wall_drag() {
     w.points = wall_grab_points_;
     const Vec2 delta = mouse_box() - wall_grab_;
     render::translate_wall(w, delta);
-    apply_scene(edit_, "walls[" + std::to_string(wall_drag_) + "].points",
-                "{\"dx\":" + json_short(delta.x()) + ",\"dy\":" + json_short(delta.y()) + "}",
-                "wall " + std::to_string(wall_drag_) + " moved");
+    const bool ok = apply_scene(edit_, "walls[" + std::to_string(wall_drag_) + "].points",
+                                "{\"dx\":" + json_short(delta.x()) + ",\"dy\":" + json_short(delta.y()) + "}",
+                                "wall " + std::to_string(wall_drag_) + " moved");
+    // a place the scene rejects: the wall stays where it last was valid
+    if (!ok && static_cast<std::size_t>(wall_drag_) < sim_->scene().walls.size())
+        w = sim_->scene().walls[wall_drag_];
 }
 
 void GuiApp::apply_drag(double h_s) {
