@@ -176,6 +176,15 @@ void GuiApp::build_box_overlay() {
         const bool closed = w.kind == WallShape::Polygon && n >= 3;
         for (std::size_t i = 0; i + 1 < n + (closed ? 1 : 0); ++i)
             dl->AddLine(at(w.points[i] + d), at(w.points[(i + 1) % n] + d), IM_COL32(255, 210, 80, 230), 2.0f);
+        if (wall_drag_ < 0) {
+            ImGui::BeginTooltip();
+            const char* kind = w.kind == WallShape::Segment ? "segment"
+                               : w.kind == WallShape::Polyline ? "polyline" : "polygon";
+            ImGui::Text("wall %ld: %s, %zu points", hot, kind, w.points.size());
+            if (w.thickness > 0) ImGui::Text("thickness %.3g m", w.thickness);
+            ImGui::TextColored(kDimColor, "drag to move it");
+            ImGui::EndTooltip();
+        }
     }
     if (drag_id_ >= 0) {
         const long i = index_of_id(s, drag_id_);
