@@ -116,12 +116,16 @@ int GuiApp::run() {
         const auto t1 = Clock::now();
         ImGui_ImplSDL2_NewFrame();
         {
-            // While a button is held, ImGui 1.86's SDL backend reads the pointer
-            // from SDL_GetGlobalMouseState, which SDL 2.26 on X11 refreshes only
-            // on XInput2 raw motion -- never sent for synthetic (XTEST) input,
-            // so drags froze under xdotool. SDL's motion events are right.
+            // ImGui 1.86's SDL backend reads the pointer from
+            // SDL_GetGlobalMouseState, which SDL 2.26 on X11 refreshes only on
+            // XInput2 raw motion -- never sent for synthetic (XTEST) input: under
+            // xdotool drags froze, and after a click in the panel ImGui went on
+            // seeing the pointer there (so the box got no clicks). SDL's motion
+            // events are right: use them while a button is held or the pointer
+            // is in the window.
             ImGuiIO& io = ImGui::GetIO();
-            if ((io.MouseDown[0] || io.MouseDown[1] || io.MouseDown[2]) && mouse_x_ >= 0)
+            const bool held = io.MouseDown[0] || io.MouseDown[1] || io.MouseDown[2];
+            if ((held || SDL_GetMouseFocus() == window_) && mouse_x_ >= 0)
                 io.MousePos = ImVec2(mouse_x_, mouse_y_);
         }
         ImGui::NewFrame();

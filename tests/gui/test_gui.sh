@@ -16,6 +16,8 @@
 #    $XDG_CONFIG_HOME/particlebox and used by the next run
 # 5. the floor's vibration: the A and f sliders change box.floor live; the
 #    log's Gamma is A (2 pi f)^2 / g and the dumped state is still valid
+# 6. a click in the panel, then a press on a particle in the box starts a
+#    drag (the box gets the mouse back once the pointer leaves the panel)
 set -euo pipefail
 
 PB=${1:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
@@ -222,5 +224,37 @@ is "$G > 0 && (($G - $A * (2 * 3.14159265358979 * $F)^2 / 9.81) / $G)^2 < 1e-6" 
     fail "Gamma $G is not A (2 pi f)^2 / g for A = $A, f = $F"
 "$CHECK" state state_vib.csv 0.8 0.8 1 || fail "state after the vibration run"
 echo "ok: floor vibration A = $A m, f = $F Hz, Gamma = $G"
+
+# ---- 6. the box takes clicks after the panel had one ------------------------------------
+# the initial state (paused: it stays so) gives particle 1's place
+"$PB" gui friction --paused --panel-layout test --exit-after-frames 3 --dump-state state_pick0.csv >app.out 2>app.err ||
+    fail "paused run failed: $(cat app.err)"
+read -r p1x p1y <<<"$(awk -F, '$1 == 1 { print $2, $3 }' state_pick0.csv)"
+[ -n "${p1x:-}" ] || fail "no particle 1 in state_pick0.csv"
+EVLOG=ev_pick.jsonl
+"$PB" gui friction --paused --panel-layout test --log-events ev_pick.jsonl --exit-after-frames 3000 --max-fps 60 \
+    >app.out 2>app.err &
+app=$!
+wait_for '"event":"layout"' 20
+xdotool search --sync --name '^particlebox' windowfocus --sync
+read -r ix0 iy0 ix1 iy1 <<<"$(interior ev_pick.jsonl)"
+read -r fx0 fy0 fx1 fy1 <<<"$(widget view.fast)"
+xdotool mousemove "$(px "$fx0 + 8")" "$(px "($fy0 + $fy1) / 2")"
+sleep 0.2
+xdotool click 1
+wait_for '"key":"view.fast","value":true' 5
+qx=$(px "$ix0 + $p1x / 0.8 * ($ix1 - $ix0)")
+qy=$(px "$iy1 - $p1y / 0.8 * ($iy1 - $iy0)")
+xdotool mousemove "$qx" "$qy"
+sleep 0.3
+xdotool mousedown 1
+wait_for '"event":"drag","id":1' 5
+xdotool mousemove "$qx" "$((qy - 30))"
+sleep 0.2
+xdotool mouseup 1
+wait_for '"event":"release","id":1' 5
+xdotool key Escape
+wait "$app" || fail "the pick run exited with status $?"
+echo "ok: after a click in the panel, a press on particle 1 drags it"
 
 echo "gui test: all passed"
