@@ -21,61 +21,6 @@ namespace pb {
 
 namespace fs = std::filesystem;
 
-std::pair<int, int> parse_frame_size(const std::string& text) {
-    static const std::regex re(R"(^\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*$)");
-    std::smatch m;
-    if (std::regex_match(text, m, re)) {
-        const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-        if (w >= 16 && w <= 8192 && h >= 16 && h <= 8192) return {w, h};
-    }
-    throw SceneError("--size " + text + ": accepted WxH with 16 <= W,H <= 8192 (e.g. 1280x720)");
-}
-
-long frame_stride(const std::string& frame_every, const Scene& scene) {
-    const double interval = scene.run.output_interval;
-    double seconds = 1.0 / 30.0;
-    if (!frame_every.empty()) {
-        static const std::regex steps_re(R"(^\s*(\d{1,12})\s*$)");
-        static const std::regex secs_re(R"(^\s*((\d+\.\d*|\.\d+|\d+)([eE][-+]?\d+)?)\s*(s?)\s*$)");
-        std::smatch m;
-        const auto bad = [&]() {
-            return SceneError("--frame-every " + frame_every +
-                              ": accepted a whole number of steps K >= 1 (e.g. 10) or a simulated "
-                              "time with a decimal point or an 's' (e.g. 0.05 or 0.05s)");
-        };
-        if (std::regex_match(frame_every, m, steps_re)) {
-            const long k = std::stol(m[1]);
-            if (k < 1) throw bad();
-            seconds = double(k) * scene.integrator.dt;
-        } else if (std::regex_match(frame_every, m, secs_re)) {
-            seconds = std::strtod(m[1].str().c_str(), nullptr);
-            if (!(seconds > 0.0) || !std::isfinite(seconds)) throw bad();
-        } else {
-            throw bad();
-        }
-    }
-    return std::max(1L, std::lround(seconds / interval));
-}
-
-std::string find_on_path(const std::string& name) {
-    const char* path = std::getenv("PATH");
-    if (!path) return "";
-    std::string p = path;
-    std::size_t start = 0;
-    while (start <= p.size()) {
-        std::size_t end = p.find(':', start);
-        if (end == std::string::npos) end = p.size();
-        std::string dir = p.substr(start, end - start);
-        if (dir.empty()) dir = ".";
-        const std::string candidate = dir + "/" + name;
-        std::error_code ec;
-        if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0)
-            return fs::absolute(candidate, ec).string();
-        start = end + 1;
-    }
-    return "";
-}
-
 namespace {
 
 std::string shell_quote(const std::string& s) {
@@ -198,6 +143,7 @@ void Exporter::start(const Simulation& sim) {
         fs::create_directories(out_ / "vtk", ec);
         if (!fs::is_directory(out_ / "vtk")) throw std::runtime_error("cannot create " + (out_ / "vtk").string());
         clear(out_ / "vtk", "particles");
+        clear(out_ / "vtk", "walls_");
     }
     if (haff_) {
         // tau_H = pi sigma / (2 sqrt 2 (1 - e^2) phi g2 U0), physics.md 8.2
@@ -295,7 +241,7 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     if (opt_.video) info.playback = playback_text(opt_.speed);
     info.place = static_cast<render::OverlayPlace>(overlay_place_);
     auto& r = *renderer_;
-    r.renderer.render_frame_rgba(state, scene_.box, draw, &info, width_, height_, r.rgba);
+    r.renderer.render_frame_rgba(state, sim.scene(), draw, &info, width_, height_, r.rgba);
 #else
     (void)sim;
     (void)s;
@@ -338,6 +284,9 @@ void Exporter::take_frame(const Simulation& sim, const Sample& s, bool png, long
         const std::string name = "particles_" + format("%05ld", frame_count_) + ".vtp";
         write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state));
         vtk_entries_.emplace_back(s.t, name);
+        const std::string walls = "walls_" + format("%05ld", frame_count_) + ".vtp";
+        write_file_atomic((out_ / "vtk" / walls).string(), walls_vtp_text(sim.scene(), state.time));
+        wall_entries_.emplace_back(s.t, walls);
     }
     ++frame_count_;
 }
@@ -356,7 +305,7 @@ void Exporter::finish(const Simulation& sim, const RunResult& result) {
         write_video_frames(renderer_->rgba, std::max(1L, total - video_written_));
 #endif
     }
-    if (opt_.vtk) write_file_atomic((out_ / "vtk" / "particles.pvd").string(), pvd_text(vtk_entries_));
+    if (opt_.vtk) write_file_atomic((out_ / "vtk" / "particles.pvd").string(), pvd_text(vtk_entries_, wall_entries_));
     if (opt_.plot) write_plots(result);
     close_video(true);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -504,7 +453,7 @@ std::vector<std::string> Exporter::written() const {
                                    scene_.run.output_interval, video_cadence()));
     }
     if (opt_.vtk)
-        lines.push_back(format("vtk: %s (%ld .vtp files, %s)", (out_ / "vtk" / "particles.pvd").string().c_str(),
+        lines.push_back(format("vtk: %s (%ld frames of particles and walls, %s)", (out_ / "vtk" / "particles.pvd").string().c_str(),
                                frame_count_, cadence.c_str()));
     return lines;
 }
