@@ -78,10 +78,12 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
             std::smatch m;
             bool ok = std::regex_match(opt_.color_range, m, re);
             if (ok) {
+                // the matched texts must outlive the end pointers strtod sets into them
+                const std::string lo = m[1].str(), hi = m[2].str();
                 char* end = nullptr;
-                range_lo_ = std::strtod(m[1].str().c_str(), &end);
+                range_lo_ = std::strtod(lo.c_str(), &end);
                 ok = *end == 0;
-                range_hi_ = std::strtod(m[2].str().c_str(), &end);
+                range_hi_ = std::strtod(hi.c_str(), &end);
                 ok = ok && *end == 0 && std::isfinite(range_lo_) && std::isfinite(range_hi_) && range_hi_ > range_lo_;
             }
             if (!ok)
