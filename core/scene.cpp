@@ -43,7 +43,15 @@ namespace {
 
 // The names of each enum as scene files write them, in the key reference's order.
 using std::vector;
-vector<EnumName<Boundary>> names_of(Boundary) { return {{"walls", Boundary::Walls}, {"periodic", Boundary::Periodic}}; }
+vector<EnumName<Boundary>> names_of(Boundary) {
+    return {{"walls", Boundary::Walls}, {"periodic", Boundary::Periodic}, {"lees-edwards", Boundary::LeesEdwards}};
+}
+vector<EnumName<SideKind>> names_of(SideKind) {
+    return {{"wall", SideKind::Wall}, {"open", SideKind::Open}, {"periodic", SideKind::Periodic}};
+}
+vector<EnumName<WallShape>> names_of(WallShape) {
+    return {{"segment", WallShape::Segment}, {"polyline", WallShape::Polyline}, {"polygon", WallShape::Polygon}};
+}
 vector<EnumName<WallModel>> names_of(WallModel) { return {{"crowe", WallModel::Crowe}, {"report", WallModel::Report}}; }
 vector<EnumName<Shape>> names_of(Shape) { return {{"sphere", Shape::Sphere}, {"disk", Shape::Disk}}; }
 vector<EnumName<Layout>> names_of(Layout) { return {{"grid", Layout::Grid}, {"random", Layout::Random}}; }
@@ -73,6 +81,8 @@ const std::vector<EnumName<E>>& enum_names() {
 
 // the scene's enums: the only ones enum_names knows
 template const std::vector<EnumName<Boundary>>& enum_names<Boundary>();
+template const std::vector<EnumName<SideKind>>& enum_names<SideKind>();
+template const std::vector<EnumName<WallShape>>& enum_names<WallShape>();
 template const std::vector<EnumName<WallModel>>& enum_names<WallModel>();
 template const std::vector<EnumName<Shape>>& enum_names<Shape>();
 template const std::vector<EnumName<Layout>>& enum_names<Layout>();

@@ -53,6 +53,14 @@ struct SideParams {
     double frequency = 0.0;                  // Hz
 };
 
+// The kind every side takes from box.boundary unless its own kind is given:
+// walls -> wall; periodic -> periodic; lees-edwards -> periodic on all four
+// sides, left/right plain and floor/ceiling the sheared images (the image
+// above is displaced by shear_rate * height * t along x).
+inline SideKind default_side_kind(Boundary boundary) {
+    return boundary == Boundary::Walls ? SideKind::Wall : SideKind::Periodic;
+}
+
 struct BoxParams {
     double width = 0.8;   // m
     double height = 0.8;  // m
@@ -61,6 +69,34 @@ struct BoxParams {
     double shear_rate = 0.0;  // 1/s, lees-edwards: the image above moves at +shear_rate * height
     // The four sides, in BoxSide order (left, right, floor, ceiling).
     SideParams left, right, floor, ceiling;
+
+    static constexpr int kSides = 4;
+    // Side by BoxSide index (0 left, 1 right, 2 floor, 3 ceiling), its key name
+    // ("left", ...) and the index of the side across the box.
+    SideParams& side(int index) { return this->*side_members()[index]; }
+    const SideParams& side(int index) const { return this->*side_members()[index]; }
+    static const char* side_name(int index) {
+        static const char* const names[kSides] = {"left", "right", "floor", "ceiling"};
+        return names[index];
+    }
+    static int opposite_side(int index) { return index ^ 1; }
+    // Sets the boundary and, as a scene file does, every side's kind from it
+    // (code that builds a Scene should use this rather than boundary alone).
+    void set_boundary(Boundary b) {
+        boundary = b;
+        for (int i = 0; i < kSides; ++i) side(i).kind = default_side_kind(b);
+    }
+    // An axis (0 x, 1 y) whose two sides are periodic.
+    bool periodic_axis(int axis) const {
+        return side(2 * axis).kind == SideKind::Periodic && side(2 * axis + 1).kind == SideKind::Periodic;
+    }
+
+private:
+    static SideParams BoxParams::* const* side_members() {
+        static SideParams BoxParams::* const members[kSides] = {&BoxParams::left, &BoxParams::right,
+                                                                &BoxParams::floor, &BoxParams::ceiling};
+        return members;
+    }
 };
 
 // One [[wall]] obstacle (physics.md 10.1, 10.2): a segment, an open chain or a
@@ -215,6 +251,11 @@ struct Scene {
     // The threshold below which normal impacts are perfectly inelastic.
     double resolved_rest_velocity() const;
     bool has_fluid() const { return fluid.density > 0.0; }
+    // e_w and f_w of a side or an obstacle: its own, else collision.wall_*.
+    double restitution_of(const SideParams& side) const { return side.restitution.value_or(collision.wall_restitution); }
+    double friction_of(const SideParams& side) const { return side.friction.value_or(collision.wall_friction); }
+    double restitution_of(const WallParams& wall) const { return wall.restitution.value_or(collision.wall_restitution); }
+    double friction_of(const WallParams& wall) const { return wall.friction.value_or(collision.wall_friction); }
 };
 
 // A fluid of physics.md 6.1 (about 20 C, 1 atm).

@@ -44,7 +44,7 @@ std::string leaf_of(const std::string& key) {
 }
 
 std::string section_of(const std::string& key) {
-    const auto dot = key.find('.');
+    const auto dot = key.rfind('.');
     return dot == std::string::npos ? std::string() : key.substr(0, dot);
 }
 
@@ -78,6 +78,16 @@ std::string show(const Value& v) {
         std::string operator()(const std::string& x) const { return quoted_string(x); }
         std::string operator()(const Vec2& x) const {
             return "[" + format_number(x.x()) + ", " + format_number(x.y()) + "]";
+        }
+        std::string operator()(const std::vector<Vec2>& points) const {
+            std::vector<std::string> items;
+            for (const auto& p : points) items.push_back((*this)(p));
+            return "[" + join(items, ", ") + "]";
+        }
+        std::string operator()(const Region4& numbers) const {
+            std::vector<std::string> items;
+            for (const double x : numbers) items.push_back(format_number(x));
+            return "[" + join(items, ", ") + "]";
         }
     } visitor;
     return std::visit(visitor, v);
@@ -121,7 +131,7 @@ std::vector<std::string> names_of(const Table& table) {
 
 // A key whose value is stored as it is read: a float, boolean, string or vector.
 template <class T, class Ref>
-KeySpec stored_key(const char* key, Kind kind, Ref ref, const char* unit, Range range, const char* meaning) {
+KeySpec stored_key(const std::string& key, Kind kind, Ref ref, const char* unit, Range range, const char* meaning) {
     KeySpec k{key, kind, unit, meaning, range, {}, {}, {}};
     k.get = [ref](const Scene& s) { return Value(ref(s)); };
     k.set = [ref](Scene& s, const Value& v) {
@@ -132,7 +142,7 @@ KeySpec stored_key(const char* key, Kind kind, Ref ref, const char* unit, Range 
 }
 
 template <class Ref>
-KeySpec real_key(const char* key, Ref ref, const char* unit, Range range, const char* meaning) {
+KeySpec real_key(const std::string& key, Ref ref, const char* unit, Range range, const char* meaning) {
     return stored_key<double>(key, Kind::Float, ref, unit, range, meaning);
 }
 template <class Ref>
@@ -164,7 +174,7 @@ KeySpec integer_key(const char* key, Ref ref, Range range, const char* meaning) 
 }
 
 template <class E, class Ref>
-KeySpec enum_key(const char* key, Ref ref, const char* meaning) {
+KeySpec enum_key(const std::string& key, Ref ref, const char* meaning) {
     KeySpec k{key, Kind::Choice, "", meaning, {}, {}, {}, {}};
     k.choices = [] { return names_of(enum_names<E>()); };
     k.get = [ref](const Scene& s) { return Value(std::string(to_string(ref(s)))); };
@@ -175,6 +185,51 @@ KeySpec enum_key(const char* key, Ref ref, const char* meaning) {
         return true;
     };
     return k;
+}
+
+// A key whose value may be left unset (std::optional): it reads as the
+// fallback (another key's value), and is written resolved.
+template <class Ref, class Fallback>
+KeySpec optional_key(const std::string& key, Ref ref, Fallback fallback, const char* unit, Range range,
+                     const char* default_text, const char* meaning) {
+    KeySpec k{key, Kind::Float, unit, meaning, range, {}, {}, {}, default_text};
+    k.get = [ref, fallback](const Scene& s) { return Value(ref(s).value_or(fallback(s))); };
+    k.set = [ref](Scene& s, const Value& v) {
+        ref(s) = std::get<double>(v);
+        return true;
+    };
+    return k;
+}
+
+// The keys of one side of the box, [box.left] ... [box.ceiling].
+std::vector<KeySpec> side_keys(int index) {
+    const std::string prefix = std::string("box.") + BoxParams::side_name(index) + ".";
+    auto side = [index](auto& scene) -> auto& { return scene.box.side(index); };
+    std::vector<KeySpec> keys;
+    KeySpec kind = enum_key<SideKind>(prefix + "kind", [side](auto& s) -> auto& { return side(s).kind; },
+                                      "wall: particles bounce off it; open: a particle whose centre crosses it "
+                                      "leaves (counted); periodic: it leaves and comes back through the opposite "
+                                      "side (which must be periodic too)");
+    kind.default_text = "from box.boundary";
+    keys.push_back(kind);
+    keys.push_back(optional_key(prefix + "restitution", [side](auto& s) -> auto& { return side(s).restitution; },
+                                [](const Scene& s) { return s.collision.wall_restitution; }, "",
+                                between("e_w", 0, 1), "collision.wall_restitution",
+                                "coefficient of restitution of this side"));
+    keys.push_back(optional_key(prefix + "friction", [side](auto& s) -> auto& { return side(s).friction; },
+                                [](const Scene& s) { return s.collision.wall_friction; }, "", at_least("f_w", 0),
+                                "collision.wall_friction", "coefficient of friction of this side"));
+    keys.push_back(real_key(prefix + "surface_speed", [side](auto& s) -> auto& { return side(s).surface_speed; },
+                            "m/s", any("surface_speed"),
+                            "tangential speed of the surface along the side's t0 (physics.md 3.1): a belt, a "
+                            "shear plate; the side stays in place"));
+    keys.push_back(real_key(prefix + "amplitude", [side](auto& s) -> auto& { return side(s).amplitude; }, "m",
+                            at_least("amplitude", 0),
+                            "sinusoidal motion along the side's normal, displacement into the box amplitude "
+                            "sin(2 pi frequency t): a vibrated floor"));
+    keys.push_back(real_key(prefix + "frequency", [side](auto& s) -> auto& { return side(s).frequency; }, "Hz",
+                            at_least("frequency", 0), "frequency of that motion"));
+    return keys;
 }
 
 // A reference to a Scene member, usable on const and non-const scenes.
@@ -204,11 +259,15 @@ const std::vector<KeySpec>& key_table() {
         real_key("box.width", PB_MEMBER(box.width), "m", above("width", 0), "box width (x from 0 to width)"),
         real_key("box.height", PB_MEMBER(box.height), "m", above("height", 0), "box height (y from 0 to height, y up)"),
         enum_key<Boundary>("box.boundary", PB_MEMBER(box.boundary),
-                           "walls: particles bounce off the four walls; periodic: they leave on one side and "
-                           "come back on the other"),
+                           "the default kind of every side: walls: particles bounce off the four walls; "
+                           "periodic: they leave on one side and come back on the other; lees-edwards: "
+                           "periodic, and the image above is displaced along x by shear_rate height t "
+                           "(simple shear; the floor and ceiling are the sheared images)"),
         enum_key<WallModel>("box.wall_model", PB_MEMBER(box.wall_model),
                             "crowe: the wall is a particle of infinite mass (physics.md 3.1); report: the "
                             "report's rule (physics.md 3.3)"),
+        real_key("box.shear_rate", PB_MEMBER(box.shear_rate), "1/s", any("shear_rate"),
+                 "lees-edwards only: the image above moves at +shear_rate height along x (0 otherwise)"),
 
         integer_key<int>("particles.count", PB_MEMBER(particles.count), between("count", 1, INT_MAX),
                          "number of generated particles (ignored when [[particle]] entries are given)"),
@@ -305,7 +364,18 @@ const std::vector<KeySpec>& key_table() {
         real_key("run.tau_threshold", PB_MEMBER(run.tau_threshold), "", {"tau_threshold", 0, 1, true, true},
                  "the Ubar level that defines the decay time tau"),
     };
-    return table;
+    // the sides go right after [box]'s own keys
+    static const std::vector<KeySpec> with_sides = [] {
+        std::vector<KeySpec> out;
+        for (const auto& k : table) {
+            out.push_back(k);
+            if (k.key == "box.shear_rate")
+                for (int i = 0; i < BoxParams::kSides; ++i)
+                    for (auto& side : side_keys(i)) out.push_back(side);
+        }
+        return out;
+    }();
+    return with_sides;
 }
 
 #undef PB_MEMBER
@@ -356,16 +426,184 @@ const ParticleKey* find_particle_key(const std::string& name) {
     return nullptr;
 }
 
-std::string accepted_text(const KeySpec& spec) {
-    switch (spec.kind) {
+namespace {
+
+// Entry keys: a field stored as it is read, an optional one read as its
+// fallback, an integer, a name of an enum.
+template <class T, class V, class Ref>
+EntryKey<T> entry_key(const char* name, Kind kind, Ref ref, const char* unit, Range range, const char* default_text,
+                      const char* meaning) {
+    EntryKey<T> k{name, kind, unit, range, default_text, meaning, {}, {}, {}, {}};
+    k.get = [ref](const Scene&, const T& e) { return Value(ref(e)); };
+    k.set = [ref](T& e, const Value& v) {
+        ref(e) = std::get<V>(v);
+        return true;
+    };
+    return k;
+}
+template <class T, class Ref>
+EntryKey<T> entry_real(const char* name, Ref ref, const char* unit, Range range, const char* default_text,
+                       const char* meaning) {
+    return entry_key<T, double>(name, Kind::Float, ref, unit, range, default_text, meaning);
+}
+template <class T, class Ref>
+EntryKey<T> entry_vector(const char* name, Ref ref, const char* unit, const char* default_text, const char* meaning) {
+    return entry_key<T, Vec2>(name, Kind::Vector, ref, unit, Range{}, default_text, meaning);
+}
+template <class T, class Ref>
+EntryKey<T> entry_string(const char* name, Ref ref, const char* default_text, const char* meaning) {
+    return entry_key<T, std::string>(name, Kind::String, ref, "", Range{}, default_text, meaning);
+}
+template <class T, class Ref, class Fallback>
+EntryKey<T> entry_optional(const char* name, Ref ref, Fallback fallback, Range range, const char* default_text,
+                           const char* meaning) {
+    EntryKey<T> k{name, Kind::Float, "", range, default_text, meaning, {}, {}, {}, {}};
+    k.get = [ref, fallback](const Scene& s, const T& e) { return Value(ref(e).value_or(fallback(s))); };
+    k.set = [ref](T& e, const Value& v) {
+        ref(e) = std::get<double>(v);
+        return true;
+    };
+    return k;
+}
+
+#define PB_FIELD(member) [](auto& entry) -> auto& { return entry.member; }
+
+// A segment's end point i (0: a, 1: b), stored as points[i].
+EntryKey<WallParams> wall_end(const char* name, std::size_t i, const char* meaning) {
+    EntryKey<WallParams> k{name, Kind::Vector, "m", Range{}, "[0.0, 0.0]", meaning, {}, {}, {}, {}};
+    k.get = [i](const Scene&, const WallParams& w) { return Value(i < w.points.size() ? w.points[i] : Vec2(0, 0)); };
+    k.set = [i](WallParams& w, const Value& v) {
+        if (w.points.size() < 2) w.points.resize(2, Vec2::Zero());
+        w.points[i] = std::get<Vec2>(v);
+        return true;
+    };
+    k.applies = [](const WallParams& w) { return w.kind == WallShape::Segment; };
+    return k;
+}
+
+}  // namespace
+
+const std::vector<EntryKey<WallParams>>& wall_keys() {
+    using W = WallParams;
+    static const std::vector<EntryKey<W>> keys = [] {
+        EntryKey<W> kind{"kind", Kind::Choice, "", Range{}, "\"segment\"",
+                         "segment: from a to b; polyline: an open chain through points; polygon: closed through "
+                         "points (last to first), particles stay outside",
+                         [] { return names_of(enum_names<WallShape>()); }, {}, {}, {}};
+        kind.get = [](const Scene&, const W& w) { return Value(std::string(to_string(w.kind))); };
+        kind.set = [](W& w, const Value& v) {
+            const auto e = enum_from_string<WallShape>(std::get<std::string>(v));
+            if (e) w.kind = *e;
+            return e.has_value();
+        };
+        EntryKey<W> points = entry_key<W, std::vector<Vec2>>(
+            "points", Kind::Points, PB_FIELD(points), "m", Range{}, "none",
+            "polyline and polygon: the vertices [[x, y], ...] (polyline at least 2, polygon at least 3, not "
+            "crossing itself)");
+        points.applies = [](const W& w) { return w.kind != WallShape::Segment; };
+        return std::vector<EntryKey<W>>{
+            kind,
+            wall_end("a", 0, "segment: first end point (give a and b; polylines and polygons take points)"),
+            wall_end("b", 1, "segment: second end point"),
+            points,
+            entry_real<W>("thickness", PB_FIELD(thickness), "m", at_least("thickness", 0), "0.0",
+                          "a capsule of this radius around the line (every point, thickness included, inside "
+                          "the box)"),
+            entry_optional<W>("restitution", PB_FIELD(restitution),
+                              [](const Scene& s) { return s.collision.wall_restitution; }, between("e_w", 0, 1),
+                              "collision.wall_restitution", "coefficient of restitution of this wall"),
+            entry_optional<W>("friction", PB_FIELD(friction), [](const Scene& s) { return s.collision.wall_friction; },
+                              at_least("f_w", 0), "collision.wall_friction", "coefficient of friction of this wall"),
+            entry_vector<W>("velocity", PB_FIELD(velocity), "m/s", "[0.0, 0.0]",
+                            "constant translation of the whole wall (a piston, a plough)"),
+            entry_real<W>("surface_speed", PB_FIELD(surface_speed), "m/s", any("surface_speed"), "0.0",
+                          "tangential speed of the surface along each segment, from its first point to its "
+                          "second (a conveyor); the wall stays in place"),
+            entry_vector<W>("amplitude", PB_FIELD(amplitude), "m", "[0.0, 0.0]",
+                            "sinusoidal displacement amplitude sin(2 pi frequency t) (its sign sets the direction)"),
+            entry_real<W>("frequency", PB_FIELD(frequency), "Hz", at_least("frequency", 0), "0.0",
+                          "frequency of that motion"),
+        };
+    }();
+    return keys;
+}
+
+const std::vector<EntryKey<OutletParams>>& outlet_keys() {
+    using O = OutletParams;
+    static const std::vector<EntryKey<O>> keys = {
+        entry_vector<O>("a", PB_FIELD(a), "m", "[0.0, 0.0]",
+                        "first end of the outlet segment (inside the box, e.g. on a side)"),
+        entry_vector<O>("b", PB_FIELD(b), "m", "[0.0, 0.0]",
+                        "second end; a particle whose centre crosses a -> b leaves (counted, its id not reused)"),
+        entry_string<O>("reinsert", PB_FIELD(reinsert), "\"\"",
+                        "name of an [[inlet]] where the particle re-enters (recirculation, constant N); \"\" = "
+                        "it leaves for good"),
+    };
+    return keys;
+}
+
+const std::vector<EntryKey<InletParams>>& inlet_keys() {
+    using I = InletParams;
+    EntryKey<I> region{"region", Kind::Region, "m", Range{}, "[0.0, 0.0, 0.0, 0.0]",
+                       "[x0, y0, x1, y1]: new particles appear in this rectangle (inside the box, x0 < x1, y0 < "
+                       "y1, room for one particle), never overlapping",
+                       {}, {}, {}, {}};
+    region.get = [](const Scene&, const I& in) {
+        return Value(Region4{in.region_lo.x(), in.region_lo.y(), in.region_hi.x(), in.region_hi.y()});
+    };
+    region.set = [](I& in, const Value& v) {
+        const auto& r = std::get<Region4>(v);
+        in.region_lo = Vec2(r[0], r[1]);
+        in.region_hi = Vec2(r[2], r[3]);
+        return true;
+    };
+    EntryKey<I> count{"count", Kind::Integer, "", at_least("count", 0), "0",
+                      "total number to insert (0 = no limit)", {}, {}, {}, {}};
+    count.get = [](const Scene&, const I& in) { return Value(static_cast<std::int64_t>(in.count)); };
+    count.set = [](I& in, const Value& v) {
+        const std::int64_t x = std::get<std::int64_t>(v);
+        if (x < std::numeric_limits<long>::min() || x > std::numeric_limits<long>::max()) return false;
+        in.count = static_cast<long>(x);
+        return true;
+    };
+    static const std::vector<EntryKey<I>> keys = {
+        entry_string<I>("name", PB_FIELD(name), "\"\"",
+                        "name an [[outlet]]'s reinsert refers to (names are unique)"),
+        region,
+        entry_real<I>("rate", PB_FIELD(rate), "1/s", at_least("rate", 0), "0.0",
+                      "particles inserted per second (0 = only re-inserted ones)"),
+        count,
+        entry_real<I>("t_start", PB_FIELD(t_start), "s", at_least("t_start", 0), "0.0", "insertion starts"),
+        entry_real<I>("t_stop", PB_FIELD(t_stop), "s", any("t_stop"), "1e300", "insertion stops (t_stop >= t_start)"),
+        entry_vector<I>("velocity", PB_FIELD(velocity), "m/s", "[0.0, 0.0]", "velocity of an inserted particle"),
+        entry_string<I>("group", PB_FIELD(group), "\"\"",
+                        "whose sizes and material: \"\" = [particles] (named groups come with a later issue)"),
+    };
+    return keys;
+}
+
+#undef PB_FIELD
+
+std::string entry_name(const char* array, std::size_t i) {
+    return std::string("[[") + array + "]] #" + std::to_string(i + 1);
+}
+
+std::string accepted_text(Kind kind, const Range& range, const std::vector<std::string>& choices) {
+    switch (kind) {
         case Kind::Float:
-        case Kind::Integer: return spec.range.describe();
+        case Kind::Integer: return range.describe();
         case Kind::Boolean: return "true | false";
         case Kind::String: return "any string";
-        case Kind::Choice: return join(spec.choices(), " | ");
+        case Kind::Choice: return join(choices, " | ");
         case Kind::Vector: return "[x, y], finite";
+        case Kind::Points: return "[[x, y], ...], finite";
+        case Kind::Region: return "[x0, y0, x1, y1], finite";
     }
     return "";
+}
+
+std::string accepted_text(const KeySpec& spec) {
+    return accepted_text(spec.kind, spec.range, spec.kind == Kind::Choice ? spec.choices() : std::vector<std::string>{});
 }
 
 
@@ -395,6 +633,18 @@ std::string Origins::at_any(std::initializer_list<const char*> keys) const {
     for (const char* k : keys)
         if (const auto it = where.find(k); it != where.end()) return it->second;
     return source;
+}
+
+std::string Origins::entry_at(const std::string& array, std::size_t i, const std::string& key,
+                              bool box_first) const {
+    if (box_first)
+        for (const char* k : {"box.width", "box.height"})
+            if (const std::string o = override_of(k); !o.empty()) return o;
+    if (!key.empty())
+        if (const auto it = where.find(entry_key(array, i, key)); it != where.end()) return it->second;
+    const auto it = entry_where.find(array);
+    if (it != entry_where.end() && i < it->second.size()) return it->second[i];
+    return at(array);
 }
 
 int Origins::level_of(const std::string& key) const {

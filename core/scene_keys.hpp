@@ -26,7 +26,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // ---- text helpers -----------------------------------------------------------------
 
 std::string join(const std::vector<std::string>& items, const char* sep);
-// "box.width" -> "width"; "box.width" -> "box" (section_of; "" for a top-level key)
+// "box.floor.kind" -> "kind"; section_of: "box.floor" (the table the key is
+// written in; "" for a top-level key)
 std::string leaf_of(const std::string& key);
 std::string section_of(const std::string& key);
 // The candidate nearest to `name`, if it is near enough to be a typo; "" if none.
@@ -36,8 +37,10 @@ std::string nearest(const std::string& name, const std::vector<std::string>& can
 
 // ---- values -------------------------------------------------------------------------
 
-enum class Kind { Float, Integer, Boolean, String, Choice, Vector };
-using Value = std::variant<double, std::int64_t, bool, std::string, Vec2>;
+// Points: an array of [x, y] (polyline vertices); Region: [x0, y0, x1, y1].
+enum class Kind { Float, Integer, Boolean, String, Choice, Vector, Points, Region };
+using Region4 = std::vector<double>;  // always 4 numbers
+using Value = std::variant<double, std::int64_t, bool, std::string, Vec2, std::vector<Vec2>, Region4>;
 
 // A value as messages show it: shortest numbers, quoted strings.
 std::string show(const Value& v);
@@ -66,10 +69,12 @@ struct KeySpec {
     std::function<std::vector<std::string>()> choices;  // Choice
     std::function<Value(const Scene&)> get;
     std::function<bool(Scene&, const Value&)> set;       // false: not accepted
+    const char* default_text = nullptr;  // the README's default when it is not a value (e.g. another key)
 };
 
-// Every key of a scene file except [[particle]]'s, in the order of the
-// writers and the README. Sections ([box], ...) are the keys' first parts.
+// Every key of a scene file except those of the arrays of tables ([[particle]],
+// [[wall]], ...), in the order of the writers and the README. Sections ([box],
+// [box.floor], ...) are the keys without their last part.
 const std::vector<KeySpec>& key_table();
 const KeySpec* find_key(const std::string& key);
 // The tables, in order ("" for the top level).
@@ -90,6 +95,28 @@ struct ParticleKey {
 const std::vector<ParticleKey>& particle_keys();
 const ParticleKey* find_particle_key(const std::string& name);
 
+// Keys of one entry of [[wall]], [[outlet]] or [[inlet]] (T: WallParams, ...).
+template <class T>
+struct EntryKey {
+    const char* name;
+    Kind kind;
+    const char* unit;
+    Range range;                // Float, Integer
+    const char* default_text;   // as the README says it
+    const char* meaning;
+    std::function<std::vector<std::string>()> choices;  // Choice
+    std::function<Value(const Scene&, const T&)> get;   // resolved (e.g. restitution from collision)
+    std::function<bool(T&, const Value&)> set;          // false: not accepted
+    std::function<bool(const T&)> applies;              // empty: always; else the writers skip it
+};
+const std::vector<EntryKey<WallParams>>& wall_keys();
+const std::vector<EntryKey<OutletParams>>& outlet_keys();
+const std::vector<EntryKey<InletParams>>& inlet_keys();
+// "[[wall]] #2", for messages (i from 0)
+std::string entry_name(const char* array, std::size_t i);
+// The accepted text of a kind and range (the README and messages).
+std::string accepted_text(Kind kind, const Range& range, const std::vector<std::string>& choices);
+
 // ---- where values came from, for messages -------------------------------------------
 
 struct Origins {
@@ -98,6 +125,16 @@ struct Origins {
     std::map<std::string, std::string> where;       // key -> "file:12" or "--set key=value", once read
     std::map<std::string, int> level;               // key -> 1 file, 2 --set (for fluid.preset precedence)
     std::vector<std::string> particle_where;        // per [[particle]] entry
+    std::map<std::string, std::vector<std::string>> entry_where;  // "wall" -> where each entry is
+
+    // Where entry i of an array ("wall") or one of its keys was given; with
+    // box_first, a --set of the box size beats it (the likely culprit of a
+    // check against the box).
+    std::string entry_at(const std::string& array, std::size_t i, const std::string& key = "",
+                         bool box_first = false) const;
+    static std::string entry_key(const std::string& array, std::size_t i, const std::string& key) {
+        return array + "#" + std::to_string(i + 1) + "." + key;
+    }
 
     // The --set that gave `key` or a table containing it; empty if none.
     std::string override_of(const std::string& key) const;

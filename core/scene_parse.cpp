@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -54,14 +55,28 @@ std::optional<double> number_of(const toml::node& node) {
     return std::nullopt;
 }
 
-// Reads one value of `spec` from the TOML node (type checks only; ranges
-// are checked by validate).
-Value read_value(const KeySpec& spec, const toml::node& node, const std::string& where) {
+// An array of numbers as doubles; empty if any element is not a number.
+std::optional<std::vector<double>> numbers_of(const toml::array& a) {
+    std::vector<double> out;
+    for (const auto& element : a) {
+        const auto x = number_of(element);
+        if (!x) return std::nullopt;
+        out.push_back(*x);
+    }
+    return out;
+}
+
+std::string elements(std::size_t n) { return std::to_string(n) + (n == 1 ? " element" : " elements"); }
+
+// Reads one value of a key (`key` as messages name it) from the TOML node
+// (type checks only; ranges are checked by validate).
+Value read_value(const std::string& key, Kind kind, const std::string& accepted, const toml::node& node,
+                 const std::string& where) {
     const std::string got = describe_node(node);
-    switch (spec.kind) {
+    switch (kind) {
         case Kind::Float:
             if (const auto x = number_of(node)) return *x;
-            fail(where, spec.key + " must be a number, got " + got);
+            fail(where, key + " must be a number, got " + got);
         case Kind::Integer:
             if (node.is_integer()) return *node.value<std::int64_t>();
             if (node.is_floating_point()) {
@@ -70,16 +85,16 @@ Value read_value(const KeySpec& spec, const toml::node& node, const std::string&
                 if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 9.0e18)
                     return static_cast<std::int64_t>(x);
             }
-            fail(where, spec.key + " must be an integer, got " + got);
+            fail(where, key + " must be an integer, got " + got);
         case Kind::Boolean:
             if (node.is_boolean()) return *node.value<bool>();
-            fail(where, spec.key + " must be true or false, got " + got);
+            fail(where, key + " must be true or false, got " + got);
         case Kind::String:
             if (node.is_string()) return std::string(*node.value<std::string_view>());
-            fail(where, spec.key + " must be a string, got " + got);
+            fail(where, key + " must be a string, got " + got);
         case Kind::Choice:
             if (node.is_string()) return std::string(*node.value<std::string_view>());
-            fail(where, spec.key + " must be a string, got " + got + ": accepted " + accepted_text(spec));
+            fail(where, key + " must be a string, got " + got + ": accepted " + accepted);
         case Kind::Vector: {
             const toml::array* a = node.as_array();
             if (a && a->size() == 2) {
@@ -87,20 +102,57 @@ Value read_value(const KeySpec& spec, const toml::node& node, const std::string&
                 if (x && y) return Vec2(*x, *y);
             }
             if (a)
-                fail(where, spec.key + " must be an array of 2 numbers [x, y], got an array of " +
-                                std::to_string(a->size()) + (a->size() == 1 ? " element" : " elements") +
+                fail(where, key + " must be an array of 2 numbers [x, y], got an array of " + elements(a->size()) +
                                 (a->size() == 2 ? " that are not both numbers" : ""));
-            fail(where, spec.key + " must be an array of 2 numbers [x, y], got " + got);
+            fail(where, key + " must be an array of 2 numbers [x, y], got " + got);
+        }
+        case Kind::Points: {
+            const toml::array* a = node.as_array();
+            if (!a) fail(where, key + " must be an array of points [[x, y], ...], got " + got);
+            std::vector<Vec2> points;
+            for (std::size_t i = 0; i < a->size(); ++i) {
+                const toml::array* p = a->get(i)->as_array();
+                const auto xy = p ? numbers_of(*p) : std::nullopt;
+                if (!xy || xy->size() != 2)
+                    fail(where, key + " must be an array of points [[x, y], ...]: point " + std::to_string(i + 1) +
+                                    " is " + (p ? "an array of " + elements(p->size()) +
+                                                      (xy ? "" : " that are not all numbers")
+                                                : describe_node(*a->get(i))));
+                points.emplace_back((*xy)[0], (*xy)[1]);
+            }
+            return points;
+        }
+        case Kind::Region: {
+            const toml::array* a = node.as_array();
+            const auto numbers = a ? numbers_of(*a) : std::nullopt;
+            if (numbers && numbers->size() == 4) return *numbers;
+            if (a)
+                fail(where, key + " must be an array of 4 numbers [x0, y0, x1, y1], got an array of " +
+                                elements(a->size()) + (numbers ? "" : " that are not all numbers"));
+            fail(where, key + " must be an array of 4 numbers [x0, y0, x1, y1], got " + got);
         }
     }
-    fail(where, spec.key + ": unsupported kind");
+    fail(where, key + ": unsupported kind");
+}
+
+Value read_value(const KeySpec& spec, const toml::node& node, const std::string& where) {
+    return read_value(spec.key, spec.kind, accepted_text(spec), node, where);
 }
 
 std::string keys_of_section(const std::string& section) {
     std::vector<std::string> names;
     for (const auto& k : key_table())
         if (section_of(k.key) == section) names.push_back(leaf_of(k.key));
-    return join(names, ", ");
+    std::vector<std::string> tables;  // [box.floor], ...
+    for (const auto& s : sections())
+        if (!section.empty() && section_of(s) == section) tables.push_back("[" + s + "]");
+    return join(names, ", ") + (tables.empty() ? "" : ", and the tables " + join(tables, ", "));
+}
+
+// The arrays of tables, as [[name]].
+const std::vector<std::string>& array_names() {
+    static const std::vector<std::string> names = {"particle", "wall", "outlet", "inlet"};
+    return names;
 }
 
 std::vector<std::string> all_key_names() {
@@ -113,7 +165,7 @@ std::vector<std::string> table_names() {
     std::vector<std::string> names;
     for (const auto& s : sections())
         if (!s.empty()) names.push_back(s);
-    names.push_back("particle");
+    for (const auto& a : array_names()) names.push_back(a);
     return names;
 }
 
@@ -121,12 +173,15 @@ std::vector<std::string> table_names() {
     const std::string what = std::string(is_table ? "unknown table '" : "unknown key '") + key + "'";
     const std::string section = section_of(key);
     // a table is most likely a misspelt table, a key a misspelt key
-    std::vector<std::string> candidates = is_table && section.empty() ? table_names() : all_key_names();
+    std::vector<std::string> candidates = is_table ? table_names() : all_key_names();
     const std::string guess = nearest(key, candidates);
     if (!guess.empty()) fail(where, what + " (did you mean '" + guess + "'?)");
     if (is_section(section)) fail(where, what + ": accepted keys in [" + section + "]: " + keys_of_section(section));
-    fail(where, what + ": accepted top-level keys: " + keys_of_section("") + ", and the tables [" +
-                    join(table_names(), "], [") + "]");
+    std::vector<std::string> top;
+    for (const auto& s : sections())
+        if (!s.empty() && section_of(s).empty()) top.push_back("[" + s + "]");
+    for (const auto& a : array_names()) top.push_back("[[" + a + "]]");
+    fail(where, what + ": accepted top-level keys: " + keys_of_section("") + ", and the tables " + join(top, ", "));
 }
 
 // Applies one key's value; checks the type and, for names and integers, that
@@ -188,6 +243,76 @@ std::vector<ParticleEntry> read_particles(const toml::node& node, Origins& origi
         out.push_back(e);
     }
     return out;
+}
+
+// One array of tables ([[wall]], [[outlet]], [[inlet]]) read through its
+// entry keys; `given` gets the names each entry gave.
+template <class T>
+std::vector<T> read_entries(const toml::node& node, const char* array, const std::vector<EntryKey<T>>& keys,
+                            Origins& origins, std::vector<std::vector<std::string>>& given) {
+    auto where_of = [&](const toml::node& n) { return where_of_node(origins, array, n); };
+    const toml::array* entries = node.as_array();
+    if (!entries || !entries->is_array_of_tables())
+        fail(where_of(node), std::string("'") + array + "' must be an array of tables ([[" + array +
+                                 "]] entries), got " +
+                                 (entries ? std::string("an array of other values") : describe_node(node)));
+    std::vector<std::string> names;
+    for (const auto& k : keys) names.emplace_back(k.name);
+    std::vector<T> out;
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+        const toml::table& table = *entries->get(i)->as_table();
+        const std::string entry = entry_name(array, i);
+        T e;
+        given.emplace_back();
+        for (auto&& [k, value] : table) {
+            const std::string name(k.str());
+            const std::string where = where_of(value);
+            const auto spec = std::find_if(keys.begin(), keys.end(), [&](const auto& c) { return name == c.name; });
+            if (spec == keys.end()) {
+                const std::string guess = nearest(name, names);
+                fail(where, "unknown key '" + name + "' in " + entry +
+                                (guess.empty() ? ": accepted " + join(names, ", ") : " (did you mean '" + guess + "'?)"));
+            }
+            const std::vector<std::string> choices = spec->choices ? spec->choices() : std::vector<std::string>{};
+            const std::string what = entry + " " + name;
+            const Value v = read_value(what, spec->kind, accepted_text(spec->kind, spec->range, choices), value, where);
+            if (spec->kind == Kind::Integer && !spec->range.contains(static_cast<double>(std::get<std::int64_t>(v))))
+                fail(where, what + " = " + show(v) + " is out of range: accepted " + spec->range.describe());
+            if (!spec->set(e, v))
+                fail(where, what + " = " + show(v) + " is not accepted: accepted " +
+                                accepted_text(spec->kind, spec->range, choices));
+            origins.where[Origins::entry_key(array, i, name)] = where;
+            given.back().push_back(name);
+        }
+        origins.entry_where[array].push_back(where_of(*entries->get(i)));
+        out.push_back(std::move(e));
+    }
+    return out;
+}
+
+// A segment takes a and b, a polyline or polygon points: not the other.
+void check_wall_keys_given(const std::vector<WallParams>& walls, const std::vector<std::vector<std::string>>& given,
+                           const Origins& origins) {
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+        const auto& g = given[i];
+        auto has = [&](const char* k) { return std::find(g.begin(), g.end(), k) != g.end(); };
+        const std::string entry = entry_name("wall", i);
+        const std::string where = origins.entry_at("wall", i);
+        if (walls[i].kind == WallShape::Segment) {
+            if (has("points"))
+                fail(origins.entry_at("wall", i, "points"),
+                     entry + " is a segment and takes a and b, not points: accepted kind = \"polyline\" or "
+                             "\"polygon\" for points");
+            if (!has("a") || !has("b"))
+                fail(where, entry + " is a segment and needs both a and b (end points [x, y], m)");
+        } else {
+            for (const char* k : {"a", "b"})
+                if (has(k))
+                    fail(origins.entry_at("wall", i, k),
+                         entry + " is a " + to_string(walls[i].kind) + " and takes points, not " + k +
+                             ": accepted points = [[x, y], ...] (or kind = \"segment\")");
+        }
+    }
 }
 
 // ---- --set overrides ----
@@ -294,23 +419,51 @@ Scene parse_impl(const std::string& text, const std::string& source, const std::
         const std::string where = where_of_node(origins, key, node);
         origins.level[key] = origins.override_of(key).empty() ? 1 : 2;
         const KeySpec* spec = find_key(key);
-        if (!spec) unknown_key(key, node.is_table(), where);
+        if (!spec) unknown_key(key, node.is_table() || node.is_array_of_tables(), where);
         apply(*spec, node, where, scene);
         origins.where[key] = where;
     };
 
+    // a table and the tables inside it ([box] and [box.floor])
+    std::function<void(const std::string&, const toml::node&)> read_table = [&](const std::string& name,
+                                                                                 const toml::node& node) {
+        const toml::table* table = node.as_table();
+        if (!table)
+            fail(where_of_node(origins, name, node),
+                 "'" + name + "' must be a table ([" + name + "]), got " + describe_node(node));
+        for (auto&& [k2, node2] : *table) {
+            const std::string key = name + "." + std::string(k2.str());
+            if (is_section(key) && !find_key(key))
+                read_table(key, node2);
+            else
+                take(key, node2);
+        }
+    };
+    std::vector<std::vector<std::string>> walls_given, unused_given;
     for (auto&& [k, node] : root) {
         const std::string name(k.str());
-        const std::string where = where_of_node(origins, name, node);
         if (name == "particle") {
             entries = read_particles(node, origins);
+        } else if (name == "wall") {
+            scene.walls = read_entries(node, "wall", wall_keys(), origins, walls_given);
+            check_wall_keys_given(scene.walls, walls_given, origins);
+        } else if (name == "outlet") {
+            scene.outlets = read_entries(node, "outlet", outlet_keys(), origins, unused_given);
+        } else if (name == "inlet") {
+            scene.inlets = read_entries(node, "inlet", inlet_keys(), origins, unused_given);
         } else if (is_section(name)) {
-            const toml::table* table = node.as_table();
-            if (!table) fail(where, "'" + name + "' must be a table ([" + name + "]), got " + describe_node(node));
-            for (auto&& [k2, node2] : *table) take(name + "." + std::string(k2.str()), node2);
+            read_table(name, node);
         } else {
             take(name, node);
         }
+    }
+
+    // box.boundary gives each side its kind unless the side's kind is given at
+    // its level or a later one (as fluid.preset does below)
+    for (int i = 0; i < BoxParams::kSides; ++i) {
+        const int level = origins.level_of(std::string("box.") + BoxParams::side_name(i) + ".kind");
+        if (level == 0 || level < origins.level_of("box.boundary"))
+            scene.box.side(i).kind = default_side_kind(scene.box.boundary);
     }
 
     // a preset fills density and viscosity not given at its level or later

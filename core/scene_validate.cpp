@@ -24,7 +24,15 @@ std::string box_text(const BoxParams& box) {
 
 // Every key on its own: finite, in its range, a known name.
 void check_each_key(const Scene& s, const Origins& o) {
-    for (const auto& spec : key_table()) {
+    // keys that default to another key's value (box.floor.restitution) come
+    // second, so an out-of-range collision.wall_restitution is named as itself
+    std::vector<const KeySpec*> order;
+    for (const auto& spec : key_table())
+        if (!spec.default_text) order.push_back(&spec);
+    for (const auto& spec : key_table())
+        if (spec.default_text) order.push_back(&spec);
+    for (const KeySpec* spec_of : order) {
+        const KeySpec& spec = *spec_of;
         const Value v = spec.get(s);
         const std::string where = o.at(spec.key);
         switch (spec.kind) {
@@ -54,8 +62,259 @@ void check_each_key(const Scene& s, const Origins& o) {
                 break;
             }
             case Kind::Boolean:
-            case Kind::String: break;
+            case Kind::String:
+            case Kind::Points:
+            case Kind::Region: break;
         }
+    }
+}
+
+// Every key of every [[wall]], [[outlet]], [[inlet]] entry on its own.
+template <class T>
+void check_entry_keys(const Scene& s, const Origins& o, const char* array, const std::vector<T>& entries,
+                      const std::vector<EntryKey<T>>& keys) {
+    auto finite = [](const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); };
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        for (const auto& spec : keys) {
+            if (spec.applies && !spec.applies(entries[i])) continue;
+            const Value v = spec.get(s, entries[i]);
+            const std::string where = o.entry_at(array, i, spec.name);
+            const std::string what = entry_name(array, i) + " " + spec.name + " = " + show(v);
+            const std::vector<std::string> choices = spec.choices ? spec.choices() : std::vector<std::string>{};
+            const std::string accepted = accepted_text(spec.kind, spec.range, choices);
+            bool ok = true;
+            switch (spec.kind) {
+                case Kind::Float: {
+                    const double x = std::get<double>(v);
+                    if (!std::isfinite(x)) fail(where, what + " is not a finite number: accepted " + accepted);
+                    ok = spec.range.contains(x);
+                    break;
+                }
+                case Kind::Integer: ok = spec.range.contains(static_cast<double>(std::get<std::int64_t>(v))); break;
+                case Kind::Choice:
+                    ok = std::find(choices.begin(), choices.end(), std::get<std::string>(v)) != choices.end();
+                    break;
+                case Kind::Vector: ok = finite(std::get<Vec2>(v)); break;
+                case Kind::Points:
+                    for (const auto& p : std::get<std::vector<Vec2>>(v)) ok = ok && finite(p);
+                    break;
+                case Kind::Region:
+                    for (const double x : std::get<Region4>(v)) ok = ok && std::isfinite(x);
+                    break;
+                case Kind::Boolean:
+                case Kind::String: break;
+            }
+            if (!ok) fail(where, what + (spec.kind == Kind::Float || spec.kind == Kind::Integer ? " is out of range"
+                                                                                                : " is not accepted") +
+                                     ": accepted " + accepted);
+        }
+    }
+}
+
+// ---- boundaries (physics.md 10) ----
+
+const char* const kStaticOnly =
+    "the event-driven stepper predicts only static walls exactly; use a time-stepped integrator";
+
+bool side_moves(const SideParams& side) { return side.surface_speed != 0.0 || side.amplitude != 0.0; }
+bool wall_moves(const WallParams& w) {
+    return w.velocity != Vec2::Zero() || w.surface_speed != 0.0 || w.amplitude != Vec2::Zero();
+}
+
+std::string side_key(int i, const char* leaf) { return std::string("box.") + BoxParams::side_name(i) + "." + leaf; }
+
+// The sides: periodic in pairs, Lees-Edwards consistent, static under event-driven stepping.
+void check_sides(const Scene& s, const Origins& o) {
+    const auto& box = s.box;
+    const bool event_driven = s.integrator.method == Integrator::EventDriven;
+    const bool lees_edwards = box.boundary == Boundary::LeesEdwards;
+    if (box.shear_rate != 0.0 && !lees_edwards)
+        fail(o.at_any({"box.shear_rate", "box.boundary"}),
+             "box.shear_rate = " + format_number(box.shear_rate) + " needs box.boundary = \"lees-edwards\" (it is \"" +
+                 to_string(box.boundary) + "\"): accepted shear_rate = 0, or boundary = \"lees-edwards\"");
+    if (lees_edwards && event_driven)
+        fail(o.at_any({"box.boundary", "integrator.method"}),
+             "box.boundary = \"lees-edwards\" cannot be stepped event-driven (the sheared images move): accepted "
+             "integrator.method = euler | symplectic-euler | velocity-verlet");
+    for (int i = 0; i < BoxParams::kSides; ++i) {
+        const SideParams& side = box.side(i);
+        const std::string kind = side_key(i, "kind");
+        if (lees_edwards && side.kind != SideKind::Periodic)
+            fail(o.at_any({kind.c_str(), "box.boundary"}),
+                 kind + " = \"" + to_string(side.kind) + "\" with box.boundary = \"lees-edwards\": the four sides "
+                 "are periodic (the floor and ceiling are the sheared images): accepted periodic, or boundary = "
+                 "\"walls\" with a moving side (surface_speed) for a wall-driven shear");
+        const int other = BoxParams::opposite_side(i);
+        if (side.kind == SideKind::Periodic && box.side(other).kind != SideKind::Periodic) {
+            const std::string other_kind = side_key(other, "kind");
+            fail(o.at_any({kind.c_str(), other_kind.c_str(), "box.boundary"}),
+                 kind + " = \"periodic\" but " + other_kind + " = \"" + to_string(box.side(other).kind) +
+                     "\": accepted periodic on both " + BoxParams::side_name(i) + " and " +
+                     BoxParams::side_name(other) + ", or on neither");
+        }
+        if (event_driven && side_moves(side)) {
+            const std::string key = side_key(i, side.surface_speed != 0.0 ? "surface_speed" : "amplitude");
+            fail(o.at_any({key.c_str(), "integrator.method"}),
+                 key + " = " + format_number(side.surface_speed != 0.0 ? side.surface_speed : side.amplitude) +
+                     " moves the " + BoxParams::side_name(i) + " but integrator.method = \"event-driven\": " +
+                     kStaticOnly);
+        }
+    }
+}
+
+std::string point_text(const Vec2& p) { return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]"; }
+
+// Orientation of c against the line a -> b: > 0 left, < 0 right, 0 on it.
+double orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
+    return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+// Segments p-q and r-t cross at a point inside both (not at an end, not collinear).
+bool cross_properly(const Vec2& p, const Vec2& q, const Vec2& r, const Vec2& t) {
+    const double o1 = orientation(p, q, r), o2 = orientation(p, q, t);
+    const double o3 = orientation(r, t, p), o4 = orientation(r, t, q);
+    return ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0));
+}
+
+// Obstacles: enough points, no zero lengths, simple polygons, inside the box
+// with their thickness, static under event-driven stepping.
+void check_walls(const Scene& s, const Origins& o) {
+    const auto& box = s.box;
+    for (std::size_t i = 0; i < s.walls.size(); ++i) {
+        const WallParams& w = s.walls[i];
+        const std::string entry = entry_name("wall", i);
+        const auto& p = w.points;
+        const std::size_t n = p.size();
+        // how a point is named: a / b of a segment, points[k] otherwise
+        auto point_key = [&](std::size_t k) {
+            return w.kind == WallShape::Segment ? std::string(k == 0 ? "a" : "b")
+                                                : "points[" + std::to_string(k + 1) + "]";
+        };
+        auto at = [&](const char* key) { return o.entry_at("wall", i, key); };
+        switch (w.kind) {
+            case WallShape::Segment:
+                if (n != 2)
+                    fail(at("a"), entry + " is a segment and needs a and b: got " + std::to_string(n) + " points");
+                if (p[0] == p[1])
+                    fail(at("b"), entry + " a = b = " + point_text(p[0]) +
+                                      ": a segment of zero length; accepted a != b");
+                break;
+            case WallShape::Polyline:
+                if (n < 2)
+                    fail(at("points"), entry + " points: a polyline needs at least 2 points, got " + std::to_string(n));
+                break;
+            case WallShape::Polygon:
+                if (n < 3)
+                    fail(at("points"), entry + " points: a polygon needs at least 3 points, got " + std::to_string(n));
+                break;
+        }
+        if (w.kind != WallShape::Segment) {
+            const std::size_t edges = w.kind == WallShape::Polygon ? n : n - 1;
+            for (std::size_t k = 0; k < edges; ++k)
+                if (p[k] == p[(k + 1) % n])
+                    fail(at("points"), entry + " " + point_key(k) + " and " + point_key((k + 1) % n) + " are both " +
+                                           point_text(p[k]) + ": an edge of zero length; accepted distinct "
+                                           "consecutive points");
+            if (w.kind == WallShape::Polygon)
+                for (std::size_t a = 0; a < n; ++a)
+                    for (std::size_t b = a + 2; b < n; ++b) {
+                        if (a == 0 && b == n - 1) continue;  // adjacent through the closing edge
+                        if (cross_properly(p[a], p[a + 1], p[b], p[(b + 1) % n]))
+                            fail(at("points"), entry + " points: the polygon crosses itself (edge " +
+                                                   point_text(p[a]) + "-" + point_text(p[a + 1]) + " crosses edge " +
+                                                   point_text(p[b]) + "-" + point_text(p[(b + 1) % n]) +
+                                                   "): accepted a simple polygon");
+                    }
+        }
+        const double t = w.thickness;
+        for (std::size_t k = 0; k < n; ++k) {
+            const Vec2& q = p[k];
+            if (q.x() - t < 0.0 || q.x() + t > box.width || q.y() - t < 0.0 || q.y() + t > box.height)
+                fail(o.entry_at("wall", i, w.kind == WallShape::Segment ? point_key(k) : "points", true),
+                     entry + " " + point_key(k) + " = " + point_text(q) +
+                         (t > 0.0 ? " with thickness " + format_number(t) : std::string()) +
+                         " is outside the box (" + box_text(box) +
+                         "): accepted thickness <= x <= box.width - thickness and likewise y");
+        }
+        if (s.integrator.method == Integrator::EventDriven && wall_moves(w)) {
+            const char* key = w.velocity != Vec2::Zero() ? "velocity" : w.surface_speed != 0.0 ? "surface_speed"
+                                                                                                : "amplitude";
+            const std::string where = o.override_of("integrator.method").empty() ? at(key) : o.at("integrator.method");
+            fail(where, entry + " " + key + " moves the wall but integrator.method = \"event-driven\": " + kStaticOnly);
+        }
+    }
+}
+
+bool inside_box(const BoxParams& box, const Vec2& p) {
+    return p.x() >= 0.0 && p.x() <= box.width && p.y() >= 0.0 && p.y() <= box.height;
+}
+
+// Outlets: a segment in the box; a reinsert names an inlet.
+void check_outlets(const Scene& s, const Origins& o) {
+    for (std::size_t i = 0; i < s.outlets.size(); ++i) {
+        const OutletParams& out = s.outlets[i];
+        const std::string entry = entry_name("outlet", i);
+        if (out.a == out.b)
+            fail(o.entry_at("outlet", i, "b"),
+                 entry + " a = b = " + point_text(out.a) + ": an outlet of zero length; accepted a != b");
+        for (const char* key : {"a", "b"}) {
+            const Vec2& p = key[0] == 'a' ? out.a : out.b;
+            if (!inside_box(s.box, p))
+                fail(o.entry_at("outlet", i, key, true),
+                     entry + " " + key + " = " + point_text(p) + " is outside the box (" + box_text(s.box) +
+                         "): accepted 0 <= x <= box.width and 0 <= y <= box.height");
+        }
+        if (!out.reinsert.empty() &&
+            std::none_of(s.inlets.begin(), s.inlets.end(), [&](const InletParams& in) { return in.name == out.reinsert; })) {
+            std::vector<std::string> names;
+            for (const auto& in : s.inlets)
+                if (!in.name.empty()) names.push_back(quoted_string(in.name));
+            fail(o.entry_at("outlet", i, "reinsert"),
+                 entry + " reinsert = " + quoted_string(out.reinsert) + " names no [[inlet]]: accepted " +
+                     (names.empty() ? std::string("\"\" (there are no named inlets)")
+                                    : "\"\" or " + join(names, " | ")));
+        }
+    }
+}
+
+// Inlets: a region in the box with room for a particle; times in order;
+// unique names; no groups yet.
+void check_inlets(const Scene& s, const Origins& o) {
+    const auto& pp = s.particles;
+    const bool spread = pp.radius_min > 0.0 && pp.radius_max > 0.0;
+    const double r = spread ? pp.radius_max : pp.radius;  // the largest radius an inlet draws
+    for (std::size_t i = 0; i < s.inlets.size(); ++i) {
+        const InletParams& in = s.inlets[i];
+        const std::string entry = entry_name("inlet", i);
+        const std::string region = entry + " region = [" + format_number(in.region_lo.x()) + ", " +
+                                   format_number(in.region_lo.y()) + ", " + format_number(in.region_hi.x()) + ", " +
+                                   format_number(in.region_hi.y()) + "]";
+        if (!(in.region_hi.x() > in.region_lo.x()) || !(in.region_hi.y() > in.region_lo.y()))
+            fail(o.entry_at("inlet", i, "region"),
+                 region + " has " + (in.region_hi.x() > in.region_lo.x() ? "y1 <= y0" : "x1 <= x0") +
+                     ": accepted x0 < x1 and y0 < y1");
+        if (!inside_box(s.box, in.region_lo) || !inside_box(s.box, in.region_hi))
+            fail(o.entry_at("inlet", i, "region", true),
+                 region + " is not inside the box (" + box_text(s.box) +
+                     "): accepted 0 <= x0 < x1 <= box.width and 0 <= y0 < y1 <= box.height");
+        const Vec2 size = in.region_hi - in.region_lo;
+        if (size.x() < 2.0 * r || size.y() < 2.0 * r) {
+            const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
+            const std::string where = o.override_of(rkey).empty() ? o.entry_at("inlet", i, "region") : o.at(rkey);
+            fail(where, region + " is too small for one particle of radius " + format_number(r) + " m (" + rkey +
+                            "): accepted x1 - x0 >= 2 r and y1 - y0 >= 2 r");
+        }
+        if (in.t_stop < in.t_start)
+            fail(o.entry_at("inlet", i, "t_stop"),
+                 entry + " t_stop = " + format_number(in.t_stop) + " is before t_start = " + format_number(in.t_start) +
+                     ": accepted t_stop >= t_start");
+        if (!in.group.empty())
+            fail(o.entry_at("inlet", i, "group"),
+                 entry + " group = " + quoted_string(in.group) +
+                     ": named groups come with a later issue; accepted \"\" (the [particles] sizes and material)");
+        for (std::size_t j = 0; j < i; ++j)
+            if (!in.name.empty() && s.inlets[j].name == in.name)
+                fail(o.entry_at("inlet", i, "name"), entry + " name = " + quoted_string(in.name) + " is also " +
+                                                         entry_name("inlet", j) + "'s: accepted unique names");
     }
 }
 
@@ -161,26 +420,35 @@ void check_explicit_particles(const Scene& s, const Origins& o) {
         radii[i] = r;
         const std::string at = entry + " at (" + format_number(p.x) + ", " + format_number(p.y) + ") with radius " +
                                format_number(r);
-        if (box.boundary == Boundary::Walls) {
+        const bool periodic_x = box.periodic_axis(0), periodic_y = box.periodic_axis(1);
+        if (!periodic_x && !periodic_y) {
             if (p.x < r || p.x > box.width - r || p.y < r || p.y > box.height - r)
                 fail(where, at + " is not inside the box (" + box_text(box) +
                                 "): accepted r <= x <= box.width - r and r <= y <= box.height - r");
-        } else {
+        } else if (periodic_x && periodic_y) {
             if (p.x < 0.0 || p.x >= box.width || p.y < 0.0 || p.y >= box.height)
                 fail(where, at + " is not inside the box (" + box_text(box) +
                                 "): accepted 0 <= x < box.width and 0 <= y < box.height (periodic)");
-            if (2.0 * r > box.width || 2.0 * r > box.height)
-                fail(where, at + " does not fit in the box (" + box_text(box) +
-                                "): accepted 2 r <= box.width and 2 r <= box.height");
+        } else {
+            // one periodic axis: [0, L) along it, one radius from the sides across it
+            const double x_lo = periodic_x ? 0.0 : r, x_hi = periodic_x ? box.width : box.width - r;
+            const double y_lo = periodic_y ? 0.0 : r, y_hi = periodic_y ? box.height : box.height - r;
+            if (p.x < x_lo || (periodic_x ? p.x >= x_hi : p.x > x_hi) || p.y < y_lo ||
+                (periodic_y ? p.y >= y_hi : p.y > y_hi))
+                fail(where, at + " is not inside the box (" + box_text(box) + "): accepted " +
+                                (periodic_x ? "0 <= x < box.width (periodic) and r <= y <= box.height - r"
+                                            : "r <= x <= box.width - r and 0 <= y < box.height (periodic)"));
         }
+        if ((periodic_x || periodic_y) && (2.0 * r > box.width || 2.0 * r > box.height))
+            fail(where, at + " does not fit in the box (" + box_text(box) +
+                            "): accepted 2 r <= box.width and 2 r <= box.height");
     }
     for (std::size_t i = 0; i < ps.size(); ++i) {
         for (std::size_t j = i + 1; j < ps.size(); ++j) {
             double dx = ps[j].x - ps[i].x, dy = ps[j].y - ps[i].y;
-            if (box.boundary == Boundary::Periodic) {
-                dx -= box.width * std::round(dx / box.width);
-                dy -= box.height * std::round(dy / box.height);
-            }
+            // the nearest image along a periodic axis (at t = 0 the sheared images are not yet displaced)
+            if (box.periodic_axis(0)) dx -= box.width * std::round(dx / box.width);
+            if (box.periodic_axis(1)) dy -= box.height * std::round(dy / box.height);
             const double distance = std::sqrt(dx * dx + dy * dy);
             const double contact = radii[i] + radii[j];
             if (distance < contact * (1.0 - 1e-12))
@@ -197,6 +465,13 @@ void validate_with_origins(const Scene& s, const Origins& o) {
     check_each_key(s, o);
     check_generated_particles(s, o);
     check_forces(s, o);
+    check_entry_keys(s, o, "wall", s.walls, wall_keys());
+    check_entry_keys(s, o, "outlet", s.outlets, outlet_keys());
+    check_entry_keys(s, o, "inlet", s.inlets, inlet_keys());
+    check_sides(s, o);
+    check_walls(s, o);
+    check_inlets(s, o);
+    check_outlets(s, o);
     check_explicit_particles(s, o);
 }
 

@@ -96,6 +96,52 @@ void check_same(const Scene& a, const Scene& b) {
     CHECK(a.run.stop_at_ubar == b.run.stop_at_ubar);
     CHECK(a.run.output_interval == b.run.output_interval);
     CHECK(a.run.tau_threshold == b.run.tau_threshold);
+
+    // the boundaries; an unset restitution or friction is written resolved, so
+    // it comes back set to the value it stood for: compare what they resolve to
+    CHECK(a.box.shear_rate == b.box.shear_rate);
+    for (int i = 0; i < BoxParams::kSides; ++i) {
+        CAPTURE(BoxParams::side_name(i));
+        const SideParams &p = a.box.side(i), &q = b.box.side(i);
+        CHECK(p.kind == q.kind);
+        CHECK(a.restitution_of(p) == b.restitution_of(q));
+        CHECK(a.friction_of(p) == b.friction_of(q));
+        CHECK(p.surface_speed == q.surface_speed);
+        CHECK(p.amplitude == q.amplitude);
+        CHECK(p.frequency == q.frequency);
+    }
+    REQUIRE(a.walls.size() == b.walls.size());
+    for (std::size_t i = 0; i < a.walls.size(); ++i) {
+        const WallParams &p = a.walls[i], &q = b.walls[i];
+        CHECK(p.kind == q.kind);
+        CHECK(p.points == q.points);
+        CHECK(p.thickness == q.thickness);
+        CHECK(a.restitution_of(p) == b.restitution_of(q));
+        CHECK(a.friction_of(p) == b.friction_of(q));
+        CHECK(p.velocity == q.velocity);
+        CHECK(p.surface_speed == q.surface_speed);
+        CHECK(p.amplitude == q.amplitude);
+        CHECK(p.frequency == q.frequency);
+    }
+    REQUIRE(a.outlets.size() == b.outlets.size());
+    for (std::size_t i = 0; i < a.outlets.size(); ++i) {
+        CHECK(a.outlets[i].a == b.outlets[i].a);
+        CHECK(a.outlets[i].b == b.outlets[i].b);
+        CHECK(a.outlets[i].reinsert == b.outlets[i].reinsert);
+    }
+    REQUIRE(a.inlets.size() == b.inlets.size());
+    for (std::size_t i = 0; i < a.inlets.size(); ++i) {
+        const InletParams &p = a.inlets[i], &q = b.inlets[i];
+        CHECK(p.name == q.name);
+        CHECK(p.region_lo == q.region_lo);
+        CHECK(p.region_hi == q.region_hi);
+        CHECK(p.rate == q.rate);
+        CHECK(p.count == q.count);
+        CHECK(p.t_start == q.t_start);
+        CHECK(p.t_stop == q.t_stop);
+        CHECK(p.velocity == q.velocity);
+        CHECK(p.group == q.group);
+    }
 }
 
 std::filesystem::path source_dir() {
@@ -617,6 +663,533 @@ TEST_CASE("validate_scene checks a Scene edited in code") {
     s.fluid.preset = "none";
     s.explicit_particles.push_back({});  // at the corner: outside
     CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("[[particle]] #1 at (0, 0)"), SceneError);
+}
+
+// ---- boundaries: sides, obstacles, outlets, inlets ----
+
+TEST_CASE("boundary keys parse to what they say") {
+    const Scene s = parse_scene(R"(
+[box]
+width = 1.0
+height = 0.6
+[box.left]
+kind = "periodic"
+[box.right]
+kind = "periodic"
+[box.floor]
+restitution = 0.3
+friction = 0.1
+surface_speed = 0.25
+amplitude = 0.002
+frequency = 30
+[box.ceiling]
+kind = "open"
+
+[[wall]]
+a = [0.1, 0.5]
+b = [0.35, 0.3]
+thickness = 0.01
+restitution = 0.6
+friction = 0.2
+velocity = [0.01, 0.0]
+surface_speed = 0.05
+amplitude = [0.001, 0.002]
+frequency = 2
+[[wall]]
+kind = "polyline"
+points = [[0.5, 0.1], [0.6, 0.2], [0.7, 0.1]]
+[[wall]]
+kind = "polygon"
+points = [[0.8, 0.3], [0.9, 0.3], [0.85, 0.4]]
+
+[[outlet]]
+a = [0.4, 0.0]
+b = [0.5, 0.0]
+reinsert = "top"
+
+[[inlet]]
+name = "top"
+region = [0.0, 0.5, 1.0, 0.6]
+rate = 200
+count = 50
+t_start = 1.5
+t_stop = 9
+velocity = [0.0, -0.5]
+)", "b.toml");
+    CHECK(s.box.left.kind == SideKind::Periodic);
+    CHECK(s.box.right.kind == SideKind::Periodic);
+    CHECK(s.box.floor.kind == SideKind::Wall);
+    CHECK(s.box.ceiling.kind == SideKind::Open);
+    CHECK(s.box.floor.restitution == 0.3);
+    CHECK(s.box.floor.friction == 0.1);
+    CHECK(s.box.floor.surface_speed == 0.25);
+    CHECK(s.box.floor.amplitude == 0.002);
+    CHECK(s.box.floor.frequency == 30.0);
+    // unset in the struct; resolved through the accessors
+    CHECK_FALSE(s.box.left.restitution.has_value());
+    CHECK_FALSE(s.box.left.friction.has_value());
+    CHECK(s.restitution_of(s.box.left) == s.collision.wall_restitution);
+    CHECK(s.friction_of(s.box.ceiling) == s.collision.wall_friction);
+    CHECK(&s.box.side(2) == &s.box.floor);
+    CHECK(s.box.periodic_axis(0));
+    CHECK_FALSE(s.box.periodic_axis(1));
+
+    REQUIRE(s.walls.size() == 3);
+    const WallParams& w = s.walls[0];
+    CHECK(w.kind == WallShape::Segment);
+    REQUIRE(w.points.size() == 2);
+    CHECK(w.points[0] == Vec2(0.1, 0.5));
+    CHECK(w.points[1] == Vec2(0.35, 0.3));
+    CHECK(w.thickness == 0.01);
+    CHECK(w.restitution == 0.6);
+    CHECK(w.friction == 0.2);
+    CHECK(w.velocity == Vec2(0.01, 0.0));
+    CHECK(w.surface_speed == 0.05);
+    CHECK(w.amplitude == Vec2(0.001, 0.002));
+    CHECK(w.frequency == 2.0);
+    CHECK(s.walls[1].kind == WallShape::Polyline);
+    CHECK(s.walls[1].points.size() == 3);
+    CHECK(s.walls[2].kind == WallShape::Polygon);
+    CHECK(s.walls[2].points[2] == Vec2(0.85, 0.4));
+    CHECK_FALSE(s.walls[1].restitution.has_value());
+
+    REQUIRE(s.outlets.size() == 1);
+    CHECK(s.outlets[0].a == Vec2(0.4, 0.0));
+    CHECK(s.outlets[0].b == Vec2(0.5, 0.0));
+    CHECK(s.outlets[0].reinsert == "top");
+    REQUIRE(s.inlets.size() == 1);
+    const InletParams& in = s.inlets[0];
+    CHECK(in.name == "top");
+    CHECK(in.region_lo == Vec2(0.0, 0.5));
+    CHECK(in.region_hi == Vec2(1.0, 0.6));
+    CHECK(in.rate == 200.0);
+    CHECK(in.count == 50);
+    CHECK(in.t_start == 1.5);
+    CHECK(in.t_stop == 9.0);
+    CHECK(in.velocity == Vec2(0.0, -0.5));
+    CHECK(in.group.empty());
+
+    // the defaults of an empty file
+    const Scene d = parse_scene("", "d.toml");
+    CHECK(d.walls.empty());
+    CHECK(d.outlets.empty());
+    CHECK(d.inlets.empty());
+    for (int i = 0; i < BoxParams::kSides; ++i) CHECK(d.box.side(i).kind == SideKind::Wall);
+}
+
+TEST_CASE("box.boundary sets every side's kind unless the side says otherwise") {
+    auto kinds = [](const Scene& s) {
+        std::string out;
+        for (int i = 0; i < BoxParams::kSides; ++i) out += to_string(s.box.side(i).kind) + std::string(" ");
+        return out;
+    };
+    CHECK(kinds(parse_scene("", "t.toml")) == "wall wall wall wall ");
+    CHECK(kinds(parse_scene("[box]\nboundary = \"periodic\"\n", "t.toml")) == "periodic periodic periodic periodic ");
+    // lees-edwards: periodic all round, the floor and ceiling being the sheared images
+    const Scene le = parse_scene("[box]\nboundary = \"lees-edwards\"\nshear_rate = 2.0\n", "t.toml");
+    CHECK(le.box.boundary == Boundary::LeesEdwards);
+    CHECK(le.box.shear_rate == 2.0);
+    CHECK(kinds(le) == "periodic periodic periodic periodic ");
+    // a chute: periodic along x, a floor and an open top
+    const std::string chute = "[box]\nboundary = \"periodic\"\n[box.floor]\nkind = \"wall\"\n[box.ceiling]\nkind = \"open\"\n";
+    CHECK(kinds(parse_scene(chute, "t.toml")) == "periodic periodic wall open ");
+    // a --set of the boundary sets every side again; a --set of a side beats it
+    CHECK(kinds(parse_scene(chute, "t.toml", {"box.boundary=walls"})) == "wall wall wall wall ");
+    CHECK(kinds(parse_scene(chute, "t.toml", {"box.boundary=walls", "box.ceiling.kind=open"})) ==
+          "wall wall wall open ");
+    // code: set_boundary does what a file does
+    Scene s;
+    s.box.set_boundary(Boundary::Periodic);
+    CHECK(kinds(s) == "periodic periodic periodic periodic ");
+    CHECK_NOTHROW(validate_scene(s));
+}
+
+TEST_CASE("--set works on side keys and on the new arrays") {
+    Scene s = parse_scene("", "t.toml", {"box.floor.amplitude=0.001", "box.floor.frequency=30"});
+    CHECK(s.box.floor.amplitude == 0.001);
+    CHECK(s.box.floor.frequency == 30.0);
+    // into a table the file has
+    s = parse_scene("[box.floor]\namplitude = 0.5\n", "t.toml", {"box.floor.amplitude=0.001", "box.floor.restitution=0.2"});
+    CHECK(s.box.floor.amplitude == 0.001);
+    CHECK(s.box.floor.restitution == 0.2);
+    s = parse_scene("", "t.toml", {"box.left.kind=periodic", "box.right.kind=periodic", "box.ceiling.kind=open"});
+    CHECK(s.box.left.kind == SideKind::Periodic);
+    CHECK(s.box.ceiling.kind == SideKind::Open);
+    s = parse_scene("", "t.toml", {"box.boundary=lees-edwards", "box.shear_rate=1.5"});
+    CHECK(s.box.boundary == Boundary::LeesEdwards);
+    CHECK(s.box.shear_rate == 1.5);
+    s = parse_scene("", "t.toml",
+                    {"wall=[{a = [0.1, 0.1], b = [0.3, 0.2]}]", "outlet=[{a = [0.3, 0.0], b = [0.5, 0.0]}]",
+                     "inlet=[{name = \"in\", region = [0.1, 0.6, 0.7, 0.8], rate = 10}]"});
+    REQUIRE(s.walls.size() == 1);
+    CHECK(s.walls[0].points[1] == Vec2(0.3, 0.2));
+    REQUIRE(s.outlets.size() == 1);
+    REQUIRE(s.inlets.size() == 1);
+    CHECK(s.inlets[0].rate == 10.0);
+
+    std::string m = error_of("", {"box.floor.amplitude=-1"});
+    CHECK(m == "--set box.floor.amplitude=-1: box.floor.amplitude = -1 is out of range: accepted amplitude >= 0");
+    m = error_of("", {"box.floor.kind=sticky"});
+    CHECK(m == "--set box.floor.kind=sticky: box.floor.kind = \"sticky\" is not accepted: accepted wall | open | periodic");
+    m = error_of("", {"box.flor.kind=open"});
+    CHECK_HAS(m, "unknown table 'box.flor' (did you mean 'box.floor'?)");
+}
+
+TEST_CASE("unknown keys in the boundary tables are suggested") {
+    std::string m = error_of("[box.floor]\namplitud = 0.1\n");
+    CHECK(m == "test.toml:2: unknown key 'box.floor.amplitud' (did you mean 'box.floor.amplitude'?)");
+    m = error_of("[box.flor]\namplitude = 0.1\n");
+    CHECK(m == "test.toml:1: unknown table 'box.flor' (did you mean 'box.floor'?)");
+    m = error_of("[box.floor]\nzzzzzzzzzz = 0.1\n");
+    CHECK_HAS(m, "unknown key 'box.floor.zzzzzzzzzz': accepted keys in [box.floor]: kind, restitution, friction,");
+    m = error_of("[box]\nzzzzzzzzzz = 0.1\n");
+    CHECK_HAS(m, "accepted keys in [box]: width, height, boundary, wall_model, shear_rate, and the tables [box.left], "
+                 "[box.right], [box.floor], [box.ceiling]");
+    m = error_of("[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.2]\nthikness = 0.01\n");
+    CHECK(m == "test.toml:4: unknown key 'thikness' in [[wall]] #1 (did you mean 'thickness'?)");
+    m = error_of("[[outlet]]\na = [0.1, 0.0]\nb = [0.2, 0.0]\nzzzzzzzz = 1\n");
+    CHECK(m == "test.toml:4: unknown key 'zzzzzzzz' in [[outlet]] #1: accepted a, b, reinsert");
+    m = error_of("[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\n[[inlet]]\nrat = 2\n");
+    CHECK(m == "test.toml:4: unknown key 'rat' in [[inlet]] #2 (did you mean 'rate'?)");
+    m = error_of("[[wal]]\na = [0.1, 0.1]\n");
+    CHECK_HAS(m, "unknown table 'wal' (did you mean 'wall'?)");
+    m = error_of("[wall]\na = [0.1, 0.1]\n");
+    CHECK_HAS(m, "'wall' must be an array of tables ([[wall]] entries), got a table");
+}
+
+TEST_CASE("boundary values of the wrong type are rejected") {
+    std::string m = error_of("[[wall]]\nkind = \"polygon\"\npoints = [[0.1, 0.1], [0.2]]\n");
+    CHECK(m == "test.toml:3: [[wall]] #1 points must be an array of points [[x, y], ...]: point 2 is an array of 1 element");
+    m = error_of("[[wall]]\nkind = \"polygon\"\npoints = [0.1, 0.1]\n");
+    CHECK_HAS(m, "test.toml:3: [[wall]] #1 points must be an array of points [[x, y], ...]: point 1 is a float 0.1");
+    m = error_of("[[inlet]]\nregion = [0.1, 0.1, 0.5]\n");
+    CHECK(m == "test.toml:2: [[inlet]] #1 region must be an array of 4 numbers [x0, y0, x1, y1], got an array of 3 elements");
+    m = error_of("[[wall]]\nkind = \"circle\"\n");
+    CHECK(m == "test.toml:2: [[wall]] #1 kind = \"circle\" is not accepted: accepted segment | polyline | polygon");
+    m = error_of("[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\ncount = 2.5\n");
+    CHECK(m == "test.toml:3: [[inlet]] #1 count must be an integer, got a float 2.5");
+    m = error_of("[[outlet]]\na = [0.1, 0.0]\nb = [0.2, 0.0]\nreinsert = 3\n");
+    CHECK(m == "test.toml:4: [[outlet]] #1 reinsert must be a string, got an integer 3");
+    m = error_of("[box.floor]\nkind = 1\n");
+    CHECK_HAS(m, "test.toml:2: box.floor.kind must be a string, got an integer 1: accepted wall | open | periodic");
+    // a segment takes a and b; polylines and polygons take points
+    m = error_of("[[wall]]\npoints = [[0.1, 0.1], [0.2, 0.2]]\n");
+    CHECK_HAS(m, "test.toml:2: [[wall]] #1 is a segment and takes a and b, not points");
+    m = error_of("[[wall]]\nkind = \"polyline\"\na = [0.1, 0.1]\n");
+    CHECK_HAS(m, "test.toml:3: [[wall]] #1 is a polyline and takes points, not a");
+    m = error_of("[[wall]]\na = [0.1, 0.1]\n");
+    CHECK_HAS(m, "test.toml:1: [[wall]] #1 is a segment and needs both a and b");
+}
+
+TEST_CASE("invalid boundaries are rejected with the key and what is accepted") {
+    struct Case {
+        const char* text;
+        const char* message;  // the whole message, or its start
+    };
+    const Case cases[] = {
+        // obstacles
+        {"[[wall]]\na = [0.1, 0.1]\nb = [0.9, 0.1]\n",
+         "test.toml:3: [[wall]] #1 b = [0.9, 0.1] is outside the box (0.8 m x 0.8 m): accepted thickness <= x <= "
+         "box.width - thickness and likewise y"},
+        {"[[wall]]\na = [0.005, 0.1]\nb = [0.2, 0.1]\nthickness = 0.01\n",
+         "test.toml:2: [[wall]] #1 a = [0.005, 0.1] with thickness 0.01 is outside the box"},
+        {"[[wall]]\nkind = \"polygon\"\npoints = [[0.1, 0.1], [0.3, 0.1], [0.3, 0.9]]\n",
+         "test.toml:3: [[wall]] #1 points[3] = [0.3, 0.9] is outside the box"},
+        {"[[wall]]\nkind = \"polygon\"\npoints = [[0.1, 0.1], [0.3, 0.3], [0.3, 0.1], [0.1, 0.3]]\n",
+         "test.toml:3: [[wall]] #1 points: the polygon crosses itself (edge [0.1, 0.1]-[0.3, 0.3] crosses edge "
+         "[0.3, 0.1]-[0.1, 0.3]): accepted a simple polygon"},
+        {"[[wall]]\nkind = \"polygon\"\npoints = [[0.1, 0.1], [0.3, 0.3]]\n",
+         "test.toml:3: [[wall]] #1 points: a polygon needs at least 3 points, got 2"},
+        {"[[wall]]\nkind = \"polyline\"\npoints = [[0.1, 0.1]]\n",
+         "test.toml:3: [[wall]] #1 points: a polyline needs at least 2 points, got 1"},
+        {"[[wall]]\nkind = \"polyline\"\n", "test.toml:1: [[wall]] #1 points: a polyline needs at least 2 points, got 0"},
+        {"[[wall]]\nkind = \"polyline\"\npoints = [[0.1, 0.1], [0.2, 0.1], [0.2, 0.1]]\n",
+         "test.toml:3: [[wall]] #1 points[2] and points[3] are both [0.2, 0.1]: an edge of zero length"},
+        {"[[wall]]\na = [0.1, 0.1]\nb = [0.1, 0.1]\n",
+         "test.toml:3: [[wall]] #1 a = b = [0.1, 0.1]: a segment of zero length; accepted a != b"},
+        {"[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\nthickness = -0.01\n",
+         "test.toml:4: [[wall]] #1 thickness = -0.01 is out of range: accepted thickness >= 0"},
+        {"[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\nrestitution = 1.5\n",
+         "test.toml:4: [[wall]] #1 restitution = 1.5 is out of range: accepted 0 <= e_w <= 1"},
+        {"[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\nfriction = -0.5\n",
+         "test.toml:4: [[wall]] #1 friction = -0.5 is out of range: accepted f_w >= 0"},
+        {"[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\nfrequency = -1\n",
+         "test.toml:4: [[wall]] #1 frequency = -1 is out of range: accepted frequency >= 0"},
+        // sides
+        {"[box.floor]\nrestitution = 1.5\n",
+         "test.toml:2: box.floor.restitution = 1.5 is out of range: accepted 0 <= e_w <= 1"},
+        {"[box.ceiling]\nfriction = -1\n", "test.toml:2: box.ceiling.friction = -1 is out of range: accepted f_w >= 0"},
+        {"[box.floor]\namplitude = -0.001\n",
+         "test.toml:2: box.floor.amplitude = -0.001 is out of range: accepted amplitude >= 0"},
+        {"[box.left]\nfrequency = -2\n", "test.toml:2: box.left.frequency = -2 is out of range: accepted frequency >= 0"},
+        {"[box.left]\nkind = \"periodic\"\n",
+         "test.toml:2: box.left.kind = \"periodic\" but box.right.kind = \"wall\": accepted periodic on both left and "
+         "right, or on neither"},
+        {"[box]\nboundary = \"periodic\"\n[box.ceiling]\nkind = \"wall\"\n",
+         "test.toml:4: box.floor.kind = \"periodic\" but box.ceiling.kind = \"wall\""},
+        {"[box]\nshear_rate = 1.0\n",
+         "test.toml:2: box.shear_rate = 1 needs box.boundary = \"lees-edwards\" (it is \"walls\")"},
+        {"[box]\nboundary = \"lees-edwards\"\n[integrator]\nmethod = \"event-driven\"\n",
+         "test.toml:2: box.boundary = \"lees-edwards\" cannot be stepped event-driven"},
+        {"[box]\nboundary = \"lees-edwards\"\n[box.floor]\nkind = \"wall\"\n",
+         "test.toml:4: box.floor.kind = \"wall\" with box.boundary = \"lees-edwards\": the four sides are periodic"},
+        // motion under event-driven stepping
+        {"[integrator]\nmethod = \"event-driven\"\n[box.floor]\namplitude = 0.001\nfrequency = 20\n",
+         "test.toml:4: box.floor.amplitude = 0.001 moves the floor but integrator.method = \"event-driven\": the "
+         "event-driven stepper predicts only static walls exactly; use a time-stepped integrator"},
+        {"[integrator]\nmethod = \"event-driven\"\n[box.floor]\nsurface_speed = 0.1\n",
+         "test.toml:4: box.floor.surface_speed = 0.1 moves the floor but integrator.method = \"event-driven\""},
+        {"[integrator]\nmethod = \"event-driven\"\n[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\nvelocity = [0.1, 0]\n",
+         "test.toml:6: [[wall]] #1 velocity moves the wall but integrator.method = \"event-driven\": the event-driven "
+         "stepper predicts only static walls exactly; use a time-stepped integrator"},
+        {"[integrator]\nmethod = \"event-driven\"\n[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\nsurface_speed = 1\n",
+         "test.toml:6: [[wall]] #1 surface_speed moves the wall"},
+        {"[integrator]\nmethod = \"event-driven\"\n[[wall]]\na = [0.1, 0.1]\nb = [0.2, 0.1]\namplitude = [0, 0.01]\n",
+         "test.toml:6: [[wall]] #1 amplitude moves the wall"},
+        // outlets
+        {"[[outlet]]\na = [0.3, 0.0]\nb = [0.3, 0.0]\n",
+         "test.toml:3: [[outlet]] #1 a = b = [0.3, 0]: an outlet of zero length; accepted a != b"},
+        {"[[outlet]]\na = [0.3, 0.0]\nb = [0.3, -0.1]\n",
+         "test.toml:3: [[outlet]] #1 b = [0.3, -0.1] is outside the box (0.8 m x 0.8 m)"},
+        {"[[outlet]]\na = [0.3, 0.0]\nb = [0.4, 0.0]\nreinsert = \"top\"\n",
+         "test.toml:4: [[outlet]] #1 reinsert = \"top\" names no [[inlet]]: accepted \"\" (there are no named inlets)"},
+        {"[[outlet]]\na = [0.3, 0.0]\nb = [0.4, 0.0]\nreinsert = \"tpo\"\n[[inlet]]\nname = \"top\"\n"
+         "region = [0.0, 0.6, 0.8, 0.8]\n",
+         "test.toml:4: [[outlet]] #1 reinsert = \"tpo\" names no [[inlet]]: accepted \"\" or \"top\""},
+        // inlets
+        {"[[inlet]]\nregion = [0.0, 0.7, 0.8, 0.9]\n",
+         "test.toml:2: [[inlet]] #1 region = [0, 0.7, 0.8, 0.9] is not inside the box (0.8 m x 0.8 m): accepted "
+         "0 <= x0 < x1 <= box.width and 0 <= y0 < y1 <= box.height"},
+        {"[[inlet]]\nregion = [0.5, 0.1, 0.5, 0.3]\n",
+         "test.toml:2: [[inlet]] #1 region = [0.5, 0.1, 0.5, 0.3] has x1 <= x0: accepted x0 < x1 and y0 < y1"},
+        {"[[inlet]]\nregion = [0.1, 0.3, 0.5, 0.2]\n",
+         "test.toml:2: [[inlet]] #1 region = [0.1, 0.3, 0.5, 0.2] has y1 <= y0"},
+        {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.13]\n",
+         "test.toml:2: [[inlet]] #1 region = [0.1, 0.1, 0.5, 0.13] is too small for one particle of radius 0.02 m "
+         "(particles.radius): accepted x1 - x0 >= 2 r and y1 - y0 >= 2 r"},
+        {"[particles]\nradius_min = 0.01\nradius_max = 0.03\n[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.15]\n",
+         "test.toml:5: [[inlet]] #1 region = [0.1, 0.1, 0.5, 0.15] is too small for one particle of radius 0.03 m "
+         "(particles.radius_max)"},
+        {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\nrate = -1\n",
+         "test.toml:3: [[inlet]] #1 rate = -1 is out of range: accepted rate >= 0"},
+        {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\ncount = -1\n",
+         "test.toml:3: [[inlet]] #1 count = -1 is out of range: accepted count >= 0"},
+        {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\nt_start = 5\nt_stop = 2\n",
+         "test.toml:4: [[inlet]] #1 t_stop = 2 is before t_start = 5: accepted t_stop >= t_start"},
+        {"[[inlet]]\nname = \"a\"\nregion = [0.1, 0.1, 0.5, 0.5]\n[[inlet]]\nname = \"a\"\nregion = [0.1, 0.5, 0.5, 0.7]\n",
+         "test.toml:5: [[inlet]] #2 name = \"a\" is also [[inlet]] #1's: accepted unique names"},
+        {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\ngroup = \"large\"\n",
+         "test.toml:3: [[inlet]] #1 group = \"large\": named groups come with a later issue; accepted \"\""},
+    };
+    for (const auto& c : cases) {
+        CAPTURE(c.text);
+        const std::string m = error_of(c.text);
+        CHECK_MESSAGE(m.rfind(c.message, 0) == 0, "'" << m << "' does not start with '" << c.message << "'");
+    }
+    // the same scenes are fine once the offending value is gone
+    CHECK_NOTHROW(parse_scene("[[wall]]\nkind = \"polygon\"\npoints = [[0.1, 0.1], [0.3, 0.1], [0.3, 0.3], [0.1, 0.3]]\n",
+                              "t.toml"));
+    CHECK_NOTHROW(parse_scene("[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.14]\n", "t.toml"));  // exactly 2 r
+    CHECK_NOTHROW(parse_scene("[integrator]\nmethod = \"event-driven\"\n[box.floor]\nrestitution = 0.5\n[[wall]]\n"
+                              "a = [0.1, 0.1]\nb = [0.2, 0.1]\n",
+                              "t.toml"));
+    // a --set of the box is blamed for an obstacle that no longer fits
+    const std::string m = error_of("[[wall]]\na = [0.1, 0.1]\nb = [0.7, 0.1]\n", {"box.width=0.5"});
+    CHECK_HAS(m, "--set box.width=0.5: [[wall]] #1 b = [0.7, 0.1] is outside the box (0.5 m x 0.8 m)");
+}
+
+TEST_CASE("the polygon test finds crossings of non-adjacent edges only") {
+    auto polygon = [](const std::string& points) {
+        return "[[wall]]\nkind = \"polygon\"\npoints = " + points + "\n";
+    };
+    // convex and concave simple polygons are fine, as is a shared vertex of adjacent edges
+    CHECK_NOTHROW(parse_scene(polygon("[[0.1, 0.1], [0.5, 0.1], [0.3, 0.2], [0.5, 0.4], [0.1, 0.4]]"), "t.toml"));
+    CHECK_NOTHROW(parse_scene(polygon("[[0.1, 0.1], [0.5, 0.1], [0.3, 0.4]]"), "t.toml"));
+    // the third edge crossing the first; the closing edge crossing the second
+    std::string m = error_of(polygon("[[0.1, 0.1], [0.5, 0.1], [0.5, 0.5], [0.3, 0.05]]"));
+    CHECK_HAS(m, "edge [0.1, 0.1]-[0.5, 0.1] crosses edge [0.5, 0.5]-[0.3, 0.05]");
+    m = error_of(polygon("[[0.1, 0.1], [0.5, 0.1], [0.5, 0.5], [0.6, 0.3]]"));
+    CHECK_HAS(m, "edge [0.5, 0.1]-[0.5, 0.5] crosses edge [0.6, 0.3]-[0.1, 0.1]");
+    // a star drawn in one stroke (pentagram)
+    m = error_of(polygon("[[0.4, 0.7], [0.58, 0.15], [0.12, 0.5], [0.68, 0.5], [0.22, 0.15]]"));
+    CHECK_HAS(m, "crosses itself");
+    // the same outline as a polyline may cross itself (a chain of baffles)
+    CHECK_NOTHROW(parse_scene("[[wall]]\nkind = \"polyline\"\npoints = [[0.1, 0.1], [0.5, 0.1], [0.5, 0.5], [0.3, 0.05]]\n",
+                              "t.toml"));
+}
+
+TEST_CASE("scene_to_toml round-trips every boundary field") {
+    // every new field away from its default (an inlet's group has no other
+    // accepted value yet)
+    const char* const texts[] = {
+        R"(
+[box]
+width = 1.2
+height = 0.7
+boundary = "lees-edwards"
+shear_rate = -3.5
+[box.left]
+restitution = 0.11
+friction = 0.12
+surface_speed = 0.13
+amplitude = 0.014
+frequency = 15
+[box.right]
+restitution = 0.21
+friction = 0.22
+surface_speed = -0.23
+amplitude = 0.024
+frequency = 25
+[box.floor]
+restitution = 0.31
+friction = 0.32
+surface_speed = 0.33
+amplitude = 0.034
+frequency = 35
+[box.ceiling]
+restitution = 0.41
+friction = 0.42
+surface_speed = 0.43
+amplitude = 0.044
+frequency = 45
+)",
+        R"(
+[box]
+width = 1.2
+height = 0.7
+[box.left]
+kind = "periodic"
+[box.right]
+kind = "periodic"
+[box.floor]
+kind = "open"
+[collision]
+wall_restitution = 0.61
+wall_friction = 0.62
+[[wall]]
+a = [0.1, 0.5]
+b = [0.35, 0.3]
+thickness = 0.0123
+restitution = 0.3
+friction = 0.7
+velocity = [0.01, -0.02]
+surface_speed = 0.05
+amplitude = [0.001, -0.002]
+frequency = 2.5
+[[wall]]
+kind = "polyline"
+points = [[0.5, 0.1], [0.6, 0.2], [0.7, 0.1], [0.8, 0.25]]
+[[wall]]
+kind = "polygon"
+points = [[0.9, 0.3], [1.0, 0.3], [0.95, 0.4]]
+thickness = 0.001
+[[outlet]]
+a = [0.4, 0.0]
+b = [0.5, 0.0]
+reinsert = "top"
+[[outlet]]
+a = [1.2, 0.1]
+b = [1.2, 0.3]
+[[inlet]]
+name = "top"
+region = [0.0, 0.5, 1.2, 0.7]
+rate = 123.5
+count = 77
+t_start = 0.25
+t_stop = 8.75
+velocity = [0.1, -0.5]
+[[inlet]]
+name = "side"
+region = [0.1, 0.1, 0.3, 0.3]
+)"};
+    for (const char* text : texts) {
+        const Scene s = parse_scene(text, "rt.toml");
+        const std::string toml = scene_to_toml(s);
+        CAPTURE(toml);
+        const Scene again = parse_scene(toml, "rt.toml");
+        check_same(again, s);
+        CHECK(scene_to_toml(again) == toml);
+    }
+    // an unset side restitution is written resolved
+    const Scene s = parse_scene(texts[1], "rt.toml");
+    const std::string toml = scene_to_toml(s);
+    CHECK_HAS(toml, "\n[box.ceiling]\nkind = \"wall\"\nrestitution = 0.61\nfriction = 0.62\n");
+    CHECK_HAS(toml, "\n[[wall]]\nkind = \"polyline\"\npoints = [[0.5, 0.1], [0.6, 0.2], [0.7, 0.1], [0.8, 0.25]]\n"
+                    "thickness = 0.0\nrestitution = 0.61\n");
+    CHECK_HAS(toml, "\n[[wall]]\nkind = \"segment\"\na = [0.1, 0.5]\nb = [0.35, 0.3]\n");
+    CHECK_HAS(toml, "\n[[inlet]]\nname = \"side\"\nregion = [0.1, 0.1, 0.3, 0.3]\nrate = 0.0\ncount = 0\n"
+                    "t_start = 0.0\nt_stop = 1e300\n");
+    CHECK_HAS(toml, "\n[[outlet]]\na = [1.2, 0.1]\nb = [1.2, 0.3]\nreinsert = \"\"\n");
+}
+
+TEST_CASE("scene_to_json has the boundaries") {
+    const Scene s = parse_scene(R"(
+[box.floor]
+amplitude = 0.002
+[[wall]]
+kind = "polygon"
+points = [[0.1, 0.1], [0.3, 0.1], [0.2, 0.3]]
+[[outlet]]
+a = [0.3, 0.0]
+b = [0.4, 0.0]
+[[inlet]]
+name = "in"
+region = [0.1, 0.6, 0.7, 0.8]
+)", "j.toml");
+    const std::string json = scene_to_json(s);
+    CHECK_HAS(json, "\"shear_rate\": 0.0,\n    \"left\": {\n      \"kind\": \"wall\",\n      \"restitution\": 0.8,");
+    CHECK_HAS(json, "\"floor\": {\n      \"kind\": \"wall\",\n      \"restitution\": 0.8,\n      \"friction\": 0.5,\n"
+                    "      \"surface_speed\": 0.0,\n      \"amplitude\": 0.002,");
+    CHECK_HAS(json, "\"wall\": [\n    {\"kind\": \"polygon\", \"points\": [[0.1, 0.1], [0.3, 0.1], [0.2, 0.3]], "
+                    "\"thickness\": 0.0, \"restitution\": 0.8, \"friction\": 0.5,");
+    CHECK_HAS(json, "\"outlet\": [\n    {\"a\": [0.3, 0.0], \"b\": [0.4, 0.0], \"reinsert\": \"\"}\n  ]");
+    CHECK_HAS(json, "\"inlet\": [\n    {\"name\": \"in\", \"region\": [0.1, 0.6, 0.7, 0.8], \"rate\": 0.0, \"count\": 0,");
+    CHECK(json.find("\"box\": {") < json.find("\"floor\": {"));
+    CHECK(json.find("\"floor\": {") < json.find("\"particles\": {"));
+    // none: empty arrays
+    const std::string plain = scene_to_json(parse_scene("", "p.toml"));
+    CHECK_HAS(plain, "\"wall\": [],\n  \"outlet\": [],\n  \"inlet\": []\n}");
+}
+
+TEST_CASE("validate_scene checks boundaries built in code") {
+    Scene s;
+    s.walls.push_back({});
+    s.walls[0].points = {Vec2(0.1, 0.1), Vec2(0.2, 0.2)};
+    CHECK_NOTHROW(validate_scene(s));
+    s.walls[0].kind = WallShape::Polygon;
+    CHECK_THROWS_WITH_AS(validate_scene(s), "[[wall]] #1 points: a polygon needs at least 3 points, got 2", SceneError);
+    s.walls[0].kind = WallShape::Segment;
+    s.walls[0].restitution = -0.1;
+    CHECK_THROWS_WITH_AS(validate_scene(s), "[[wall]] #1 restitution = -0.1 is out of range: accepted 0 <= e_w <= 1",
+                         SceneError);
+    s.walls[0].restitution.reset();
+    s.walls[0].points[1] = Vec2(0.2, std::nan(""));
+    CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("[[wall]] #1 b = [0.2, nan] is not accepted"), SceneError);
+    s.walls.clear();
+    // Lees-Edwards set in code needs the sides too: set_boundary does that
+    s.box.boundary = Boundary::LeesEdwards;
+    CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("box.left.kind = \"wall\" with box.boundary = \"lees-edwards\""),
+                         SceneError);
+    s.box.set_boundary(Boundary::LeesEdwards);
+    s.box.shear_rate = 1.0;
+    CHECK_NOTHROW(validate_scene(s));
+    s.inlets.push_back({});
+    CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("[[inlet]] #1 region = [0, 0, 0, 0] has x1 <= x0"),
+                         SceneError);
+}
+
+TEST_CASE("the README's boundary example is a valid scene") {
+    const std::string readme = read_text(source_dir() / "assets/scenes/README.md");
+    const auto section = readme.find("## Boundaries");
+    REQUIRE(section != std::string::npos);
+    const auto begin = readme.find("```toml\n", section);
+    REQUIRE(begin != std::string::npos);
+    const auto end = readme.find("```", begin + 8);
+    const Scene s = parse_scene(readme.substr(begin + 8, end - begin - 8), "README.md");
+    CHECK(s.walls.size() == 2);
+    CHECK(s.outlets.size() == 1);
+    REQUIRE(s.inlets.size() == 1);
+    CHECK(s.outlets[0].reinsert == s.inlets[0].name);
 }
 
 TEST_CASE("README.md documents every key and every built-in scene") {
