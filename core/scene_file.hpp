@@ -29,6 +29,13 @@ namespace pb {
 // [[particle]] entries come out resolved: radius is particles.radius unless
 // given; density is particles.density unless density or mass is given; mass
 // stays 0 (meaning: from density and shape) unless given.
+//
+// box.boundary sets every side's kind ([box.left] ... [box.ceiling]) unless
+// the side's kind is given at its level or a later one (walls -> wall,
+// periodic and lees-edwards -> periodic): a file's side kind beats the file's
+// boundary; a --set boundary sets every side again. A side's or a [[wall]]'s
+// restitution and friction stay empty unless given (read them through
+// Scene::restitution_of / friction_of).
 Scene parse_scene(const std::string& toml_text, const std::string& source,
                   const std::vector<std::string>& overrides = {});
 
@@ -47,8 +54,10 @@ Scene load_scene(const std::string& name_or_path, const std::vector<std::string>
 void validate_scene(const Scene& scene);
 
 // The fully resolved scene as TOML: every key, fluid density and viscosity
-// explicit, every [[particle]] field explicit. parse_scene of it gives the
-// same Scene (source aside).
+// explicit, every [[particle]], [[wall]], [[outlet]] and [[inlet]] field
+// explicit, restitution and friction of sides and walls resolved. parse_scene
+// of it gives the same Scene (source aside; an empty restitution or friction
+// comes back set to the value it resolved to).
 std::string scene_to_toml(const Scene& scene);
 
 // The same as a JSON object (for summary.json).

@@ -383,7 +383,8 @@ void apply_override(toml::table& root, const Override& o, Origins& origins) {
         }
         if (!n->is_table()) {
             const std::string hint = n->is_array_of_tables()
-                                         ? ": set it whole, e.g. --set '" + prefix + "=[{x = 0.1, y = 0.2}]'"
+                                         ? ": set it whole, e.g. --set '" + prefix +
+                                               (prefix == "particle" ? "=[{x = 0.1, y = 0.2}]'" : "=[{...}]'")
                                          : "";
             fail(o.text, "'" + prefix + "' is " + describe_node(*n) + ", not a table" + hint);
         }
