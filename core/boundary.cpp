@@ -37,9 +37,10 @@ bool has_moving_walls(const Scene& scene) {
 void BoundaryModel::build(const Scene& scene, double t) {
     width_ = scene.box.width;
     height_ = scene.box.height;
-    const bool periodic = scene.box.boundary == Boundary::Periodic;
-    periodic_x_ = periodic_y_ = periodic;
-    report_walls_ = !periodic && scene.box.wall_model == WallModel::Report;
+    // periodicity per axis, from the sides' kinds (box.boundary sets their default)
+    periodic_x_ = scene.box.periodic_x();
+    periodic_y_ = scene.box.periodic_y();
+    report_walls_ = !(periodic_x_ && periodic_y_) && scene.box.wall_model == WallModel::Report;
     walls_.clear();
     box_sides_ = false;
     moving_ = moving_planes_ = false;

@@ -27,17 +27,20 @@ GridShape grid_shape(const BoxParams& box, double r) {
     // has more than 2^31 particles, so 2^31 rows or columns are as good as more
     const double cap = 2147483648.0;
     auto count = [&](double span) { return static_cast<long>(std::min(std::floor(span / pitch), cap)); };
-    if (box.boundary == Boundary::Periodic) {
+    // a periodic axis fills its whole length; a walled one keeps one diameter
+    // from the walls (the report's grid)
+    const bool px = box.periodic_x(), py = box.periodic_y();
+    if (px && py) {
         g.max_cols = count(box.width);
         g.max_rows = count(box.height);
-    } else {
-        g.margin = 2.0 * r;
-        const double aw = box.width - 2.0 * g.margin;
-        const double ah = box.height - 2.0 * g.margin;
-        if (!(aw >= 0.0 && ah >= 0.0)) return g;
-        g.max_cols = count(aw) + 1;
-        g.max_rows = count(ah) + 1;
+        return g;
     }
+    g.margin = 2.0 * r;
+    const double aw = box.width - 2.0 * g.margin;
+    const double ah = box.height - 2.0 * g.margin;
+    if (!((px || aw >= 0.0) && (py || ah >= 0.0))) return g;
+    g.max_cols = px ? count(box.width) : count(aw) + 1;
+    g.max_rows = py ? count(box.height) : count(ah) + 1;
     return g;
 }
 
@@ -95,10 +98,10 @@ void Occupancy::add_all(const State& state) {
 
 bool Occupancy::overlaps(const Vec2& centre, double radius) const {
     const double W = box_.width, H = box_.height;
-    const bool periodic = box_.boundary == Boundary::Periodic;
+    const bool periodic_x = box_.periodic_x(), periodic_y = box_.periodic_y();
     auto touches = [&](std::int32_t j) {
         Vec2 d = centres_[j] - centre;
-        if (periodic) d = minimum_image(d, W, H, true, true);
+        d = minimum_image(d, W, H, periodic_x, periodic_y);
         const double sigma = radius + radii_[j];
         return d.squaredNorm() < sigma * sigma * (1.0 + kPlacementGap);
     };
@@ -115,12 +118,10 @@ bool Occupancy::overlaps(const Vec2& centre, double radius) const {
     for (long dy = -1; dy <= 1; ++dy)
         for (long dx = -1; dx <= 1; ++dx) {
             long ix = cx + dx, iy = cy + dy;
-            if (periodic) {
-                ix = (ix + nx_) % nx_;
-                iy = (iy + ny_) % ny_;
-            } else if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) {
-                continue;
-            }
+            if (periodic_x) ix = (ix + nx_) % nx_;
+            else if (ix < 0 || ix >= nx_) continue;
+            if (periodic_y) iy = (iy + ny_) % ny_;
+            else if (iy < 0 || iy >= ny_) continue;
             for (std::int32_t j = head_[iy * nx_ + ix]; j >= 0; j = next_[j])
                 if (touches(j)) return true;
         }
@@ -148,9 +149,8 @@ double ParticleGenerator::draw_radius() {
 
 std::optional<Vec2> ParticleGenerator::place_in_region(const Region& region, double radius, Occupancy& occupied,
                                                        long max_tries) {
-    const bool periodic = box_.boundary == Boundary::Periodic;
-    const Span sx = centre_span(region.lo.x(), region.hi.x(), box_.width, periodic, radius);
-    const Span sy = centre_span(region.lo.y(), region.hi.y(), box_.height, periodic, radius);
+    const Span sx = centre_span(region.lo.x(), region.hi.x(), box_.width, box_.periodic_x(), radius);
+    const Span sy = centre_span(region.lo.y(), region.hi.y(), box_.height, box_.periodic_y(), radius);
     if (!(sx.lo <= sx.hi && sy.lo <= sy.hi)) return std::nullopt;
     for (long attempt = 0; attempt < max_tries; ++attempt) {
         // y is drawn before x: the order in which the first versions' compiler
@@ -241,15 +241,12 @@ std::vector<Vec2> grid_positions(const BoxParams& box, long n, double radius) {
     for (long k = 0; k < n; ++k) {
         const long col = k % cols, row = k / cols;
         double x, y;
-        if (box.boundary == Boundary::Periodic) {
-            x = (col + 0.5) * W / cols;
-            y = (row + 0.5) * H / rows;
-        } else {
-            const double aw = W - 2.0 * g.margin, ah = H - 2.0 * g.margin;
-            // the fraction first: aw * col overflows in a 1e308 m box (fuzzer)
-            x = cols > 1 ? g.margin + aw * (col / double(cols - 1)) : 0.5 * W;
-            y = rows > 1 ? g.margin + ah * (row / double(rows - 1)) : 0.5 * H;
-        }
+        const double aw = W - 2.0 * g.margin, ah = H - 2.0 * g.margin;
+        // the fraction first: aw * col overflows in a 1e308 m box (fuzzer)
+        if (box.periodic_x()) x = (col + 0.5) * W / cols;
+        else x = cols > 1 ? g.margin + aw * (col / double(cols - 1)) : 0.5 * W;
+        if (box.periodic_y()) y = (row + 0.5) * H / rows;
+        else y = rows > 1 ? g.margin + ah * (row / double(rows - 1)) : 0.5 * H;
         out.emplace_back(x, y);
     }
     return out;

@@ -35,9 +35,8 @@ bool crosses(const Vec2& p0, const Vec2& p1, const Vec2& a, const Vec2& b) {
 
 bool OpenBoundaries::in_scene(const Scene& scene) {
     const BoxParams& b = scene.box;
-    const bool open_side = b.boundary != Boundary::Periodic &&
-                           (b.left.kind == SideKind::Open || b.right.kind == SideKind::Open ||
-                            b.floor.kind == SideKind::Open || b.ceiling.kind == SideKind::Open);
+    const bool open_side = b.left.kind == SideKind::Open || b.right.kind == SideKind::Open ||
+                           b.floor.kind == SideKind::Open || b.ceiling.kind == SideKind::Open;
     return open_side || !scene.outlets.empty() || !scene.inlets.empty();
 }
 
@@ -45,11 +44,10 @@ void OpenBoundaries::configure(const Scene& scene) {
     scene_ = scene;
     active_ = in_scene(scene);
     const BoxParams& b = scene.box;
-    const bool walled = b.boundary != Boundary::Periodic;
-    open_side_[0] = walled && b.left.kind == SideKind::Open;
-    open_side_[1] = walled && b.right.kind == SideKind::Open;
-    open_side_[2] = walled && b.floor.kind == SideKind::Open;
-    open_side_[3] = walled && b.ceiling.kind == SideKind::Open;
+    open_side_[0] = b.left.kind == SideKind::Open;
+    open_side_[1] = b.right.kind == SideKind::Open;
+    open_side_[2] = b.floor.kind == SideKind::Open;
+    open_side_[3] = b.ceiling.kind == SideKind::Open;
     reinsert_.assign(scene.outlets.size(), -1);
     for (std::size_t k = 0; k < scene.outlets.size(); ++k) {
         const std::string& name = scene.outlets[k].reinsert;
@@ -86,8 +84,7 @@ bool OpenBoundaries::leaves(const State& s, std::size_t i, std::int32_t& reinser
     // the path through the nearest periodic image: a wrap is no jump across the box
     const BoxParams& b = scene_.box;
     const Vec2 from = start_[i];
-    const Vec2 to = from + minimum_image(Vec2(x - from), b.width, b.height, b.boundary == Boundary::Periodic,
-                                         b.boundary == Boundary::Periodic);
+    const Vec2 to = from + minimum_image(Vec2(x - from), b.width, b.height, b.periodic_x(), b.periodic_y());
     for (std::size_t k = 0; k < scene_.outlets.size(); ++k)
         if (crosses(from, to, scene_.outlets[k].a, scene_.outlets[k].b)) {
             reinsert_at = reinsert_[k];

@@ -139,10 +139,10 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
     // no pair interacts farther apart than 2 r_max + margin
     const GridDimensions dims = grid_dimensions(box.width, box.height, 2.0 * r_max + margin, s.size());
-    const bool periodic = box.boundary == Boundary::Periodic;
+    const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
     const long ncx = dims.nx, ncy = dims.ny;
-    // a periodic grid needs 3 cells a side, else a neighbour cell repeats
-    if (periodic && (ncx < 3 || ncy < 3)) return false;
+    // a periodic axis needs 3 cells, else a neighbour cell repeats
+    if ((periodic_x && ncx < 3) || (periodic_y && ncy < 3)) return false;
     const double inv_cw = ncx / box.width, inv_ch = ncy / box.height;
 
     // counting sort of the particles into cells
@@ -182,12 +182,10 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
             }
             for (const auto& offset : stencil) {
                 long nx = cx + offset[0], ny = cy + offset[1];
-                if (periodic) {
-                    nx = (nx + ncx) % ncx;
-                    ny = (ny + ncy) % ncy;
-                } else if (nx < 0 || nx >= ncx || ny >= ncy) {
-                    continue;
-                }
+                if (periodic_x) nx = (nx + ncx) % ncx;
+                else if (nx < 0 || nx >= ncx) continue;
+                if (periodic_y) ny = (ny + ncy) % ncy;
+                else if (ny >= ncy) continue;
                 const long other = ny * ncx + nx;
                 const std::int32_t obegin = cell_start_[other], oend = cell_start_[other + 1];
                 for (std::int32_t a = begin; a < end; ++a) {

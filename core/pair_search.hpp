@@ -83,8 +83,7 @@ inline long cell_index(double scaled, long cells) {
 
 // Separation x_j - x_i, through the nearest periodic image when the box is periodic.
 inline Vec2 separation(const Vec2& xi, const Vec2& xj, const BoxParams& box) {
-    const bool periodic = box.boundary == Boundary::Periodic;
-    return minimum_image(xj - xi, box.width, box.height, periodic, periodic);
+    return minimum_image(xj - xi, box.width, box.height, box.periodic_x(), box.periodic_y());
 }
 
 // Unit normal and distance for a separation d; coincident centres get +x

@@ -87,9 +87,12 @@ struct BoxParams {
         for (int i = 0; i < kSides; ++i) side(i).kind = default_side_kind(b);
     }
     // An axis (0 x, 1 y) whose two sides are periodic.
-    bool periodic_axis(int axis) const {
-        return side(2 * axis).kind == SideKind::Periodic && side(2 * axis + 1).kind == SideKind::Periodic;
-    }
+    bool periodic_axis(int axis) const { return axis == 0 ? periodic_x() : periodic_y(); }
+    // The same by name, cheap enough for inner loops (validation makes the
+    // two sides of an axis agree).
+    bool periodic_x() const { return left.kind == SideKind::Periodic && right.kind == SideKind::Periodic; }
+    bool periodic_y() const { return floor.kind == SideKind::Periodic && ceiling.kind == SideKind::Periodic; }
+    bool fully_periodic() const { return periodic_x() && periodic_y(); }
 
 private:
     static SideParams BoxParams::* const* side_members() {

@@ -160,6 +160,13 @@ void check_sides(const Scene& s, const Origins& o) {
                      kStaticOnly);
         }
     }
+    // The key and its checks are in place; the steppers' sheared images are not
+    // yet, and a scene must not run as something it does not say.
+    if (lees_edwards)
+        fail(o.at("box.boundary"),
+             "box.boundary = \"lees-edwards\": the sheared periodic images are not implemented yet: accepted walls | "
+             "periodic (for simple shear, walls with a moving floor and ceiling and periodic left and right sides, as "
+             "in the built-in couette scene)");
 }
 
 std::string point_text(const Vec2& p) { return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]"; }

@@ -279,7 +279,8 @@ BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams
     const GlFunctions& gl = *gl_;
     const BoxView view = fit_box(box, vw, vh, options);
     const ColorRange range = resolve_color_range(state, options);
-    const bool periodic = box.boundary == pb::Boundary::Periodic;
+    const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
+    const bool periodic = periodic_x || periodic_y;
     stats_ = {};
 
     gl.Viewport(0, 0, vw, vh);
@@ -320,8 +321,8 @@ BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams
         };
         push(x, y);
         if (periodic) {
-            const double sx = x < r ? W : (x > W - r ? -W : 0.0);
-            const double sy = y < r ? H : (y > H - r ? -H : 0.0);
+            const double sx = !periodic_x ? 0.0 : x < r ? W : (x > W - r ? -W : 0.0);
+            const double sy = !periodic_y ? 0.0 : y < r ? H : (y > H - r ? -H : 0.0);
             if (sx != 0.0) push(x + sx, y);
             if (sy != 0.0) push(x, y + sy);
             if (sx != 0.0 && sy != 0.0) push(x + sx, y + sy);

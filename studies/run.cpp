@@ -15,7 +15,7 @@ double mechanical_energy(const Simulation& sim) { return kinetic_energy(sim.stat
 
 bool conserves_energy(const Scene& sc) {
     const auto& c = sc.collision;
-    const bool walls_elastic = sc.box.boundary == Boundary::Periodic ||
+    const bool walls_elastic = sc.box.fully_periodic() ||
                                (c.wall_restitution == 1.0 && c.wall_friction == 0.0 &&
                                 sc.box.wall_model == WallModel::Crowe);
     const bool fluid_off = !sc.has_fluid() || (sc.fluid.drag == DragModel::Off && !sc.fluid.spin_drag);

@@ -94,7 +94,7 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
             throw SceneError("--speed " + format("%g", opt_.speed) + ": accepted 0 < X <= 1e6 (simulated seconds per video second)");
         // Haff-type homogeneous cooling (physics.md 8): periodic, no forces, frictionless, one radius
         const auto& p = scene_.particles;
-        haff_ = scene_.box.boundary == Boundary::Periodic && scene_.forces.gravity.norm() == 0.0 &&
+        haff_ = scene_.box.fully_periodic() && scene_.forces.gravity.norm() == 0.0 &&
                 scene_.fluid.preset == "none" && scene_.collision.friction == 0.0 && scene_.explicit_particles.empty() &&
                 !(p.radius_min > 0 && p.radius_max > 0) && scene_.collision.restitution < 1.0;
         const std::string lg = opt_.plot_log;

@@ -66,7 +66,7 @@ pb::Scene gas_scene(int n, double radius, double box, pb::Boundary boundary, std
     s.name = "test-gas";
     s.box.width = box;
     s.box.height = box;
-    s.box.boundary = boundary;
+    s.box.set_boundary(boundary);
     s.particles.count = n;
     s.particles.radius = radius;
     s.particles.layout = pb::Layout::Random;

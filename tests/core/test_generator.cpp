@@ -24,7 +24,7 @@ pb::Scene box_scene(double width, double height, pb::Boundary boundary) {
     pb::Scene scene;
     scene.box.width = width;
     scene.box.height = height;
-    scene.box.boundary = boundary;
+    scene.box.set_boundary(boundary);
     return scene;
 }
 

@@ -785,11 +785,12 @@ TEST_CASE("box.boundary sets every side's kind unless the side says otherwise") 
     };
     CHECK(kinds(parse_scene("", "t.toml")) == "wall wall wall wall ");
     CHECK(kinds(parse_scene("[box]\nboundary = \"periodic\"\n", "t.toml")) == "periodic periodic periodic periodic ");
-    // lees-edwards: periodic all round, the floor and ceiling being the sheared images
-    const Scene le = parse_scene("[box]\nboundary = \"lees-edwards\"\nshear_rate = 2.0\n", "t.toml");
-    CHECK(le.box.boundary == Boundary::LeesEdwards);
-    CHECK(le.box.shear_rate == 2.0);
-    CHECK(kinds(le) == "periodic periodic periodic periodic ");
+    // lees-edwards: periodic all round, the floor and ceiling being the sheared
+    // images -- read, checked, and refused until the steppers have the images
+    CHECK_THROWS_WITH_AS(parse_scene("[box]\nboundary = \"lees-edwards\"\nshear_rate = 2.0\n", "t.toml"),
+                         doctest::Contains("box.boundary = \"lees-edwards\": the sheared periodic images are not "
+                                           "implemented yet"),
+                         SceneError);
     // a chute: periodic along x, a floor and an open top
     const std::string chute = "[box]\nboundary = \"periodic\"\n[box.floor]\nkind = \"wall\"\n[box.ceiling]\nkind = \"open\"\n";
     CHECK(kinds(parse_scene(chute, "t.toml")) == "periodic periodic wall open ");
@@ -815,9 +816,8 @@ TEST_CASE("--set works on side keys and on the new arrays") {
     s = parse_scene("", "t.toml", {"box.left.kind=periodic", "box.right.kind=periodic", "box.ceiling.kind=open"});
     CHECK(s.box.left.kind == SideKind::Periodic);
     CHECK(s.box.ceiling.kind == SideKind::Open);
-    s = parse_scene("", "t.toml", {"box.boundary=lees-edwards", "box.shear_rate=1.5"});
-    CHECK(s.box.boundary == Boundary::LeesEdwards);
-    CHECK(s.box.shear_rate == 1.5);
+    CHECK_THROWS_WITH_AS(parse_scene("", "t.toml", {"box.boundary=lees-edwards", "box.shear_rate=1.5"}),
+                         doctest::Contains("not implemented yet"), SceneError);
     s = parse_scene("", "t.toml",
                     {"wall=[{a = [0.1, 0.1], b = [0.3, 0.2]}]", "outlet=[{a = [0.3, 0.0], b = [0.5, 0.0]}]",
                      "inlet=[{name = \"in\", region = [0.1, 0.6, 0.7, 0.8], rate = 10}]"});
@@ -1026,8 +1026,6 @@ TEST_CASE("scene_to_toml round-trips every boundary field") {
 [box]
 width = 1.2
 height = 0.7
-boundary = "lees-edwards"
-shear_rate = -3.5
 [box.left]
 restitution = 0.11
 friction = 0.12
@@ -1172,6 +1170,9 @@ TEST_CASE("validate_scene checks boundaries built in code") {
                          SceneError);
     s.box.set_boundary(Boundary::LeesEdwards);
     s.box.shear_rate = 1.0;
+    CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("not implemented yet"), SceneError);
+    s.box.set_boundary(Boundary::Walls);
+    s.box.shear_rate = 0.0;
     CHECK_NOTHROW(validate_scene(s));
     s.inlets.push_back({});
     CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("[[inlet]] #1 region = [0, 0, 0, 0] has x1 <= x0"),

@@ -197,7 +197,7 @@ TEST_CASE("speed and spin modes colour through their maps") {
 
 TEST_CASE("periodic boxes draw the image of a disk crossing an edge") {
     pb::BoxParams box;
-    box.boundary = pb::Boundary::Periodic;
+    box.set_boundary(pb::Boundary::Periodic);
     DrawOptions o;
     o.show_spot = false;
     const auto flat = pbtest::to8(o.flat_color);
