@@ -11,7 +11,8 @@ endif()
 # Each is assets/scenes/<name>.toml, embedded into pbcore at build time.
 set(PB_BUILTIN_SCENES
   friction restitution report-original passive-forces particle-count fluid
-  haff gas pile bounce)
+  haff gas pile bounce
+  silo hopper incline vibrated-bed conveyor couette sediment)
 set(PB_SCENE_DIR ${CMAKE_SOURCE_DIR}/assets/scenes)
 set(PB_SCENE_FILES "")
 foreach(name IN LISTS PB_BUILTIN_SCENES)

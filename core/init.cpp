@@ -90,6 +90,8 @@ State make_initial_state(const Scene& scene) {
     const auto& pp = scene.particles;
     ParticleGenerator generator(scene);
     const long n = pp.count;
+    // none generated: the particles come from inlets (validation allows 0 only then)
+    if (n == 0) return s;
     std::vector<double> radii(n);
     for (auto& r : radii) r = generator.draw_radius();
     const double r_max = *std::max_element(radii.begin(), radii.end());

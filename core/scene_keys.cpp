@@ -269,8 +269,9 @@ const std::vector<KeySpec>& key_table() {
         real_key("box.shear_rate", PB_MEMBER(box.shear_rate), "1/s", any("shear_rate"),
                  "lees-edwards only: the image above moves at +shear_rate height along x (0 otherwise)"),
 
-        integer_key<int>("particles.count", PB_MEMBER(particles.count), between("count", 1, INT_MAX),
-                         "number of generated particles (ignored when [[particle]] entries are given)"),
+        integer_key<int>("particles.count", PB_MEMBER(particles.count), between("count", 0, INT_MAX),
+                         "number of generated particles (ignored when [[particle]] entries are given; 0 only "
+                         "with an [[inlet]]: the box fills from it)"),
         real_key("particles.radius", PB_MEMBER(particles.radius), "m", above("r", 0),
                  "particle radius (unless radius_min and radius_max are both given)"),
         real_key("particles.radius_min", PB_MEMBER(particles.radius_min), "m", at_least("radius_min", 0),

@@ -347,6 +347,10 @@ void check_generated_particles(const Scene& s, const Origins& o) {
              "particles.radius_min = " + format_number(pp.radius_min) + " is larger than particles.radius_max = " +
                  format_number(pp.radius_max) + ": accepted radius_min <= radius_max");
     if (!s.explicit_particles.empty()) return;
+    if (pp.count == 0 && s.inlets.empty())
+        fail(o.at_any({"particles.count"}),
+             "particles.count = 0 and no [[inlet]]: a scene needs particles: accepted count >= 1, [[particle]] "
+             "entries, or an [[inlet]] that fills the box");
     const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
     const double r = spread ? pp.radius_max : pp.radius;
     if (2.0 * r > box.width || 2.0 * r > box.height)

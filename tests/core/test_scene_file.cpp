@@ -379,7 +379,9 @@ TEST_CASE("scene_to_json has every key") {
 TEST_CASE("every built-in scene parses, validates and is named after its file") {
     const std::vector<std::string> expected = {"friction",       "restitution", "report-original", "passive-forces",
                                                "particle-count", "fluid",       "haff",            "gas",
-                                               "pile",           "bounce"};
+                                               "pile",           "bounce",      "silo",            "hopper",
+                                               "incline",        "vibrated-bed", "conveyor",       "couette",
+                                               "sediment"};
     REQUIRE(builtin_scenes().size() == expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) {
         const BuiltinScene& b = builtin_scenes()[i];
@@ -533,7 +535,8 @@ TEST_CASE("out-of-range values are rejected with what is accepted") {
         {"[particles]\nradius = 0", "particles.radius", "r > 0"},
         {"[particles]\nradius = -0.01", "particles.radius", "r > 0"},
         {"[particles]\ndensity = 0", "particles.density", "density > 0"},
-        {"[particles]\ncount = 0", "particles.count", "count >= 1"},
+        {"[particles]\ncount = 0", "particles.count", "count >= 1, [[particle]] entries, or an [[inlet]]"},
+        {"[particles]\ncount = -1", "particles.count", "count >= 0"},
         {"[particles]\nseed = -1", "particles.seed", "seed >= 0"},
         {"[particles]\nmax_speed = -1", "particles.max_speed", "max_speed >= 0"},
         {"[box]\nwidth = 0", "box.width", "width > 0"},
