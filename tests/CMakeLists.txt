@@ -30,13 +30,6 @@ endif()
 
 # App tests drive the real particlebox binary (path passed in the environment).
 file(GLOB PB_TEST_APP CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-# test_open_resume.cpp writes the scene-file keys of open boundaries ([[inlet]],
-# [[outlet]], [box.<side>] kind): built once core/scene_keys.cpp knows them
-file(READ ${CMAKE_SOURCE_DIR}/core/scene_keys.cpp PB_SCENE_KEYS_TEXT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/scene_keys.cpp)
-if(NOT PB_SCENE_KEYS_TEXT MATCHES "inlet" OR NOT PB_SCENE_KEYS_TEXT MATCHES "outlet")
-  list(FILTER PB_TEST_APP EXCLUDE REGEX "test_open_resume\\.cpp$")
-endif()
 if(PB_TEST_APP)
   add_executable(test_app main.cpp ${PB_TEST_APP})
   target_link_libraries(test_app PRIVATE pbcore doctest::doctest)
