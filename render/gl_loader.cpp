@@ -57,6 +57,32 @@ GLuint compile(const GlFunctions& gl, GLenum kind, const char* src, const char* 
 
 }  // namespace
 
+InstancedQuad make_instanced_quad(const GlFunctions& gl, const int* attribute_sizes, int attributes) {
+    InstancedQuad q;
+    gl.GenVertexArrays(1, &q.vao);
+    gl.BindVertexArray(q.vao);
+    const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+    gl.GenBuffers(1, &q.quad_vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, q.quad_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    gl.GenBuffers(1, &q.instance_vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, q.instance_vbo);
+    int floats = 0;
+    for (int a = 0; a < attributes; ++a) floats += attribute_sizes[a];
+    const GLsizei stride = floats * sizeof(float);
+    std::size_t offset = 0;
+    for (int a = 0; a < attributes; ++a) {
+        gl.EnableVertexAttribArray(1 + a);
+        gl.VertexAttribPointer(1 + a, attribute_sizes[a], GL_FLOAT, GL_FALSE, stride,
+                               reinterpret_cast<const void*>(offset * sizeof(float)));
+        gl.VertexAttribDivisor(1 + a, 1);
+        offset += attribute_sizes[a];
+    }
+    return q;
+}
+
 GLuint build_program(const GlFunctions& gl, const char* vertex_src,
                      const char* fragment_src, const char* what) {
     const GLuint vs = compile(gl, GL_VERTEX_SHADER, vertex_src, what);

@@ -94,6 +94,15 @@ std::string gl_description(const GlFunctions& gl);
 
 // Compiles and links a vertex + fragment program. Throws std::runtime_error
 // with the compiler log and `what` (the program's purpose) on failure.
+// The vertex layout of instanced quads: a static corner strip (-1..1) as
+// attribute 0, then a per-instance float stream split into attributes 1, 2,
+// ... of the given sizes. Creates and binds the VAO and both buffers, leaving
+// the instance buffer bound; the caller unbinds the VAO.
+struct InstancedQuad {
+    GLuint vao = 0, quad_vbo = 0, instance_vbo = 0;
+};
+InstancedQuad make_instanced_quad(const GlFunctions& gl, const int* attribute_sizes, int attributes);
+
 GLuint build_program(const GlFunctions& gl, const char* vertex_src,
                      const char* fragment_src, const char* what);
 

@@ -186,26 +186,11 @@ void ParticleRenderer::init(const GlFunctions& gl) {
     // disks: a static corner strip plus the per-instance stream, packed in
     // two attributes (llvmpipe's cost grows with the attribute count: five
     // separate ones took twice as long)
-    gl.GenVertexArrays(1, &disk_vao_);
-    gl.BindVertexArray(disk_vao_);
-    const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
-    gl.GenBuffers(1, &quad_vbo_);
-    gl.BindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
-    gl.BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
-    gl.EnableVertexAttribArray(0);
-    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-    gl.GenBuffers(1, &instance_vbo_);
-    gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
-    const GLsizei stride = 5 * sizeof(float);
     const int sizes[] = {4, 1};  // centre, radius, angle | value
-    std::size_t offset = 0;
-    for (int a = 0; a < 2; ++a) {
-        gl.EnableVertexAttribArray(1 + a);
-        gl.VertexAttribPointer(1 + a, sizes[a], GL_FLOAT, GL_FALSE, stride,
-                               reinterpret_cast<const void*>(offset * sizeof(float)));
-        gl.VertexAttribDivisor(1 + a, 1);
-        offset += sizes[a];
-    }
+    const InstancedQuad quad = make_instanced_quad(gl, sizes, 2);
+    disk_vao_ = quad.vao;
+    quad_vbo_ = quad.quad_vbo;
+    instance_vbo_ = quad.instance_vbo;
 
     gl.GenVertexArrays(1, &rect_vao_);
     gl.BindVertexArray(rect_vao_);

@@ -246,26 +246,11 @@ void WallRenderer::init(const GlFunctions& gl) {
     program_ = build_program(gl, kLineVertex, kLineFragment, "wall renderer (lines)");
     gl_ = &gl;
     u_viewport_ = gl.GetUniformLocation(program_, "viewport");
-    gl.GenVertexArrays(1, &vao_);
-    gl.BindVertexArray(vao_);
-    const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
-    gl.GenBuffers(1, &quad_vbo_);
-    gl.BindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
-    gl.BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
-    gl.EnableVertexAttribArray(0);
-    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-    gl.GenBuffers(1, &instance_vbo_);
-    gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
-    const GLsizei stride = 9 * sizeof(float);
     const int sizes[] = {4, 4, 1};  // ends | rgba | half width
-    std::size_t offset = 0;
-    for (int a = 0; a < 3; ++a) {
-        gl.EnableVertexAttribArray(1 + a);
-        gl.VertexAttribPointer(1 + a, sizes[a], GL_FLOAT, GL_FALSE, stride,
-                               reinterpret_cast<const void*>(offset * sizeof(float)));
-        gl.VertexAttribDivisor(1 + a, 1);
-        offset += sizes[a];
-    }
+    const InstancedQuad quad = make_instanced_quad(gl, sizes, 3);
+    vao_ = quad.vao;
+    quad_vbo_ = quad.quad_vbo;
+    instance_vbo_ = quad.instance_vbo;
     gl.BindVertexArray(0);
 }
 
