@@ -258,14 +258,7 @@ TEST_CASE("checkpoint: the work of moving walls carries over a resume") {
     REQUIRE(whole.counters().total_wall_work() != 0.0);
 
     pb::Simulation first(scene);
-    std::string saved;
-    pb::RunHooks hooks;
-    hooks.checkpoint_interval = 0.1;
-    hooks.on_checkpoint = [&](const pb::Simulation& s, const pb::RunProgress& p) {
-        if (saved.empty()) saved = pb::checkpoint_to_text(s, p, 0);
-    };
-    hooks.should_stop = [&] { return !saved.empty(); };
-    pb::run_simulation_with_hooks(first, hooks);
+    const std::string saved = pbtest::run_to_first_checkpoint(first, 0.1);
     REQUIRE(!saved.empty());
     pb::Checkpoint cp = pb::checkpoint_from_text(saved, "test");
     CHECK(cp.counters.total_wall_work() == first.counters().total_wall_work());

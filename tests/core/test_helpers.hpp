@@ -3,6 +3,7 @@
 // hash, and scenes built in code.
 #pragma once
 
+#include "core/checkpoint.hpp"
 #include "core/init.hpp"
 #include "core/metrics.hpp"
 #include "core/rng.hpp"
@@ -152,6 +153,20 @@ inline double max_pair_overlap(const pb::State& s, const pb::BoxParams& box) {
             if (ov > 0.0) worst = std::max(worst, ov / std::min(s.radius[i], s.radius[j]));
         }
     return worst;
+}
+
+// Runs sim until its first checkpoint falls due (every `interval` s of
+// simulated time) and returns that checkpoint's text; empty if none did.
+inline std::string run_to_first_checkpoint(pb::Simulation& sim, double interval) {
+    std::string saved;
+    pb::RunHooks hooks;
+    hooks.checkpoint_interval = interval;
+    hooks.on_checkpoint = [&](const pb::Simulation& s, const pb::RunProgress& p) {
+        if (saved.empty()) saved = pb::checkpoint_to_text(s, p, 0);
+    };
+    hooks.should_stop = [&] { return !saved.empty(); };
+    pb::run_simulation_with_hooks(sim, hooks);
+    return saved;
 }
 
 }  // namespace pbtest

@@ -250,14 +250,8 @@ TEST_CASE("open boundaries: a run with inlets, outlets and recirculation resumes
     pb::run_simulation(whole, [&](const pb::Sample& s) { rows_whole.push_back(s); });
 
     pb::Simulation first(scene);
-    std::string saved;
-    pb::RunHooks hooks;
-    hooks.checkpoint_interval = 0.2;
-    hooks.on_checkpoint = [&](const pb::Simulation& s, const pb::RunProgress& p) {
-        if (saved.empty()) saved = pb::checkpoint_to_text(s, p, 0);
-    };
-    hooks.should_stop = [&] { return !saved.empty(); };
-    REQUIRE(pb::run_simulation_with_hooks(first, hooks).interrupted);
+    const std::string saved = pbtest::run_to_first_checkpoint(first, 0.2);
+    REQUIRE(!saved.empty());  // the run stopped at its first checkpoint
     REQUIRE(saved.find("\nopen ") != std::string::npos);
     REQUIRE(first.open_boundaries().state().discharged > 0);  // something left before the cut
 
