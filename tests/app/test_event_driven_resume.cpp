@@ -13,15 +13,11 @@ TEST_CASE("an event-driven run cut by SIGINT resumes to the bytes of the uninter
     const auto dir = scratch_dir("ed_sigint");
     // the periodic cooling gas, event-driven: a few seconds of wall time
     const std::string args =
-        "run haff --set integrator.method=\\\"event-driven\\\" --tmax 8 --threads 1 -q --out ";
-    REQUIRE(run_particlebox(args + (dir / "whole").string()).exit_code == 0);
+        "run haff --set integrator.method=\\\"event-driven\\\" --tmax 8 ";
+    REQUIRE(run_particlebox(args + "--threads 1 -q --out " + (dir / "whole").string()).exit_code == 0);
 
-    const std::string script = "(" + binary() + " " + args + (dir / "cut").string() + " 2>" +
-                               (dir / "cut.err").string() + " & pid=$!; sleep 1; kill -INT $pid; wait $pid;" +
-                               " echo $? >" + (dir / "code").string() + ")";
-    REQUIRE(std::system(script.c_str()) == 0);
-    const int code = std::stoi(read_text(dir / "code"));
-    // 130: interrupted and checkpointed (0 would mean the run ended before the signal: too fast to test)
+    const int code = interrupt_after_first_checkpoint(args + "--threads 1 -q", dir / "cut", 1.0, dir / "cut.err");
+    // 130: interrupted and checkpointed (0 would mean the run ended before the signal)
     REQUIRE(code == 130);
     REQUIRE(fs::exists(dir / "cut" / "checkpoint.txt"));
     CHECK(read_text(dir / "cut" / "checkpoint.txt").find("\nevent_driven 1\n") != std::string::npos);

@@ -54,17 +54,13 @@ a = [0.0, 0.1]
 b = [0.3, 0.1]
 reinsert = "top"
 )";
-    const std::string args = "run " + scene.string() + " --threads 1 -q --out ";
-    REQUIRE(run_particlebox(args + (dir / "whole").string()).exit_code == 0);
+    const std::string args = "run " + scene.string() + " ";
+    REQUIRE(run_particlebox(args + "--threads 1 -q --out " + (dir / "whole").string()).exit_code == 0);
     CHECK(read_text(dir / "whole" / "timeseries.csv").find(",n,outflow,inflow\n") != std::string::npos);
     CHECK(read_text(dir / "whole" / "summary.json").find("\"discharge_rate\"") != std::string::npos);
 
-    const std::string script = "(" + binary() + " " + args + (dir / "cut").string() + " 2>" +
-                               (dir / "cut.err").string() + " & pid=$!; sleep 1; kill -INT $pid; wait $pid;" +
-                               " echo $? >" + (dir / "code").string() + ")";
-    REQUIRE(std::system(script.c_str()) == 0);
-    // 130: interrupted and checkpointed (0 would mean the run ended before the signal: too fast to test)
-    REQUIRE(std::stoi(read_text(dir / "code")) == 130);
+    // 130: interrupted and checkpointed (0 would mean the run ended before the signal)
+    REQUIRE(interrupt_after_first_checkpoint(args + "--threads 1 -q", dir / "cut", 1.0, dir / "cut.err") == 130);
     REQUIRE(read_text(dir / "cut" / "checkpoint.txt").find("\nopen ") != std::string::npos);
 
     const auto resumed = run_particlebox("run --resume " + (dir / "cut").string() + " -q");

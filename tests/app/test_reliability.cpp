@@ -9,15 +9,10 @@ namespace fs = std::filesystem;
 
 TEST_CASE("SIGINT during run leaves a resumable run whose result equals the uninterrupted one") {
     const auto dir = scratch_dir("sigint");
-    const std::string args = "run pile --tmax 1 --threads 1 -q --out ";
-    REQUIRE(run_particlebox(args + (dir / "whole").string()).exit_code == 0);
+    REQUIRE(run_particlebox("run pile --tmax 1 --threads 1 -q --out " + (dir / "whole").string()).exit_code == 0);
 
-    // the same run, interrupted after half a second of wall time (it takes seconds)
-    const std::string script = "(" + binary() + " " + args + (dir / "cut").string() +
-                               " 2>" + (dir / "cut.err").string() + " & pid=$!; sleep 0.5; kill -INT $pid; wait $pid;"
-                               " echo $? >" + (dir / "code").string() + ")";
-    REQUIRE(std::system(script.c_str()) == 0);
-    const int code = std::stoi(read_text(dir / "code"));
+    // the same run, interrupted a fifth of the way in
+    const int code = interrupt_after_first_checkpoint("run pile --tmax 1 --threads 1 -q", dir / "cut", 0.2, dir / "cut.err");
     CHECK(code == 130);
     const std::string summary = read_text(dir / "cut" / "summary.json");
     CHECK(summary.find("\"complete\": false") != std::string::npos);
