@@ -41,6 +41,9 @@ void BoundaryModel::build(const Scene& scene, double t) {
     periodic_x_ = scene.box.periodic_x();
     periodic_y_ = scene.box.periodic_y();
     report_walls_ = !(periodic_x_ && periodic_y_) && scene.box.wall_model == WallModel::Report;
+    lees_edwards_ = scene.box.boundary == Boundary::LeesEdwards;
+    shear_velocity_ = lees_edwards_ ? scene.box.shear_rate * height_ : 0.0;
+    shear_offset_ = 0.0;
     walls_.clear();
     box_sides_ = false;
     moving_ = moving_planes_ = false;
@@ -116,10 +119,19 @@ void BoundaryModel::build(const Scene& scene, double t) {
         }
     }
     place(t, false);
+    if (lees_edwards_) shear_offset_ = sheared_image_offset(t);
 }
 
 void BoundaryModel::move_to(double t) {
     if (moving_) place(t, true);
+    if (lees_edwards_) shear_offset_ = sheared_image_offset(t);
+}
+
+double BoundaryModel::sheared_image_offset(double t) const {
+    // fmod is exact: the offset stays in [0, width) however long the run
+    double offset = std::fmod(shear_velocity_ * t, width_);
+    if (offset < 0.0) offset += width_;
+    return offset >= width_ ? 0.0 : offset;
 }
 
 void BoundaryModel::place(double t, bool record_shift) {

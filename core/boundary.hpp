@@ -92,6 +92,28 @@ inline Vec2 minimum_image(Vec2 d, double width, double height, bool periodic_x, 
     if (periodic_y) d.y() = minimum_image(d.y(), height);
     return d;
 }
+// Lees-Edwards images (physics.md 10.4): the row of images above the box is
+// displaced by `offset` (in [0, width)) along x. The separation d = x_j - x_i
+// through the nearest image: the nearest row first (|d.y| <= height/2), then
+// the nearest image along x on that row.
+inline Vec2 minimum_image_sheared(Vec2 d, double width, double height, double offset) {
+    if (d.y() > 0.5 * height) {
+        d.y() -= height;
+        d.x() -= offset;
+    } else if (d.y() < -0.5 * height) {
+        d.y() += height;
+        d.x() += offset;
+    }
+    // |d.x| < 2 width here: the shifted row can be a whole width away
+    d.x() -= width * std::round(d.x() / width);
+    return d;
+}
+// The x velocity of j's nearest image relative to j's own, for a raw
+// separation d = x_j - x_i: the row above moves at +shear_velocity.
+inline double sheared_image_velocity(double dy, double height, double shear_velocity) {
+    return dy > 0.5 * height ? -shear_velocity : dy < -0.5 * height ? shear_velocity : 0.0;
+}
+
 // A coordinate wrapped into [0, L) of a periodic axis, whatever its distance
 // outside (a tiny negative that rounds up to exactly L is 0). Not finite:
 // left so, for the run guard to report.
@@ -252,13 +274,37 @@ public:
     // The velocity of element k's surface point under a contact, m/s.
     const Vec2& point_velocity(std::size_t k) const { return walls_[k].point_velocity; }
 
-    // Separation through the nearest periodic image, axis by axis.
-    Vec2 min_image(const Vec2& d) const { return minimum_image(d, width_, height_, periodic_x_, periodic_y_); }
-    // A centre wrapped into the box along the periodic axes.
+    // Separation through the nearest periodic image, axis by axis (through
+    // the sheared rows with Lees-Edwards images).
+    Vec2 min_image(const Vec2& d) const {
+        if (lees_edwards_) return minimum_image_sheared(d, width_, height_, shear_offset_);
+        return minimum_image(d, width_, height_, periodic_x_, periodic_y_);
+    }
+    // A centre wrapped into the box along the periodic axes. With Lees-Edwards
+    // images a particle leaving through the ceiling comes back through the
+    // floor displaced by -offset and slowed by the image velocity (and the
+    // reverse), as the image it became.
+    // (Without sheared images, for the event-driven stepper, which refuses them.)
     void wrap(Vec2& x) const {
         if (periodic_x_) wrap_coordinate(x.x(), width_);
         if (periodic_y_) wrap_coordinate(x.y(), height_);
     }
+    void wrap(Vec2& x, Vec2& v) const {
+        if (lees_edwards_ && (x.y() < 0.0 || x.y() >= height_)) {
+            const double rows = std::floor(x.y() / height_);
+            if (std::isfinite(rows)) {
+                x.x() -= rows * shear_offset_;
+                v.x() -= rows * shear_velocity_;
+            }
+        }
+        if (periodic_x_) wrap_coordinate(x.x(), width_);
+        if (periodic_y_) wrap_coordinate(x.y(), height_);
+    }
+    // Lees-Edwards images: how far the row above is displaced along x now
+    // (m, in [0, width)) and how fast it moves (shear_rate * height, m/s).
+    bool lees_edwards() const { return lees_edwards_; }
+    double shear_offset() const { return shear_offset_; }
+    double shear_velocity() const { return shear_velocity_; }
     // A centre moved back along each walled axis so that it is at least
     // `margin` from the walls (margin r: back to contact; 0: inside the box).
     // An axis shorter than 2 margin has no such position: left alone.
@@ -291,6 +337,7 @@ public:
     }
 
 private:
+    double sheared_image_offset(double t) const;
     void clamp_to_wall_sides(Vec2& x, double margin) const {
         auto wall = [&](BoxSide side) { return side_element_[static_cast<int>(side)] >= 0; };
         if (plane_[1] - plane_[0] >= 2.0 * margin) {
@@ -306,6 +353,8 @@ private:
     double width_ = 0.0, height_ = 0.0;
     bool open_sides_ = false;
     bool periodic_x_ = false, periodic_y_ = false;
+    bool lees_edwards_ = false;
+    double shear_velocity_ = 0.0, shear_offset_ = 0.0;  // m/s, m (Lees-Edwards)
     bool report_walls_ = false;
     std::vector<WallElement> walls_;
     bool box_sides_ = false;                    // some side of the box is a wall

@@ -63,6 +63,16 @@ void check_masses(const Scene& scene, const State& s, const char* keys) {
         }
 }
 
+// Generated particles in a box with Lees-Edwards images start in the steady
+// simple-shear profile u_x = shear_rate (y - height/2) on top of their drawn
+// velocities (physics.md 10.4), so a run measures the sheared state rather
+// than the time the shear takes to reach the middle of the box.
+void add_shear_profile(const Scene& scene, State& s) {
+    if (scene.box.boundary != Boundary::LeesEdwards) return;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        s.velocity[i].x() += scene.box.shear_rate * (s.position[i].y() - 0.5 * scene.box.height);
+}
+
 }  // namespace
 
 double particle_mass(const Scene& scene, double radius, double density) {
@@ -106,6 +116,7 @@ State make_initial_state(const Scene& scene) {
     for (long i = 0; i < n; ++i)
         s.add(positions[i], motions[i].velocity, radii[i], masses[i], kappa, 0.0, motions[i].omega);
     check_masses(scene, s, "particles.radius and particles.density");
+    add_shear_profile(scene, s);
     return s;
 }
 

@@ -136,8 +136,11 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
         const InletParams& in = inlets[k];
         if (in.rate <= 0.0 || s.time < in.t_start) continue;
         const double made = in.rate * (std::min(s.time, in.t_stop) - in.t_start);
-        // a relative 1e-9 absorbs the round-off of the accumulated time
-        std::int64_t due = static_cast<std::int64_t>(std::floor(made + 1e-9 * std::max(1.0, made)));
+        // a relative 1e-9 absorbs the round-off of the accumulated time; an
+        // absurd rate is capped (no inlet owes more than 2^53 particles) so the
+        // count stays an integer
+        const double made_whole = std::floor(made + 1e-9 * std::max(1.0, made));
+        std::int64_t due = static_cast<std::int64_t>(std::min(made_whole, 9007199254740992.0));
         if (in.count > 0) due = std::min<std::int64_t>(due, in.count);
         owed[k] = std::max<std::int64_t>(0, due - state_.made[k]);
         any |= owed[k] > 0;

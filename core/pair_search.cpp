@@ -16,9 +16,9 @@ inline bool by_pair(const PairContact& a, const PairContact& b) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
 }
 
-inline bool test_pair(const State& s, const BoxParams& box, std::int32_t i, std::int32_t j,
+inline bool test_pair(const State& s, const BoxParams& box, double shear_offset, std::int32_t i, std::int32_t j,
                       PairContact& c, double margin = 0.0) {
-    const Vec2 d = separation(s.position[i], s.position[j], box);
+    const Vec2 d = separation(s.position[i], s.position[j], box, shear_offset);
     const double sigma = s.radius[i] + s.radius[j] + margin;
     const double dist2 = d.squaredNorm();
     if (!(dist2 < sigma * sigma)) return false;
@@ -49,8 +49,9 @@ const char* to_string(PairSearch method) {
 }
 
 void PairFinder::find(const State& s, const BoxParams& box, std::vector<PairContact>& out,
-                      PairSearch method) {
+                      PairSearch method, double shear_offset) {
     out.clear();
+    shear_offset_ = shear_offset;
     if (method == PairSearch::Auto)
         method = s.size() <= kBruteForceMax ? PairSearch::BruteForce : PairSearch::NeighborList;
     if (method == PairSearch::NeighborList) {
@@ -83,13 +84,18 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     // rebuild once a particle may have moved half the skin (then no pair can
     // have closed the skin unseen)
     bool rebuild = !list_valid_ || built_at_.size() != n;
+    // Sheared images move by themselves: a pair across the sheared edge closes
+    // by the images' drift since the build plus both particles' displacements,
+    // so the particles get half of what the drift has left of the skin.
+    const double drift = std::abs(minimum_image(shear_offset_ - built_offset_, box.width));
+    rebuild = rebuild || drift >= skin_;
     if (!rebuild) {
-        const double limit2 = 0.25 * skin_ * skin_;
+        const double limit2 = 0.25 * (skin_ - drift) * (skin_ - drift);
         per_worker_.resize(std::max(1, threads_));
         std::vector<char> moved(per_worker_.size(), 0);
         parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
             for (std::size_t i = begin; i < end; ++i)
-                if (separation(built_at_[i], s.position[i], box).squaredNorm() > limit2) {
+                if (separation(built_at_[i], s.position[i], box, shear_offset_).squaredNorm() > limit2) {
                     moved[w] = 1;
                     break;
                 }
@@ -105,10 +111,11 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
             PairContact c;
             for (std::int32_t i = 0; i < m; ++i)
                 for (std::int32_t j = i + 1; j < m; ++j)
-                    if (test_pair(s, box, i, j, c, skin_)) candidates_.push_back(c);
+                    if (test_pair(s, box, shear_offset_, i, j, c, skin_)) candidates_.push_back(c);
         }
         std::sort(candidates_.begin(), candidates_.end(), by_pair);
         built_at_ = s.position;
+        built_offset_ = shear_offset_;
         list_valid_ = true;
         ++list_builds_;
     }
@@ -119,7 +126,7 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
         found.clear();
         PairContact c;
         for (std::size_t k = begin; k < end; ++k)
-            if (test_pair(s, box, candidates_[k].i, candidates_[k].j, c)) found.push_back(c);
+            if (test_pair(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c)) found.push_back(c);
     });
     for (const auto& found : per_worker_) out.insert(out.end(), found.begin(), found.end());
     for (auto& found : per_worker_) found.clear();
@@ -130,7 +137,7 @@ void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<P
     PairContact c;
     for (std::int32_t i = 0; i < n; ++i)
         for (std::int32_t j = i + 1; j < n; ++j)
-            if (test_pair(s, box, i, j, c)) out.push_back(c);
+            if (test_pair(s, box, shear_offset_, i, j, c)) out.push_back(c);
 }
 
 bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out) {
@@ -141,8 +148,10 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     const GridDimensions dims = grid_dimensions(box.width, box.height, 2.0 * r_max + margin, s.size());
     const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
     const long ncx = dims.nx, ncy = dims.ny;
-    // a periodic axis needs 3 cells, else a neighbour cell repeats
-    if ((periodic_x && ncx < 3) || (periodic_y && ncy < 3)) return false;
+    // a periodic axis needs 3 cells, else a neighbour cell repeats (4 along x
+    // under sheared images: the shifted row is met in 4 cells)
+    const bool sheared = shear_offset_ != 0.0;
+    if ((periodic_x && ncx < (sheared ? 4 : 3)) || (periodic_y && ncy < 3)) return false;
     const double inv_cw = ncx / box.width, inv_ch = ncy / box.height;
 
     // counting sort of the particles into cells
@@ -168,7 +177,22 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     // once. The caller puts them in (i, j) order.
     static const long stencil[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
     PairContact c;
+    auto against_cell = [&](std::int32_t begin, std::int32_t end, long other) {
+        const std::int32_t obegin = cell_start_[other], oend = cell_start_[other + 1];
+        for (std::int32_t a = begin; a < end; ++a) {
+            const std::int32_t i = sorted_[a];
+            for (std::int32_t b = obegin; b < oend; ++b) {
+                const std::int32_t j = sorted_[b];
+                if (test_pair(s, box, shear_offset_, std::min(i, j), std::max(i, j), c, margin)) out.push_back(c);
+            }
+        }
+    };
+    // Sheared images: the top row's northern neighbours are the floor row
+    // displaced by the offset, s cells: a top cell cx meets floor cells
+    // floor(cx - s) - 1 .. floor(cx - s) + 2.
+    const double shift_cells = shear_offset_ * inv_cw;
     for (long cy = 0; cy < ncy; ++cy) {
+        const bool across_sheared_edge = sheared && cy == ncy - 1;
         for (long cx = 0; cx < ncx; ++cx) {
             const long cell = cy * ncx + cx;
             const std::int32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
@@ -177,24 +201,21 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
                 const std::int32_t i = sorted_[a];
                 for (std::int32_t b = a + 1; b < end; ++b) {
                     const std::int32_t j = sorted_[b];
-                    if (test_pair(s, box, std::min(i, j), std::max(i, j), c, margin)) out.push_back(c);
+                    if (test_pair(s, box, shear_offset_, std::min(i, j), std::max(i, j), c, margin)) out.push_back(c);
                 }
             }
             for (const auto& offset : stencil) {
+                if (across_sheared_edge && offset[1] == 1) continue;
                 long nx = cx + offset[0], ny = cy + offset[1];
                 if (periodic_x) nx = (nx + ncx) % ncx;
                 else if (nx < 0 || nx >= ncx) continue;
                 if (periodic_y) ny = (ny + ncy) % ncy;
                 else if (ny >= ncy) continue;
-                const long other = ny * ncx + nx;
-                const std::int32_t obegin = cell_start_[other], oend = cell_start_[other + 1];
-                for (std::int32_t a = begin; a < end; ++a) {
-                    const std::int32_t i = sorted_[a];
-                    for (std::int32_t b = obegin; b < oend; ++b) {
-                        const std::int32_t j = sorted_[b];
-                        if (test_pair(s, box, std::min(i, j), std::max(i, j), c, margin)) out.push_back(c);
-                    }
-                }
+                against_cell(begin, end, ny * ncx + nx);
+            }
+            if (across_sheared_edge) {
+                const long first = static_cast<long>(std::floor(double(cx) - shift_cells)) - 1;
+                for (long k = 0; k < 4; ++k) against_cell(begin, end, ((first + k) % ncx + ncx) % ncx);
             }
         }
     }

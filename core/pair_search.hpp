@@ -31,9 +31,11 @@ public:
     // Below this many particles Auto uses brute force.
     static constexpr std::size_t kBruteForceMax = 12;
 
-    // All pairs with distance < r_i + r_j, sorted by (i, j).
+    // All pairs with distance < r_i + r_j, sorted by (i, j). shear_offset:
+    // how far the row of images above is displaced along x (Lees-Edwards
+    // images, m; 0 otherwise).
     void find(const State& s, const BoxParams& box, std::vector<PairContact>& out,
-              PairSearch method = PairSearch::Auto);
+              PairSearch method = PairSearch::Auto, double shear_offset = 0.0);
     PairSearch last_method() const { return last_method_; }
     // The particles were reordered, added, removed or resized: rebuild the list.
     void invalidate() { list_valid_ = false; }
@@ -43,6 +45,7 @@ public:
 
 private:
     void brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out);
+    // (the methods below see the sheared images through shear_offset_)
     // All pairs closer than r_i + r_j + margin, in cell order (not sorted); false
     // if the box is too small for a grid (then brute force serves).
     bool grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out);
@@ -55,6 +58,7 @@ private:
     std::vector<std::int32_t> scratch_cells_;  // (cells) fill cursor of the counting sort
 
     int threads_ = 1;
+    double shear_offset_ = 0.0;  // m, Lees-Edwards images (0: none or not displaced)
     std::vector<std::vector<PairContact>> per_worker_;  // contacts found by each worker, in worker order
 
     // the neighbour list
@@ -62,6 +66,7 @@ private:
     double skin_ = 0.0;                       // m
     std::vector<PairContact> candidates_;     // pairs closer than r_i + r_j + skin at the build, (i, j) order
     std::vector<Vec2> built_at_;              // (N x 2) m, positions at the build
+    double built_offset_ = 0.0;               // m, the sheared images' offset at the build
     std::int64_t list_builds_ = 0;
 };
 
@@ -81,8 +86,11 @@ inline long cell_index(double scaled, long cells) {
     return static_cast<long>(scaled);
 }
 
-// Separation x_j - x_i, through the nearest periodic image when the box is periodic.
-inline Vec2 separation(const Vec2& xi, const Vec2& xj, const BoxParams& box) {
+// Separation x_j - x_i, through the nearest periodic image when the box is
+// periodic; through the sheared rows when the images above are displaced by
+// shear_offset (Lees-Edwards).
+inline Vec2 separation(const Vec2& xi, const Vec2& xj, const BoxParams& box, double shear_offset = 0.0) {
+    if (shear_offset != 0.0) return minimum_image_sheared(xj - xi, box.width, box.height, shear_offset);
     return minimum_image(xj - xi, box.width, box.height, box.periodic_x(), box.periodic_y());
 }
 

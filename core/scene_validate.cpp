@@ -160,13 +160,31 @@ void check_sides(const Scene& s, const Origins& o) {
                      kStaticOnly);
         }
     }
-    // The key and its checks are in place; the steppers' sheared images are not
-    // yet, and a scene must not run as something it does not say.
-    if (lees_edwards)
-        fail(o.at("box.boundary"),
-             "box.boundary = \"lees-edwards\": the sheared periodic images are not implemented yet: accepted walls | "
-             "periodic (for simple shear, walls with a moving floor and ceiling and periodic left and right sides, as "
-             "in the built-in couette scene)");
+    if (!lees_edwards) return;
+    // the images must not jump over a particle in one step
+    const auto& pp = s.particles;
+    const double r_min = pp.radius_min > 0.0 && pp.radius_max > 0.0 ? pp.radius_min : pp.radius;
+    const double image_step = std::abs(box.shear_rate) * box.height * s.step_dt();
+    if (!(image_step <= r_min))
+        fail(o.at_any({"box.shear_rate", "integrator.dt"}),
+             "box.shear_rate = " + format_number(box.shear_rate) + " moves the sheared images " +
+                 format_number(image_step) + " m per step, more than the smallest radius (" + format_number(r_min) +
+                 " m): accepted |shear_rate| height dt <= radius (a smaller rate or dt)");
+    // A sheared periodic box has no floor to fall on, no place for new
+    // particles that the images would not overlap, and the seed's contact
+    // memory knows no moving images.
+    if (s.forces.gravity != Vec2::Zero())
+        fail(o.at_any({"forces.gravity", "box.boundary"}),
+             "forces.gravity = [" + format_number(s.forces.gravity.x()) + ", " + format_number(s.forces.gravity.y()) +
+                 "] with box.boundary = \"lees-edwards\": a sheared periodic box has no floor: accepted gravity = "
+                 "[0, 0], or walls with a moving floor and ceiling (the couette scene)");
+    if (!s.inlets.empty())
+        fail(o.entry_at("inlet", 0, "region"), "[[inlet]] with box.boundary = \"lees-edwards\": new particles "
+                                               "cannot be placed clear of the moving images: accepted no [[inlet]]");
+    if (s.collision.model == CollisionModel::ReportOriginal)
+        fail(o.at_any({"collision.model", "box.boundary"}),
+             "collision.model = \"report-original\" with box.boundary = \"lees-edwards\": accepted model = "
+             "\"crowe\"");
 }
 
 std::string point_text(const Vec2& p) { return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]"; }

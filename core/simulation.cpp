@@ -148,8 +148,8 @@ void Simulation::substep() {
             break;
     }
     forces_.spin_decay(state_, h);
+    boundary_.move_to(state_.time + h);  // moving walls and sheared images (nothing without)
     wrap_periodic();
-    boundary_.move_to(state_.time + h);  // moving walls (nothing without)
     find_contacts();
     if (scene_.collision.model == CollisionModel::ReportOriginal) resolve_report_original_pairs();
     resolve_velocities();
@@ -214,12 +214,13 @@ void Simulation::drift(double h) {
 
 void Simulation::wrap_periodic() {
     if (!boundary_.periodic()) return;
-    for (auto& x : state_.position) boundary_.wrap(x);
+    auto& s = state_;
+    for (std::size_t i = 0; i < s.size(); ++i) boundary_.wrap(s.position[i], s.velocity[i]);
 }
 
 void Simulation::find_contacts() {
     auto& s = state_;
-    finder_.find(s, scene_.box, pairs_, pair_search_);
+    finder_.find(s, scene_.box, pairs_, pair_search_, boundary_.shear_offset());
     walls_.clear();
     double worst = 0.0;
     for (const auto& c : pairs_)
@@ -257,6 +258,23 @@ void Simulation::find_contacts() {
 }
 
 
+namespace {
+// Calls resolve() with particle j's velocity that of its image nearest to i:
+// with Lees-Edwards images the rows above and below move at +-shear_velocity,
+// so a contact across the sheared edge sees that velocity (physics.md 10.4).
+// Nothing changes without them.
+template <class Resolve>
+inline void with_image_velocity(State& s, const BoundaryModel& boundary, int i, int j, Resolve&& resolve) {
+    const double shift = boundary.lees_edwards() ? sheared_image_velocity(s.position[j].y() - s.position[i].y(),
+                                                                          boundary.height(), boundary.shear_velocity())
+                                                 : 0.0;
+    if (shift == 0.0) return resolve();
+    s.velocity[j].x() += shift;
+    resolve();
+    s.velocity[j].x() -= shift;
+}
+}  // namespace
+
 void Simulation::resolve_velocities() {
     auto& s = state_;
     const auto& c = scene_.collision;
@@ -292,10 +310,12 @@ void Simulation::resolve_velocities() {
             const auto& p = pairs_[k];
             const int i = p.i, j = p.j;
             ContactAccumulator collision;
-            const double d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal,
-                                           s.radius[i], s.radius[j], s.inv_mass[i], s.inv_mass[j],
-                                           s.inv_inertia[i], s.inv_inertia[j], c.restitution, c.friction,
-                                           rest_velocity, collision);
+            double d = 0.0;
+            with_image_velocity(s, boundary_, i, j, [&] {
+                d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i],
+                                  s.radius[j], s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j],
+                                  c.restitution, c.friction, rest_velocity, collision);
+            });
             pair_impact_[k] |= collision.impact;
             changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
         }

@@ -381,7 +381,7 @@ TEST_CASE("every built-in scene parses, validates and is named after its file") 
                                                "particle-count", "fluid",       "haff",            "gas",
                                                "pile",           "bounce",      "silo",            "hopper",
                                                "incline",        "vibrated-bed", "conveyor",       "couette",
-                                               "sediment"};
+                                               "simple-shear",   "sediment"};
     REQUIRE(builtin_scenes().size() == expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) {
         const BuiltinScene& b = builtin_scenes()[i];
@@ -788,12 +788,28 @@ TEST_CASE("box.boundary sets every side's kind unless the side says otherwise") 
     };
     CHECK(kinds(parse_scene("", "t.toml")) == "wall wall wall wall ");
     CHECK(kinds(parse_scene("[box]\nboundary = \"periodic\"\n", "t.toml")) == "periodic periodic periodic periodic ");
-    // lees-edwards: periodic all round, the floor and ceiling being the sheared
-    // images -- read, checked, and refused until the steppers have the images
-    CHECK_THROWS_WITH_AS(parse_scene("[box]\nboundary = \"lees-edwards\"\nshear_rate = 2.0\n", "t.toml"),
-                         doctest::Contains("box.boundary = \"lees-edwards\": the sheared periodic images are not "
-                                           "implemented yet"),
+    // lees-edwards: periodic all round, the floor and ceiling being the sheared images
+    const Scene sheared = parse_scene("[box]\nboundary = \"lees-edwards\"\nshear_rate = 2.0\n", "t.toml");
+    CHECK(kinds(sheared) == "periodic periodic periodic periodic ");
+    CHECK(sheared.box.shear_rate == 2.0);
+    // ... images that move less than a radius per step
+    CHECK_THROWS_WITH_AS(parse_scene("[box]\nboundary = \"lees-edwards\"\nshear_rate = 1e6\n", "t.toml"),
+                         doctest::Contains("t.toml:3: box.shear_rate = 1e6 moves the sheared images 80 m per step, "
+                                           "more than the smallest radius (0.02 m): accepted |shear_rate| height dt <= radius"),
                          SceneError);
+    // ... with no floor to fall on, no inlets, and Crowe contacts
+    CHECK_THROWS_WITH_AS(parse_scene("[box]\nboundary = \"lees-edwards\"\n[forces]\ngravity = [0, -9.81]\n", "t.toml"),
+                         doctest::Contains("t.toml:4: forces.gravity = [0, -9.81] with box.boundary = \"lees-edwards\": "
+                                           "a sheared periodic box has no floor: accepted gravity = [0, 0]"),
+                         SceneError);
+    CHECK_THROWS_WITH_AS(parse_scene("[box]\nboundary = \"lees-edwards\"\n[collision]\nmodel = \"report-original\"\n",
+                                     "t.toml"),
+                         doctest::Contains("t.toml:4: collision.model = \"report-original\" with box.boundary = "
+                                           "\"lees-edwards\": accepted model = \"crowe\""),
+                         SceneError);
+    CHECK_THROWS_WITH_AS(parse_scene("[box]\nboundary = \"lees-edwards\"\n[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\n",
+                                     "t.toml"),
+                         doctest::Contains("t.toml:4: [[inlet]] with box.boundary = \"lees-edwards\""), SceneError);
     // a chute: periodic along x, a floor and an open top
     const std::string chute = "[box]\nboundary = \"periodic\"\n[box.floor]\nkind = \"wall\"\n[box.ceiling]\nkind = \"open\"\n";
     CHECK(kinds(parse_scene(chute, "t.toml")) == "periodic periodic wall open ");
@@ -819,8 +835,10 @@ TEST_CASE("--set works on side keys and on the new arrays") {
     s = parse_scene("", "t.toml", {"box.left.kind=periodic", "box.right.kind=periodic", "box.ceiling.kind=open"});
     CHECK(s.box.left.kind == SideKind::Periodic);
     CHECK(s.box.ceiling.kind == SideKind::Open);
-    CHECK_THROWS_WITH_AS(parse_scene("", "t.toml", {"box.boundary=lees-edwards", "box.shear_rate=1.5"}),
-                         doctest::Contains("not implemented yet"), SceneError);
+    s = parse_scene("", "t.toml", {"box.boundary=lees-edwards", "box.shear_rate=1.5"});
+    CHECK(s.box.boundary == Boundary::LeesEdwards);
+    CHECK(s.box.shear_rate == 1.5);
+    CHECK(s.box.floor.kind == SideKind::Periodic);
     s = parse_scene("", "t.toml",
                     {"wall=[{a = [0.1, 0.1], b = [0.3, 0.2]}]", "outlet=[{a = [0.3, 0.0], b = [0.5, 0.0]}]",
                      "inlet=[{name = \"in\", region = [0.1, 0.6, 0.7, 0.8], rate = 10}]"});
@@ -1173,7 +1191,7 @@ TEST_CASE("validate_scene checks boundaries built in code") {
                          SceneError);
     s.box.set_boundary(Boundary::LeesEdwards);
     s.box.shear_rate = 1.0;
-    CHECK_THROWS_WITH_AS(validate_scene(s), doctest::Contains("not implemented yet"), SceneError);
+    CHECK_NOTHROW(validate_scene(s));
     s.box.set_boundary(Boundary::Walls);
     s.box.shear_rate = 0.0;
     CHECK_NOTHROW(validate_scene(s));
