@@ -160,6 +160,61 @@ double contact_time(const Vec2& d, const Vec2& w, const Vec2& A, double sigma) {
     return quartic_contact_time(d, w, A, target);
 }
 
+// Where a free flight x + v t + a t^2/2 is at time t.
+inline Vec2 flight(const Vec2& x, const Vec2& v, const Vec2& a, double t) { return x + t * (v + (0.5 * t) * a); }
+
+// The next time t >= 0 at which the gap q(t) = q0 + u t + alpha t^2/2 falls
+// through zero, infinity if never. Below zero already, only a gap that rises
+// above zero first (u > 0, alpha < 0) can fall through it again.
+double down_crossing(double q0, double u, double alpha) {
+    if (q0 > 0.0) return first_gap_zero(q0, u, alpha);
+    if (!(u > 0.0 && alpha < 0.0)) return kInf;
+    const double D = u * u - 2.0 * alpha * q0;
+    return D > 0.0 ? (u + std::sqrt(D)) / (-alpha) : kInf;
+}
+
+// The fraction along a -> b of the foot of x on the segment's line.
+inline double along(const WallElement& w, const Vec2& x) {
+    const Vec2 d = w.b - w.a;
+    return (x - w.a).dot(d) / d.squaredNorm();
+}
+
+// The left unit normal of a segment a -> b.
+inline Vec2 left_normal(const WallElement& w) {
+    const Vec2 d = (w.b - w.a).normalized();
+    return Vec2(-d.y(), d.x());
+}
+
+// First time (from now) the centre, in free flight (x, v, a), comes within
+// `reach` of the segment's line at a point of the segment (0 <= fraction <= 1),
+// from either side: each side's gap falls through zero at most once in a
+// flight, so the two candidates are checked where they happen. A centre
+// already within reach, over the face and approaching, touches now; one that
+// barely approaches (round-off, after an impact) touches once it is
+// kContactSlack of reach deeper.
+double face_time(const WallElement& w, const Vec2& x, const Vec2& v, const Vec2& a, double reach) {
+    if ((w.b - w.a).squaredNorm() == 0.0) return kInf;  // a point: its corners
+    const Vec2 m = left_normal(w);
+    const double side_now = m.dot(x - w.a);
+    double best = kInf;
+    for (const double sigma : {1.0, -1.0}) {
+        const double q0 = sigma * side_now - reach, u = sigma * m.dot(v), alpha = sigma * m.dot(a);
+        double t;
+        if (q0 <= 0.0 && sigma * side_now >= 0.0) {
+            const double f = along(w, x);
+            const bool over_face = f >= 0.0 && f <= 1.0;
+            if (over_face && u < 0.0 && -u > 1e-9 * v.norm()) return 0.0;
+            t = down_crossing(q0 + EventDrivenStepper::kContactSlack * reach, u, alpha);
+        } else {
+            t = down_crossing(q0, u, alpha);
+        }
+        if (!(t < best)) continue;
+        const double f = along(w, flight(x, v, a, t));
+        if (f >= 0.0 && f <= 1.0) best = t;
+    }
+    return best;
+}
+
 }  // namespace
 
 EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& state)
@@ -177,10 +232,8 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
         throw std::runtime_error(
             "event-driven stepping needs walls at rest: remove the box sides' surface_speed / amplitude and the "
             "[[wall]] velocity / surface_speed / amplitude, or use a time-stepped integrator");
-    if (boundary_.has_obstacles())
-        throw std::runtime_error(
-            "event-driven stepping does not handle [[wall]] obstacles yet: use a time-stepped integrator");
-    if (boundary_.wall_count() > kMaxRestingWalls)
+    box_sides_ = boundary_.first_obstacle();
+    if (box_sides_ > kMaxRestingWalls)
         throw std::runtime_error("event-driven stepping: more than " + std::to_string(kMaxRestingWalls) +
                                  " wall elements");
     width_ = scene.box.width;
@@ -263,14 +316,15 @@ void EventDrivenStepper::restore(const EventDrivenState& saved) {
     auto particle_or_none = [&](std::int32_t k) { return k >= -1 && k < n; };
     for (std::size_t i = 0; i < n_; ++i)
         if (saved.cell[i] < 0 || static_cast<std::size_t>(saved.cell[i]) >= cells || !particle_or_none(saved.next[i]) ||
-            !particle_or_none(saved.prev[i]) || (saved.rest[i] >> boundary_.wall_count()) != 0)
+            !particle_or_none(saved.prev[i]) || (saved.rest[i] >> box_sides_) != 0)
             throw std::runtime_error("event-driven state: particle " + std::to_string(i) + " is out of range");
     for (std::int32_t h : saved.head)
         if (!particle_or_none(h)) throw std::runtime_error("event-driven state: a cell list is out of range");
     for (const Event& e : saved.heap) {
         const bool owner = e.i >= 0 && e.i < n;
         const bool partner = e.type == Event::Pair ? e.j >= 0 && e.j < n
-                             : e.type == Event::Wall ? e.j >= 0 && static_cast<std::size_t>(e.j) < boundary_.wall_count()
+                             : e.type == Event::Wall ? e.j >= 0 && static_cast<std::size_t>(e.j) < boundary_.wall_count() &&
+                                                           e.cj <= (static_cast<std::size_t>(e.j) < box_sides_ ? 0u : 2u)
                                                      : e.j >= 0 && e.j < 4;
         if (!owner || !partner) throw std::runtime_error("event-driven state: an event is out of range");
     }
@@ -319,7 +373,7 @@ void EventDrivenStepper::set_acceleration(std::size_t i) {
     // a particle resting on a wall does not accelerate along that wall's normal
     Vec2 a = base_accel_[i];
     const auto& walls = boundary_.walls();
-    for (std::size_t k = 0; k < walls.size(); ++k)
+    for (std::size_t k = 0; k < box_sides_; ++k)
         if (st_.rest[i] >> k & 1u) a[side_axis(walls[k].side)] = 0.0;
     accel_[i] = a;
 }
@@ -340,6 +394,89 @@ double EventDrivenStepper::wall_time(const State& s, std::size_t i, std::size_t 
     double gap, rate, alpha;
     wall_gap(s, i, wall, gap, rate, alpha);
     return st_.now + first_gap_zero(gap, rate, alpha);
+}
+
+double EventDrivenStepper::obstacle_time(const State& s, std::size_t i, std::size_t k, std::uint32_t& part) const {
+    const WallElement& w = boundary_.walls()[k];
+    const Vec2 &x = s.position[i], &v = s.velocity[i], &a = accel_[i];
+    const double reach = s.radius[i] + w.thickness;
+    double best = face_time(w, x, v, a, reach);
+    part = kFace;
+    // the corners this segment owns: its end b always, its start a unless the
+    // previous segment of the chain ends there (physics.md 10.1)
+    auto corner = [&](const Vec2& c, std::uint32_t which) {
+        const double t = contact_time(c - x, -v, -a, reach);
+        if (t < best) {
+            best = t;
+            part = which;
+        }
+    };
+    if (!w.has_prev) corner(w.a, kCornerA);
+    corner(w.b, kCornerB);
+    return best;
+}
+
+void EventDrivenStepper::process_obstacle(State& s, std::size_t i, std::size_t k, std::uint32_t part) {
+    update(s, i, st_.now);
+    const WallElement& w = boundary_.walls()[k];
+    const double r = s.radius[i], reach = r + w.thickness;
+    Vec2& x = s.position[i];
+    Vec2& v = s.velocity[i];
+    // the normal from the centre towards what it touches; a corner touched
+    // where a face of the chain is as near (round-off at a shared vertex)
+    // counts as that face, so a chain has no ghost corners
+    Vec2 n = Vec2::Zero();
+    const WallElement* face = part == kFace ? &w : nullptr;
+    if (!face) {
+        const double f = along(w, x);
+        if (f >= 0.0 && f <= 1.0) face = &w;
+        else if (part == kCornerB && w.has_next) {
+            WallElement next = w;
+            next.a = w.b;
+            next.b = w.next;
+            const double g = along(next, x);
+            if (g >= 0.0 && g <= 1.0) {
+                const Vec2 m = left_normal(next);
+                n = m.dot(x - next.a) >= 0.0 ? Vec2(-m) : m;
+                x = x + (std::abs(m.dot(x - next.a)) - reach) * n;
+            }
+        }
+    }
+    if (face) {
+        const Vec2 m = left_normal(*face);
+        const double side = m.dot(x - face->a);
+        n = side >= 0.0 ? Vec2(-m) : m;
+        x = x + (std::abs(side) - reach) * n;  // exactly at contact
+    } else if (n == Vec2::Zero()) {
+        const Vec2 c = part == kCornerA ? w.a : w.b;
+        const Vec2 to = c - x;
+        n = to.norm() > 0.0 ? Vec2(to.normalized()) : Vec2(0.0, -1.0);
+        x = c - reach * n;
+    }
+    const double vn = n.dot(v);
+    if (vn > 0.0) {
+        // the TC rule as for pairs: a particle that collided less than tc ago
+        // hits elastically, so a sequence of impacts cannot collapse
+        const bool elastic = tc_ > 0.0 && st_.now - st_.last_collision[i] < tc_;
+        collide_wall(v, s.omega[i], n, r, s.inv_mass[i], s.inv_inertia[i], elastic ? 1.0 : w.restitution,
+                     elastic ? 0.0 : w.friction, 0.0);
+        // pushed onto the obstacle, a particle leaves it at least fast enough
+        // to rise kRestHeight r: the bounces of a grain lying on a slope stay
+        // apart in time (they would otherwise pile up without end)
+        const double push = n.dot(accel_[i]);
+        if (push > 0.0) {
+            const double v_min = std::sqrt(2.0 * push * kRestHeight * r);
+            if (-n.dot(v) < v_min) v += (-n.dot(v) - v_min) * n;
+        }
+        ++st_.stats.wall_hits;
+        st_.last_collision[i] = st_.now;
+        if (log_)
+            log_->push_back({EventRecord::Wall, false, elastic, st_.now, static_cast<std::int32_t>(i),
+                             static_cast<std::int32_t>(k), vn});
+    }
+    ++st_.count[i];
+    after_velocity_change(s, i);
+    predict(s, i);
 }
 
 double EventDrivenStepper::crossing_time(const State& s, std::size_t i, int& direction) const {
@@ -435,12 +572,24 @@ void EventDrivenStepper::predict(State& s, std::size_t i) {
                 }
             }
     // walls
-    for (std::size_t k = 0; k < boundary_.wall_count(); ++k) {
+    for (std::size_t k = 0; k < box_sides_; ++k) {
         if (st_.rest[i] >> k & 1u) continue;
         const double t = wall_time(s, i, k);
         if (t < best.t) {
             best.t = t;
             best.j = static_cast<std::int32_t>(k);
+            best.cj = 0;
+            best.type = Event::Wall;
+        }
+    }
+    // obstacles: every face and every corner (all of them: a scene has few)
+    for (std::size_t k = box_sides_; k < boundary_.wall_count(); ++k) {
+        std::uint32_t part = 0;
+        const double t = st_.now + obstacle_time(s, i, k, part);
+        if (t < best.t) {
+            best.t = t;
+            best.j = static_cast<std::int32_t>(k);
+            best.cj = part;
             best.type = Event::Wall;
         }
     }
@@ -459,7 +608,7 @@ void EventDrivenStepper::predict(State& s, std::size_t i) {
 void EventDrivenStepper::after_velocity_change(State& s, std::size_t i) {
     // a rested particle leaves its wall once its normal velocity is not zero
     if (st_.rest[i]) {
-        for (std::size_t k = 0; k < boundary_.wall_count(); ++k)
+        for (std::size_t k = 0; k < box_sides_; ++k)
             if ((st_.rest[i] >> k & 1u) && boundary_.normal(k, s.position[i]).dot(s.velocity[i]) != 0.0)
                 st_.rest[i] = static_cast<unsigned char>(st_.rest[i] & ~(1u << k));
         set_acceleration(i);
@@ -581,7 +730,10 @@ void EventDrivenStepper::advance_to(State& s, double t_target) {
                     process_pair(s, ev.i, ev.j);
                 }
                 break;
-            case Event::Wall: process_wall(s, ev.i, ev.j); break;
+            case Event::Wall:
+                if (static_cast<std::size_t>(ev.j) < box_sides_) process_wall(s, ev.i, ev.j);
+                else process_obstacle(s, ev.i, ev.j, ev.cj);
+                break;
             case Event::Cross: process_crossing(s, ev.i, ev.j); break;
         }
         if (st_.heap.size() > 4 * n_ + 1024) compact_heap();

@@ -16,6 +16,15 @@
 //     to each wall (s0 = x - r for the left wall, W - r - x right, y - r floor,
 //     H - r - y ceiling), first zero with s decreasing, in the
 //     cancellation-free forms of physics.md 7.4 -- for any gravity vector.
+//   * obstacle contact ([[wall]] segments at rest, physics.md 10.1): the face
+//     of a segment (thickness included) from either side -- each side's gap
+//     n.(x - a) - (r + thickness) is a quadratic in t, its down-crossing taken
+//     in the forms above and kept if the foot of the centre then lies on the
+//     segment -- and each corner the segment owns (its end b; its start a
+//     unless the previous segment of the chain ends there), a fixed point met
+//     by the quartic of the pair contact. All obstacle elements are predicted
+//     for every particle (scenes have few). A corner touched where a face of
+//     the chain is as near counts as that face (no ghost collisions).
 //   * cell crossing: particles live in a uniform grid of cells of side at least
 //     the largest diameter; a pair is only predicted when the two are in
 //     neighbouring cells, and a particle that crosses into another cell
@@ -61,6 +70,12 @@
 //     an e = 0 impact) is not collided again at once; its next contact is when
 //     the overlap has grown by kContactSlack = 1e-9 of s12 more. This keeps
 //     zero-time event loops out.
+//   * Obstacles: the TC rule applies to obstacle impacts too, and a particle
+//     pushed onto an obstacle leaves it at least at v_rest (it rises
+//     kRestHeight r): a grain lying on a slope is a sequence of bounces of
+//     1e-9 r, far apart enough in time that they cannot pile up without end
+//     (it adds at most m |alpha| kRestHeight r per bounce). There is no
+//     resting constraint on obstacles.
 // Not modelled: lasting multi-particle contacts. A pile resting under gravity
 // becomes a sequence of tiny elastic TC bounces: it completes, but slowly (the
 // built-in pile scene, 1000 spheres: ~10^7 events per simulated second once the
@@ -122,7 +137,8 @@ struct EventDrivenEvent {
     std::int32_t i;     // owner
     std::int32_t j;     // Pair: partner; Wall: wall element; Cross: direction (0 -x, 1 +x, 2 -y, 3 +y)
     std::uint32_t seq;  // owner's prediction number
-    std::uint32_t cj;   // Pair: partner's collision counter at prediction
+    std::uint32_t cj;   // Pair: partner's collision counter at prediction; Wall on an obstacle:
+                        // the part touched (0 the face, 1 the end a, 2 the end b)
     Type type;
 };
 
@@ -198,6 +214,10 @@ private:
     void predict(State& s, std::size_t i);
     double pair_time(const State& s, std::size_t i, std::size_t j, const Vec2& xi, const Vec2& vi) const;
     double wall_time(const State& s, std::size_t i, std::size_t wall) const;
+    // Time from now to the first touch of obstacle element k, and which part
+    // (kFace, kCornerA, kCornerB) it touches.
+    double obstacle_time(const State& s, std::size_t i, std::size_t k, std::uint32_t& part) const;
+    void process_obstacle(State& s, std::size_t i, std::size_t k, std::uint32_t part);
     double crossing_time(const State& s, std::size_t i, int& direction) const;
     void process_pair(State& s, std::size_t i, std::size_t j);
     void process_wall(State& s, std::size_t i, std::size_t wall);
@@ -213,8 +233,12 @@ private:
     void wall_gap(const State& s, std::size_t i, std::size_t wall, double& gap, double& rate, double& alpha) const;
     double wall_alpha(std::size_t i, std::size_t wall) const;
 
+    // the part of an obstacle a Wall event touches (its cj)
+    static constexpr std::uint32_t kFace = 0, kCornerA = 1, kCornerB = 2;
+
     // scene
     BoundaryModel boundary_;
+    std::size_t box_sides_ = 0;  // wall elements 0 .. box_sides_-1 are box sides, the rest obstacle segments
     double width_ = 0.0, height_ = 0.0;
     bool report_pairs_ = false;
     double e_ = 1.0, f_ = 0.0, tc_ = 0.0;

@@ -96,6 +96,8 @@ public:
     const Counters& counters() const { return counters_; }
     const std::vector<std::uint64_t>& report_contacts() const { return previous_pairs_; }
     const EventDrivenState* event_driven_state() const { return event_driven_ ? &event_driven_->state() : nullptr; }
+    // The event-driven stepper itself (nullptr when time-stepped), e.g. for its event log.
+    EventDrivenStepper* event_driven_stepper() { return event_driven_.get(); }
     // The state of the inlets' random generator (core/rng.hpp: the mt19937_64
     // words, then the Box-Muller spare's flag and bits); empty without inlets.
     std::vector<std::uint64_t> inlet_rng() const { return open_.rng_words(); }

@@ -149,7 +149,7 @@ TEST_CASE("moving walls: a translating obstacle pushes a particle, and the work 
     CHECK(sim.counters().total_wall_work() == doctest::Approx(s.mass[0] * V * V).epsilon(1e-9));
 }
 
-TEST_CASE("moving walls: the event-driven stepper refuses them, and obstacles, in one line") {
+TEST_CASE("moving walls: the event-driven stepper refuses them in one line, and takes obstacles at rest") {
     pb::Scene scene = on_floor(pb::Shape::Sphere, 0.0, 0.5, 1e-3);
     scene.integrator.method = pb::Integrator::EventDriven;
     scene.box.floor.surface_speed = 1.0;
@@ -158,6 +158,8 @@ TEST_CASE("moving walls: the event-driven stepper refuses them, and obstacles, i
     pb::WallParams w;
     w.points = {Vec2(0.1, 0.5), Vec2(0.9, 0.5)};
     scene.walls.push_back(w);
+    CHECK_NOTHROW(pb::Simulation{scene});
+    scene.walls.back().velocity = Vec2(0.1, 0.0);
     CHECK_THROWS_AS(pb::Simulation{scene}, std::runtime_error);
     scene.walls.clear();
     CHECK_NOTHROW(pb::Simulation{scene});
