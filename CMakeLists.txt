@@ -45,3 +45,4 @@ if(PARTICLEBOX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(python)  # after tests/: it registers the pytest suite with ctest

@@ -74,6 +74,16 @@ std::string final_state_csv(const State& s) {
 
 void write_final_state(const std::string& path, const State& s) { write_file_atomic(path, final_state_csv(s)); }
 
+fs::path default_run_dir(const Scene& scene) { return fs::path("out") / scene.name; }
+
+void check_run_dir_free(const fs::path& dir, bool overwrite) {
+    std::error_code ec;
+    const bool has_entries = fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) != fs::directory_iterator();
+    if (has_entries && !overwrite)
+        throw SceneError("--out " + dir.string() +
+                         " is not empty: add --force to overwrite it, or --resume it to continue a run saved there");
+}
+
 SavedRun load_saved_run(const fs::path& dir) {
     if (!fs::exists(dir / kCheckpointFile))
         throw SceneError("--resume " + dir.string() + ": no " + kCheckpointFile +

@@ -64,6 +64,12 @@ struct SavedRun {
 // Throws SceneError naming the file when either is missing or malformed.
 SavedRun load_saved_run(const std::filesystem::path& dir);
 
+// Where a run goes when no directory is given: out/<scene name>.
+std::filesystem::path default_run_dir(const Scene& scene);
+// A fresh run may go into `dir` if it is missing or empty, or if `overwrite`
+// (the command line's --force); else SceneError with the one-line message.
+void check_run_dir_free(const std::filesystem::path& dir, bool overwrite);
+
 // A fresh run into `dir` (created; its files are replaced).
 RunDirectoryResult write_run_directory(const Scene& scene, const std::filesystem::path& dir,
                                        const RunDirectoryOptions& options = {});

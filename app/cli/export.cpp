@@ -6,6 +6,7 @@
 #ifdef PARTICLEBOX_HAVE_RENDER
 #include "render/offscreen_renderer.hpp"
 #include "render/png.hpp"
+#include "render/run_frame.hpp"
 #endif
 
 #include <algorithm>
@@ -45,8 +46,9 @@ std::string playback_text(double speed) {
 #ifdef PARTICLEBOX_HAVE_RENDER
 struct Exporter::RendererHolder {
     render::OffscreenRenderer renderer;
+    render::RunColorScale scale;
     std::vector<std::uint8_t> rgba;
-    RendererHolder(int w, int h) : renderer(w, h) {}
+    RendererHolder(int w, int h, const render::RunColorScale& s) : renderer(w, h), scale(s) {}
 };
 #else
 struct Exporter::RendererHolder {};
@@ -160,7 +162,8 @@ void Exporter::start(const Simulation& sim) {
         if (u0 > 0 && phi > 0) haff_tau_ = M_PI * 2 * r / (2 * std::sqrt(2.0) * (1 - e * e) * phi * g2 * u0);
     }
 #ifdef PARTICLEBOX_HAVE_RENDER
-    if (needs_renderer()) renderer_ = std::make_unique<RendererHolder>(width_, height_);
+    if (needs_renderer()) renderer_ = std::make_unique<RendererHolder>(
+            width_, height_, render::RunColorScale(static_cast<render::ColorMode>(color_mode_), range_lo_, range_hi_));
 #endif
     if (opt_.video) {
         fs::create_directories(video_path_.parent_path(), ec);
@@ -208,41 +211,11 @@ void Exporter::on_sample(const Simulation& sim, const Sample& s) {
 void Exporter::render_state(const Simulation& sim, const Sample& s) {
 #ifdef PARTICLEBOX_HAVE_RENDER
     const State& state = sim.state();
-    render::DrawOptions draw;
-    draw.color_mode = static_cast<render::ColorMode>(color_mode_);
-    if (draw.color_mode != render::ColorMode::Flat) {
-        if (std::isfinite(range_lo_)) {
-            draw.range_lo = range_lo_;
-            draw.range_hi = range_hi_;
-        } else {
-            std::vector<double> values;
-            values.reserve(state.size());
-            if (draw.color_mode == render::ColorMode::Speed)
-                for (const auto& v : state.velocity) values.push_back(v.norm());
-            else
-                for (double w : state.omega) values.push_back(std::abs(w));
-            const double target = render::robust_top(values, 0.98);
-            const double decayed = scale_top_ * std::exp(-std::max(0.0, s.t - scale_t_) / 0.5);
-            scale_top_ = std::max({target, decayed, scale_peak_ / 20});
-            scale_peak_ = std::max(scale_peak_, scale_top_);
-            scale_t_ = s.t;
-            double top = render::round_up_nice(scale_top_);
-            if (!(top > 0)) top = 1.0;  // all at rest
-            if (draw.color_mode == render::ColorMode::Speed) draw.speed_max = top;
-            else draw.omega_max = top;
-        }
-    }
-    render::OverlayInfo info;
-    info.title = scene_.name;
-    info.time_s = s.t;
-    info.particles = static_cast<long long>(state.size());
-    info.ubar = s.ubar ? *s.ubar : NAN;
-    info.restitution = scene_.collision.restitution;
-    info.friction = scene_.collision.friction;
-    info.fluid = scene_.fluid.preset;
-    if (opt_.video) info.playback = playback_text(opt_.speed);
-    info.place = static_cast<render::OverlayPlace>(overlay_place_);
     auto& r = *renderer_;
+    const render::DrawOptions draw = r.scale.next(state, s.t);
+    render::OverlayInfo info =
+        render::run_overlay(scene_, state, s.ubar, static_cast<render::OverlayPlace>(overlay_place_));
+    if (opt_.video) info.playback = playback_text(opt_.speed);
     r.renderer.render_frame_rgba(state, sim.scene(), draw, &info, width_, height_, r.rgba);
 #else
     (void)sim;

@@ -15,11 +15,8 @@
 // T / speed long to within one frame; its last frame is the final state.
 // When output_interval is coarser than speed / fps, samples repeat.
 //
-// Colour: speed (default), spin or flat. The automatic scale follows the run:
-// its top is the 98th percentile of the current |v| (|omega| for spin),
-// rising at once, falling with a 0.5 s (simulated) time constant but not below
-// 1/20 of the largest so far, rounded up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or
-// 8 x 10^k; --color-range MIN:MAX fixes it.
+// Colour: speed (default), spin or flat. The automatic scale follows the run
+// (render::RunColorScale, render/run_frame.hpp); --color-range MIN:MAX fixes it.
 #pragma once
 
 #include "core/metrics.hpp"
@@ -100,7 +97,6 @@ private:
 
     int overlay_place_ = 0, color_mode_ = 1;  // render::OverlayPlace, render::ColorMode
     double range_lo_ = NAN, range_hi_ = NAN;  // a fixed --color-range
-    double scale_top_ = 0.0, scale_peak_ = 0.0, scale_t_ = 0.0;  // the automatic scale's state
     bool log_x_ = false, log_y_ = false;
     bool haff_ = false;                       // a Haff-type cooling scene (periodic, no forces, f = 0)
     double haff_tau_ = NAN;                   // its tau_H from U0 (physics.md 8.2), s

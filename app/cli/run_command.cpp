@@ -19,15 +19,6 @@ namespace pb {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-bool directory_has_entries(const fs::path& dir) {
-    std::error_code ec;
-    return fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) != fs::directory_iterator();
-}
-
-}  // namespace
-
 int run_command(const RunOptions& options) {
     const bool resuming = !options.resume_dir.empty();
 
@@ -46,10 +37,8 @@ int run_command(const RunOptions& options) {
         scene = saved->scene;
     } else {
         scene = load_scene(options.scene, options.overrides);
-        out = options.out_dir.empty() ? fs::path("out") / scene.name : fs::path(options.out_dir);
-        if (directory_has_entries(out) && !options.force)
-            throw SceneError("--out " + out.string() +
-                             " is not empty: add --force to overwrite it, or --resume it to continue a run saved there");
+        out = options.out_dir.empty() ? studies::default_run_dir(scene) : fs::path(options.out_dir);
+        studies::check_run_dir_free(out, options.force);
     }
     std::unique_ptr<Exporter> exporter;  // validates --size, --frame-every, ffmpeg before anything is written
     if (options.exports.any()) exporter = std::make_unique<Exporter>(options.exports, scene, out);

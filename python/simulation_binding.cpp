@@ -1,0 +1,171 @@
+// The Python face of PySimulation: names, arguments and docstrings
+// (help(particlebox.Simulation)); the stub python/particlebox/_core.pyi
+// repeats the signatures for type checkers.
+#include "simulation.hpp"
+
+#include "core/scene_file.hpp"
+
+#include <pybind11/stl.h>
+
+namespace pb::python {
+
+namespace {
+
+py::dict sample_dict(const Sample& s) {
+    py::dict d;
+    d["t"] = s.t;
+    d["ubar"] = s.ubar ? py::object(py::float_(*s.ubar)) : py::object(py::none());
+    d["u_avg"] = s.u_avg;
+    d["ke_translational"] = s.kinetic.translational;
+    d["ke_rotational"] = s.kinetic.rotational;
+    d["ke_total"] = s.kinetic.total();
+    d["pe"] = s.potential;
+    d["collisions"] = s.collisions;
+    d["wall_hits"] = s.wall_hits;
+    d["max_overlap"] = s.max_overlap;
+    d["wall_work"] = s.wall_work;
+    d["n"] = s.n;
+    d["outflow"] = s.outflow;
+    d["inflow"] = s.inflow;
+    return d;
+}
+
+std::unique_ptr<PySimulation> make_simulation(const py::object& scene, int threads) {
+    if (threads < 1 || threads > 1024) throw py::value_error("threads: accepted 1 to 1024");
+    if (py::isinstance<py::str>(scene)) return std::make_unique<PySimulation>(load_scene(scene.cast<std::string>()), threads);
+    return std::make_unique<PySimulation>(scene.cast<const Scene&>(), threads);
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+    py::class_<PySimulation>(m, "Simulation", R"doc(
+A simulation of a scene, stepped from Python.
+
+Simulation(scene, threads=1): `scene` is a Scene (load_scene) or the name or
+path load_scene accepts. The particles are set up as `particlebox run` sets
+them up, and stepping with step() or run() takes the same steps as its run
+loop, so the same scene and seed give the same state bit for bit.
+
+The state arrays (positions, velocities, omega, radii, masses, ids, groups)
+are read-only NumPy views of the simulation's storage: no copy, and they
+follow every step. Rows are in storage order, which above 4096 particles is
+re-sorted by grid cell every 1000 steps and changes when particles leave or
+enter: match rows through `ids`. In a scene whose particle count can change
+(open sides, outlets, inlets) a view held across a step becomes a snapshot
+of the state it was taken from (its memory stays valid); take it again after
+each step. Change the state through the setters, which validate.
+)doc")
+        .def(py::init(&make_simulation), py::arg("scene"), py::arg("threads") = 1)
+        .def("step", &PySimulation::step, py::arg("n") = 1, R"doc(
+step(n=1): advance by n steps of integrator.dt.
+
+The GIL is released while stepping, so other Python threads (and other
+simulations) run meanwhile. Ctrl-C raises KeyboardInterrupt at the next step
+boundary (within a step's time, or 2 ms); the state is then that of a whole
+step. Raises SimulationError if the state becomes invalid (checked every
+run.output_interval of simulated time, as the run loop does).
+)doc")
+        .def("run", &PySimulation::run, py::arg("t") = py::none(), R"doc(
+run(t=None): advance to simulated time t (s).
+
+With t=None: to run.t_max, stopping early once Ubar reaches run.stop_at_ubar
+(as `particlebox run` does). The GIL is released; Ctrl-C raises
+KeyboardInterrupt at a step boundary.
+)doc")
+        .def_property_readonly("time", [](const PySimulation& s) { return s.sim().state().time; },
+                               "Simulated time, s.")
+        .def_property_readonly("steps", [](const PySimulation& s) { return s.sim().state().steps; },
+                               "Steps taken since t = 0.")
+        .def_property_readonly("count", [](const PySimulation& s) { return s.sim().state().size(); },
+                               "The number of particles in the box now.")
+        .def_property_readonly("tau", [](const PySimulation& s) { return s.tracker().tau(); },
+                               "tau, s: the first time Ubar reached run.tau_threshold (interpolated between steps); "
+                               "None until then.")
+        .def_property_readonly("ubar", &PySimulation::ubar,
+                               "Ubar = U/U(0), the mean speed over the mean speed at t = 0; None when U(0) = 0.")
+        .def_property_readonly("u_initial", [](const PySimulation& s) { return s.tracker().u_initial(); },
+                               "U(0), the mean speed at t = 0 (or when the velocities were last set at step 0), m/s.")
+        .def_property_readonly("kinetic_energy",
+                               [](const PySimulation& s) { return kinetic_energy(s.sim().state()).total(); },
+                               "Kinetic energy, translational + rotational, J.")
+        .def_property_readonly("potential_energy", [](const PySimulation& s) { return s.sim().potential_energy(); },
+                               "Potential energy of gravity (with buoyancy), J.")
+        .def_property_readonly("discharged",
+                               [](const PySimulation& s) { return s.sim().open_boundaries().state().discharged; },
+                               "Particles that left through open sides and outlets so far.")
+        .def_property_readonly("inserted",
+                               [](const PySimulation& s) { return s.sim().open_boundaries().state().inserted; },
+                               "Particles inlets (and recirculation) put in so far.")
+        .def_property_readonly(
+            "counters",
+            [](const PySimulation& s) {
+                const Counters& c = s.sim().counters();
+                py::dict d;
+                d["collisions"] = c.collisions;
+                d["wall_hits"] = c.wall_hits;
+                d["max_overlap"] = c.max_overlap;
+                d["fast_steps"] = c.fast_steps;
+                d["wall_work"] = c.total_wall_work();
+                return d;
+            },
+            "Counters so far: collisions and wall_hits (impacts), max_overlap (relative to the smaller radius), "
+            "fast_steps (steps in which a particle moved more than the smallest radius), wall_work (J).")
+        .def("sample", [](const PySimulation& s) { return sample_dict(s.sample()); }, R"doc(
+sample() -> dict: the measurements of the current state, as a row of
+timeseries.csv: t, ubar, u_avg, ke_translational, ke_rotational, ke_total, pe,
+collisions, wall_hits, max_overlap, wall_work, n, outflow, inflow.
+)doc")
+        .def_property_readonly("scene", [](const PySimulation& s) { return s.sim().scene(); },
+                               "The scene (a copy), every default filled in.")
+        .def_property("threads", [](const PySimulation& s) { return s.sim().threads(); }, &PySimulation::set_threads,
+                      "Threads for the particle loops; results are the same bit for bit with any number.")
+        .def_property_readonly("positions", &PySimulation::positions,
+                               "(N, 2) float64 read-only view: centres x, y, m (box corner at the origin).")
+        .def_property_readonly("velocities", &PySimulation::velocities, "(N, 2) float64 read-only view: vx, vy, m/s.")
+        .def_property_readonly("omega", &PySimulation::omega,
+                               "(N,) float64 read-only view: spins, rad/s, counter-clockwise positive.")
+        .def_property_readonly("radii", &PySimulation::radii, "(N,) float64 read-only view: radii, m.")
+        .def_property_readonly("masses", &PySimulation::masses, "(N,) float64 read-only view: masses, kg.")
+        .def_property_readonly("ids", &PySimulation::ids,
+                               "(N,) int32 read-only view: stable particle ids (the rows of final_state.csv).")
+        .def_property_readonly("groups", &PySimulation::groups,
+                               "(N,) int32 read-only: each particle's group (all 0 until scenes define groups).")
+        .def_property_readonly(
+            "angles",
+            [](const PySimulation& s) {
+                const State& st = s.sim().state();
+                py::array_t<double> a(py::ssize_t(st.size()));
+                for (std::size_t i = 0; i < st.size(); ++i) a.mutable_data()[i] = angle_at(st, i);
+                return a;
+            },
+            "(N,) float64 (a copy): each particle's angle, rad.")
+        .def("set_positions", &PySimulation::set_positions, py::arg("positions"), R"doc(
+set_positions(a): new centres, an (N, 2) array of finite numbers inside the
+box (m). The views see the change. Raises ValueError (TypeError for
+non-numbers) naming what was expected.
+)doc")
+        .def("set_velocities", &PySimulation::set_velocities, py::arg("velocities"), R"doc(
+set_velocities(v): new velocities, an (N, 2) array of finite numbers (m/s).
+At step 0 the new velocities are the initial ones: U(0), Ubar and tau refer
+to them. Raises ValueError (TypeError for non-numbers) naming what was
+expected.
+)doc")
+        .def("set_omega", &PySimulation::set_omega, py::arg("omega"), R"doc(
+set_omega(w): new spins, an (N,) array of finite numbers (rad/s).
+)doc")
+        .def("render", &PySimulation::render, py::arg("width") = 1280, py::arg("height") = 720,
+             py::arg("color") = "speed", py::arg("overlay") = "auto", R"doc(
+render(width=1280, height=720, color="speed", overlay="auto") -> ndarray:
+the current state drawn off-screen (OSMesa) as `particlebox run --frames`
+draws it, an (height, width, 3) uint8 RGB array, top row first. color: speed,
+spin or flat (as --color; the automatic scale follows this simulation's
+frames); overlay: auto, side, top, bottom or off (as --overlay).
+)doc")
+        .def("__repr__", [](const PySimulation& s) {
+            return "<particlebox.Simulation '" + s.sim().scene().name + "': " + std::to_string(s.sim().state().size()) +
+                   " particles at t = " + std::to_string(s.sim().state().time) + " s>";
+        });
+}
+
+}  // namespace pb::python
