@@ -30,6 +30,9 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
 from ._core import Scene, SceneError, Simulation, SimulationError  # noqa: F401
 from . import _core
 
+for _cls in (Scene, SceneError, Simulation, SimulationError):
+    _cls.__module__ = __name__  # shown as particlebox.SceneError, not particlebox._core.SceneError
+
 __all__ = [
     "Scene", "SceneError", "Simulation", "SimulationError",
     "load_scene", "scenes", "run", "sweep", "tradeoff", "override_text",
