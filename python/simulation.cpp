@@ -155,6 +155,8 @@ void PySimulation::retire_storage(bool keep_copy) {
 
 py::array PySimulation::view(const void* data, const py::dtype& type, std::vector<py::ssize_t> shape,
                              std::vector<py::ssize_t> strides) {
+    // another thread's step may be moving the storage
+    if (busy_.load()) throw std::runtime_error("this Simulation is busy in another thread (step, run or render)");
     if (shape[0] == 0) data = nullptr;  // an empty vector's data() may be null: numpy allocates
     py::array a(type, std::move(shape), std::move(strides), data, data ? generation_ : py::handle());
     make_read_only(a);

@@ -58,7 +58,7 @@ each step. Change the state through the setters, which validate.
 )doc")
         .def(py::init(&make_simulation), py::arg("scene"), py::arg("threads") = 1)
         .def("step", &PySimulation::step, py::arg("n") = 1, R"doc(
-step(n=1): advance by n steps of integrator.dt.
+Advance by n steps of integrator.dt.
 
 The GIL is released while stepping, so other Python threads (and other
 simulations) run meanwhile. Ctrl-C raises KeyboardInterrupt at the next step
@@ -67,7 +67,7 @@ step. Raises SimulationError if the state becomes invalid (checked every
 run.output_interval of simulated time, as the run loop does).
 )doc")
         .def("run", &PySimulation::run, py::arg("t") = py::none(), R"doc(
-run(t=None): advance to simulated time t (s).
+Advance to simulated time t (s).
 
 With t=None: to run.t_max, stopping early once Ubar reaches run.stop_at_ubar
 (as `particlebox run` does). The GIL is released; Ctrl-C raises
@@ -112,7 +112,7 @@ KeyboardInterrupt at a step boundary.
             "Counters so far: collisions and wall_hits (impacts), max_overlap (relative to the smaller radius), "
             "fast_steps (steps in which a particle moved more than the smallest radius), wall_work (J).")
         .def("sample", [](const PySimulation& s) { return sample_dict(s.sample()); }, R"doc(
-sample() -> dict: the measurements of the current state, as a row of
+The measurements of the current state, as a row of
 timeseries.csv: t, ubar, u_avg, ke_translational, ke_rotational, ke_total, pe,
 collisions, wall_hits, max_overlap, wall_work, n, outflow, inflow.
 )doc")
@@ -141,23 +141,22 @@ collisions, wall_hits, max_overlap, wall_work, n, outflow, inflow.
             },
             "(N,) float64 (a copy): each particle's angle, rad.")
         .def("set_positions", &PySimulation::set_positions, py::arg("positions"), R"doc(
-set_positions(a): new centres, an (N, 2) array of finite numbers inside the
+New centres, an (N, 2) array of finite numbers inside the
 box (m). The views see the change. Raises ValueError (TypeError for
 non-numbers) naming what was expected.
 )doc")
         .def("set_velocities", &PySimulation::set_velocities, py::arg("velocities"), R"doc(
-set_velocities(v): new velocities, an (N, 2) array of finite numbers (m/s).
+New velocities, an (N, 2) array of finite numbers (m/s).
 At step 0 the new velocities are the initial ones: U(0), Ubar and tau refer
 to them. Raises ValueError (TypeError for non-numbers) naming what was
 expected.
 )doc")
         .def("set_omega", &PySimulation::set_omega, py::arg("omega"), R"doc(
-set_omega(w): new spins, an (N,) array of finite numbers (rad/s).
+New spins, an (N,) array of finite numbers (rad/s).
 )doc")
         .def("render", &PySimulation::render, py::arg("width") = 1280, py::arg("height") = 720,
              py::arg("color") = "speed", py::arg("overlay") = "auto", R"doc(
-render(width=1280, height=720, color="speed", overlay="auto") -> ndarray:
-the current state drawn off-screen (OSMesa) as `particlebox run --frames`
+The current state drawn off-screen (OSMesa) as `particlebox run --frames`
 draws it, an (height, width, 3) uint8 RGB array, top row first. color: speed,
 spin or flat (as --color; the automatic scale follows this simulation's
 frames); overlay: auto, side, top, bottom or off (as --overlay).
