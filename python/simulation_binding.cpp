@@ -33,6 +33,8 @@ py::dict sample_dict(const Sample& s) {
 std::unique_ptr<PySimulation> make_simulation(const py::object& scene, int threads) {
     if (threads < 1 || threads > 1024) throw py::value_error("threads: accepted 1 to 1024");
     if (py::isinstance<py::str>(scene)) return std::make_unique<PySimulation>(load_scene(scene.cast<std::string>()), threads);
+    if (py::hasattr(scene, "__fspath__"))  // a pathlib.Path
+        return std::make_unique<PySimulation>(load_scene(scene.attr("__fspath__")().cast<std::string>()), threads);
     return std::make_unique<PySimulation>(scene.cast<const Scene&>(), threads);
 }
 

@@ -75,18 +75,22 @@ def long_call_overhead(scene, repeats, calls=20):
 def two_threads(scene, steps, repeats):
     """Wall time of one simulation stepped on one thread, and of two on two
     threads; and how much of the time the two threads' step() calls overlapped
-    (1: all of it; with the GIL held they could not overlap at all)."""
-    ones, twos, overlaps = [], [], []
+    (1: all of it; with the GIL held they could not overlap at all), and the
+    two threads' CPU time over that wall time (2 on two free cores)."""
+    ones, twos, overlaps, parallel = [], [], [], []
     for _ in range(repeats):
         a = pb.Simulation(scene)
         one = timed(lambda: a.step(steps))
         sims = [pb.Simulation(scene), pb.Simulation(scene)]
         spans = [None, None]
 
+        cpu = [0.0, 0.0]
+
         def work(k):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             sims[k].step(steps)
             spans[k] = (t0, time.perf_counter())
+            cpu[k] = time.thread_time() - c0
 
         threads = [threading.Thread(target=work, args=(k,)) for k in (0, 1)]
         t0 = time.perf_counter()
@@ -99,7 +103,9 @@ def two_threads(scene, steps, repeats):
         overlaps.append(max(0.0, min(a1, b1) - max(a0, b0)) / (max(a1, b1) - min(a0, b0)))
         ones.append(one)
         twos.append(two)
-    return statistics.median(ones), statistics.median(twos), statistics.median(overlaps)
+        parallel.append(sum(cpu) / two)
+    return (statistics.median(ones), statistics.median(twos), statistics.median(overlaps),
+            statistics.median(parallel))
 
 
 def main():
@@ -117,9 +123,10 @@ def main():
     print(f"| friction (35), step(1000) | {one * 1e3:.3f} ms per call | {many * 1e3:.3f} ms per 1000 steps of "
           f"step(20000) | overhead {100 * rel:+.2f} % |")
     gas = pb.load_scene("gas")  # 1000 particles
-    one, two, overlap = two_threads(gas, args.steps, args.repeats)
+    one, two, overlap, parallel = two_threads(gas, args.steps, args.repeats)
     print(f"| gas (1000), {args.steps} steps | one simulation on one thread {one:.3f} s | two on two threads "
-          f"{two:.3f} s (x {two / one:.2f}) | the two step() calls overlapped {100 * overlap:.0f} % |")
+          f"{two:.3f} s (x {two / one:.2f}) | the two step() calls overlapped {100 * overlap:.0f} %, "
+          f"CPU of the two threads / wall {parallel:.2f} |")
     print(f"machine after: {machine()}")
 
 

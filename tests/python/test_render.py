@@ -19,7 +19,7 @@ def test_render_shape_and_a_disk_where_the_particle_is(tmp_path):
     scene = tmp_path / "one.toml"
     scene.write_text('name = "one"\n[box]\nwidth = 1.0\nheight = 1.0\n'
                      '[[particle]]\nx = 0.25\ny = 0.5\nradius = 0.1\n')
-    sim = pb.Simulation(str(scene))
+    sim = pb.Simulation(scene)  # a path
     img = sim.render(400, 300, color="flat", overlay="off")
     assert img.shape == (300, 400, 3) and img.dtype == np.uint8
     # the box interior (background colour) fixes the scale: pixels per metre
