@@ -25,18 +25,23 @@ CHILD = textwrap.dedent("""
             sim.step(10**9)              # hours of stepping
         elif what == "run":
             sim.run(t=1e6)
+        elif what == "pb.run":
+            pb.run("silo", out=sys.argv[2], overrides={"run.t_max": 1e5}, threads=1)
         else:
             pb.sweep("friction", seeds=8, overrides={"run.t_max": 1e5, "run.stop_at_ubar": 0.0}, jobs=2)
     except KeyboardInterrupt:
+        if what == "pb.run":  # the run stopped at a step boundary and can be resumed
+            import os
+            print("checkpoint" if os.path.exists(os.path.join(sys.argv[2], "checkpoint.txt")) else "none")
         print(f"interrupted after {time.monotonic() - t0:.3f} s at t = {sim.time} s, step {sim.steps}", flush=True)
         sys.exit(3)
     sys.exit(0)
 """)
 
 
-@pytest.mark.parametrize("what", ["step", "run", "sweep"])
-def test_sigint_raises_keyboard_interrupt(what):
-    p = subprocess.Popen([sys.executable, "-c", CHILD, what], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+@pytest.mark.parametrize("what", ["step", "run", "sweep", "pb.run"])
+def test_sigint_raises_keyboard_interrupt(what, tmp_path):
+    p = subprocess.Popen([sys.executable, "-c", CHILD, what, str(tmp_path / "run")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=python_env())
     try:
         assert p.stdout.readline().strip() == "ready"
@@ -50,6 +55,8 @@ def test_sigint_raises_keyboard_interrupt(what):
             p.kill()
     assert p.returncode == 3, f"exit {p.returncode}\n{out}\n{err}"
     assert "interrupted after" in out
+    if what == "pb.run":
+        assert out.startswith("checkpoint"), out
     # a silo step (2000 grains) takes ~0.2 ms and the handlers are asked every 2 ms; a
     # sweep's runs stop at their next step: 2 s is the margin of a loaded machine
     assert latency < 2.0, out
