@@ -42,7 +42,7 @@ def main():
     ax.errorbar(table.index, table["mean"], yerr=table["sem"].fillna(0.0), marker="o", capsize=3)
     ax.set_xlabel("restitution e")
     ax.set_ylabel("tau (s): first time Ubar <= 0.2")
-    ax.set_title(f"friction scene, frictionless contacts: tau against e ({seeds} seeds)")
+    ax.set_title(f"friction scene, particle friction 0 (walls as given): tau against e ({seeds} seeds)", fontsize=10)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     path = os.path.join(args.out, "tau_vs_e.png")
