@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 namespace pb::python {
 
@@ -285,6 +286,10 @@ py::array PySimulation::render(int width, int height, const std::string& color, 
     std::vector<std::uint8_t> rgba;
     {
         py::gil_scoped_release released;
+        // Dear ImGui's current context (the panel's text) is one global of the
+        // process: frames of different simulations are drawn one at a time
+        static std::mutex one_frame_at_a_time;
+        std::lock_guard<std::mutex> lock(one_frame_at_a_time);
         if (!renderer_) renderer_ = std::make_unique<render::OffscreenRenderer>(width, height);
         const State& state = sim_.state();
         const render::DrawOptions draw = scale_->next(state, state.time);

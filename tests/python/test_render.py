@@ -65,3 +65,23 @@ def test_render_rejects_bad_arguments():
         sim.render(64, 64, color="rainbow")
     with pytest.raises(ValueError, match="accepted auto, side, top, bottom or off"):
         sim.render(64, 64, overlay="left")
+
+
+def test_render_from_two_threads():
+    """Frames of two simulations drawn from two threads at once come out as from one."""
+    import threading
+    sims = [pb.Simulation("friction"), pb.Simulation("friction")]
+    want = pb.Simulation("friction").render(160, 120)
+    got = [None, None]
+
+    def draw(k):
+        for _ in range(5):
+            got[k] = sims[k].render(160, 120)
+
+    threads = [threading.Thread(target=draw, args=(k,)) for k in (0, 1)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for g in got:
+        np.testing.assert_array_equal(g, want)
