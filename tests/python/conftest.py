@@ -3,7 +3,6 @@ set by ctest) for comparisons with the command line, and the checkout."""
 import os
 import pathlib
 import subprocess
-import sys
 
 import pytest
 
@@ -45,6 +44,3 @@ def python_env():
     env["PYTHONPATH"] = pkg_parent + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     return env
 
-
-def child_python():
-    return sys.executable
