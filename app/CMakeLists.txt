@@ -22,6 +22,7 @@ if(TARGET pbrender)
   target_link_libraries(particlebox PRIVATE pbrender)
   target_compile_definitions(particlebox PRIVATE PARTICLEBOX_HAVE_RENDER=1)
 endif()
+target_compile_definitions(particlebox PRIVATE PARTICLEBOX_VERSION="${PROJECT_VERSION}")
 set(PB_HAVE_GUI ${PB_HAVE_GUI} PARENT_SCOPE)  # tests/ adds the gui test when ON
 if(PB_HAVE_GUI)
   target_link_libraries(particlebox PRIVATE PkgConfig::PB_SDL2)

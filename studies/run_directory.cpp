@@ -76,18 +76,25 @@ void write_final_state(const std::string& path, const State& s) { write_file_ato
 
 fs::path default_run_dir(const Scene& scene) { return fs::path("out") / scene.name; }
 
-void check_run_dir_free(const fs::path& dir, bool overwrite) {
+void check_run_dir_free(const fs::path& dir, bool overwrite, const std::string& remedy) {
     std::error_code ec;
     const bool has_entries = fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) != fs::directory_iterator();
-    if (has_entries && !overwrite)
-        throw SceneError("--out " + dir.string() +
-                         " is not empty: add --force to overwrite it, or --resume it to continue a run saved there");
+    if (has_entries && !overwrite) throw SceneError("--out " + dir.string() + " is not empty: " + remedy);
 }
 
 SavedRun load_saved_run(const fs::path& dir) {
-    if (!fs::exists(dir / kCheckpointFile))
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw SceneError("--resume " + dir.string() + ": no such directory (give the --out directory of an "
+                         "interrupted run)");
+    if (!fs::exists(dir / kCheckpointFile)) {
+        const auto summary = read_text_file((dir / "summary.json").string());
+        if (summary && summary->find("\"complete\": true") != std::string::npos)
+            throw SceneError("--resume " + dir.string() + ": that run is complete, and a complete run keeps no " +
+                             kCheckpointFile + ": run the scene again with a larger --tmax (its scene.toml is there)");
         throw SceneError("--resume " + dir.string() + ": no " + kCheckpointFile +
                          " there (a run writes one with --checkpoint-every, or when interrupted)");
+    }
     SavedRun saved;
     saved.scene = load_scene_file((dir / "scene.toml").string());
     saved.checkpoint =

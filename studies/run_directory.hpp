@@ -68,7 +68,9 @@ SavedRun load_saved_run(const std::filesystem::path& dir);
 std::filesystem::path default_run_dir(const Scene& scene);
 // A fresh run may go into `dir` if it is missing or empty, or if `overwrite`
 // (the command line's --force); else SceneError with the one-line message.
-void check_run_dir_free(const std::filesystem::path& dir, bool overwrite);
+void check_run_dir_free(const std::filesystem::path& dir, bool overwrite,
+                        const std::string& remedy = "add --force to overwrite it, or --resume it to continue a run "
+                                                    "saved there");
 
 // A fresh run into `dir` (created; its files are replaced).
 RunDirectoryResult write_run_directory(const Scene& scene, const std::filesystem::path& dir,

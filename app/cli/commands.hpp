@@ -22,7 +22,9 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
-int scenes_command();
+// No name: every built-in scene with its description; a name: that scene's
+// TOML, to copy as a template (SceneError for an unknown name).
+int scenes_command(const std::string& name = "");
 
 struct BenchOptions {
     std::vector<long> sizes = {35, 1000, 10000, 100000, 1000000};
@@ -61,7 +63,8 @@ struct TradeoffOptions {
     std::vector<double> dts;             // --dt (empty: 4e-3 down by 4x to a floor set by --budget)
     std::vector<std::string> methods;    // --methods (empty: euler, symplectic-euler, velocity-verlet)
     std::vector<int> iterations;         // --iterations, collision.iterations (empty: 1, 10)
-    std::string out_dir;                 // empty: out/<scene name>
+    std::string out_dir;                 // empty: out/tradeoff-<scene name>
+    bool force = false;                  // write into a non-empty out_dir
     int jobs = 0;                        // runs in parallel (0: all cores)
     double budget = 40.0;                // s of wall time the default ladder aims at
     std::string reference = "auto";      // auto | event-driven | finest

@@ -6,7 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
@@ -40,11 +42,97 @@ int exit_code_of(Command&& command) {
     }
 }
 
+// Edits between two words (Levenshtein), for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// The closest of the candidates to `word`, if it is close (a typo), else "".
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+    std::string best;
+    std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+    for (const auto& c : candidates) {
+        const std::size_t d = edit_distance(word, c);
+        if (d < best_distance) {
+            best_distance = d;
+            best = c;
+        }
+    }
+    return best;
+}
+
+// A parse error as the one line of the contract: what was wrong, a
+// suggestion when the word looks like a typo, and where the help is.
+std::string usage_error(const CLI::App& app, const CLI::ParseError& e, const char* first_argument) {
+    const CLI::App* sub = nullptr;
+    for (const CLI::App* s : app.get_subcommands()) sub = s;
+    const std::string help = sub ? "particlebox " + sub->get_name() + " --help" : "particlebox --help";
+    std::string what = e.what();
+    for (char& c : what)
+        if (c == '\n') c = ' ';
+    // CLI11 names the words it could not place, the unknown one last
+    const std::string unexpected = "The following argument was not expected: ";
+    const std::string unexpected_many = "The following arguments were not expected: ";
+    const bool one = what.rfind(unexpected, 0) == 0, many = what.rfind(unexpected_many, 0) == 0;
+    if (one || many) {
+        std::string word = what.substr((one ? unexpected : unexpected_many).size());
+        while (!word.empty() && word.back() == ' ') word.pop_back();
+        if (many) {
+            // the culprit: without a command, the first word that is not an
+            // option (an unknown command); in a command, its first unknown option
+            std::vector<std::string> list;
+            std::istringstream words(word);
+            for (std::string w; words >> w;) list.push_back(w);
+            word = list.front();
+            for (const auto& w : list)
+                if ((w[0] == '-') == (sub != nullptr)) {
+                    word = w;
+                    break;
+                }
+            // (CLI11 lists them out of order: an unknown command is the first argument)
+            if (!sub && first_argument && first_argument[0] != '-') word = first_argument;
+        }
+        std::vector<std::string> candidates;
+        std::string message;
+        if (!word.empty() && word[0] == '-') {
+            for (const CLI::Option* opt : (sub ? sub : &app)->get_options()) {
+                for (const auto& n : opt->get_lnames()) candidates.push_back("--" + n);
+                for (const auto& n : opt->get_snames()) candidates.push_back("-" + n);
+            }
+            message = "unknown option " + word + (sub ? " for " + sub->get_name() : std::string());
+        } else if (!sub) {
+            std::string names;
+            for (const CLI::App* s : app.get_subcommands({})) {
+                candidates.push_back(s->get_name());
+                names += (names.empty() ? "" : " | ") + s->get_name();
+            }
+            message = "unknown command " + word + ": accepted " + names;
+        } else {
+            message = "unexpected argument " + word + " for " + sub->get_name();
+        }
+        const std::string guess = nearest(word, candidates);
+        return message + (guess.empty() ? "" : " (did you mean " + guess + "?)") + "; see " + help;
+    }
+    return what + "; see " + help;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"particlebox: particles colliding in a fluid-filled box"};
+    CLI::App app{"particlebox: particles colliding in a fluid-filled box", "particlebox"};
     app.require_subcommand(0, 1);
+    app.set_version_flag("--version", std::string("particlebox ") + PARTICLEBOX_VERSION);
 
     pb::RunOptions run;
     std::string seed, tmax;
@@ -83,7 +171,12 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--plot-log", ex.plot_log, "log axes in ubar.png, energy.png: auto (log-log for Haff-type cooling) | none | x | y | xy");
     run_cmd->add_flag("--vtk", ex.vtk, "write vtk/particles_00000.vtp ... and vtk/particles.pvd (ParaView)");
 
-    auto* scenes_cmd = app.add_subcommand("scenes", "list the built-in scenes");
+    std::string scene_name;
+    auto* scenes_cmd = app.add_subcommand("scenes", "list the built-in scenes; with a NAME, print its TOML (a template)");
+    scenes_cmd->add_option("name", scene_name, "a built-in scene: its TOML goes to stdout");
+    std::string help_on;
+    auto* help_cmd = app.add_subcommand("help", "this help, or a command's: particlebox help run");
+    help_cmd->add_option("command", help_on, "run | scenes | sweep | gui | bench | tradeoff");
 
     pb::SweepOptions sweep;  // app/cli/sweep_command.cpp, README.md "Sweeps"
     auto* sweep_cmd = app.add_subcommand("sweep", "many headless runs: a grid of --vary values x K seeds, in parallel");
@@ -158,7 +251,8 @@ int main(int argc, char** argv) {
         ->delimiter(',');
     trade_cmd->add_option("--iterations", trade.iterations, "collision.iterations values (default 1,10)")
         ->delimiter(',');
-    trade_cmd->add_option("--out", trade.out_dir, "output directory (default out/<scene name>)");
+    trade_cmd->add_option("--out", trade.out_dir, "output directory (default out/tradeoff-<scene name>)");
+    trade_cmd->add_flag("--force", trade.force, "write into a non-empty --out directory");
     trade_cmd->add_option("--jobs", trade.jobs, "runs in parallel (default: all cores)")->check(CLI::Range(1, 1024));
     trade_cmd->add_option("--budget", trade.budget, "wall seconds the default dt ladder aims at (default 40)")
         ->check(CLI::Range(0.0, 1e6));
@@ -166,21 +260,42 @@ int main(int argc, char** argv) {
     trade_cmd->add_option("--reference-seeds", trade.reference_seeds, "seeds of an event-driven reference (default 4 x --seeds)")
         ->check(CLI::Range(1, 100000));
 
+    // (after a parse, app.help() is the selected command's)
+    const std::string main_help = app.help();
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
+    } catch (const CLI::Success& e) {  // --version
+        return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        // CLI11's own codes are 100-127; the contract says 2 for bad usage
-        app.exit(e);
+        // CLI11's own codes are 100-127; the contract says 2 for bad usage, in one line
+        std::fprintf(stderr, "particlebox: %s\n", usage_error(app, e, argc > 1 ? argv[1] : nullptr).c_str());
+        return 2;
+    }
+    if (*help_cmd) {
+        if (help_on.empty()) {
+            std::fputs(main_help.c_str(), stdout);
+            return 0;
+        }
+        for (const CLI::App* sub : app.get_subcommands({}))
+            if (sub->get_name() == help_on && sub != help_cmd) {
+                std::fputs(sub->help().c_str(), stdout);
+                return 0;
+            }
+        std::fprintf(stderr, "particlebox: help %s: no such command: accepted run | scenes | sweep | gui | bench | "
+                     "tradeoff\n", help_on.c_str());
         return 2;
     }
 
     const int code = exit_code_of([&]() -> int {
         if (*run_cmd) {
-            if (run.scene.empty() == run.resume_dir.empty())
+            if (!run.scene.empty() && !run.resume_dir.empty())
+                throw pb::SceneError("run " + run.scene + " --resume " + run.resume_dir + ": --resume takes its scene "
+                                     "from DIR/scene.toml: give SCENE or --resume DIR, not both");
+            if (run.scene.empty() && run.resume_dir.empty())
                 throw pb::SceneError("run: a scene is required: SCENE (a .toml file or a built-in name), or --resume DIR");
             if (!run.resume_dir.empty() && !run.out_dir.empty())
                 throw pb::SceneError("run: --resume DIR writes into DIR; --out is not accepted with it");
@@ -189,7 +304,7 @@ int main(int argc, char** argv) {
             if (!run.exports.video_file.empty()) run.exports.video = true;
             return pb::run_command(run);
         }
-        if (*scenes_cmd) return pb::scenes_command();
+        if (*scenes_cmd) return pb::scenes_command(scene_name);
         if (*sweep_cmd) return pb::sweep_command(sweep);
         if (*gui_cmd) {
             if (!gui_seed.empty()) gui.overrides.push_back("particles.seed=" + gui_seed);

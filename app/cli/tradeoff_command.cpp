@@ -6,6 +6,7 @@
 #include "study_figures.hpp"
 
 #include "studies/output_files.hpp"
+#include "studies/run_directory.hpp"
 #include "studies/tradeoff.hpp"
 
 #include "core/format.hpp"
@@ -173,7 +174,14 @@ void print_recommendation(const studies::TradeoffStudy& study) {
 
 int tradeoff_command(const TradeoffOptions& options) {
     const auto wall_start = std::chrono::steady_clock::now();
+    if (options.seeds < 2)
+        throw SceneError("tradeoff --seeds " + std::to_string(options.seeds) +
+                         ": every error is a difference of means over seeds and needs their standard error: "
+                         "accepted --seeds >= 2 (default 4)");
     const Scene base = load_scene(options.scene, options.overrides);
+    // its own directory, not a run's: refused when it holds something, as run does
+    const fs::path out = options.out_dir.empty() ? fs::path("out") / ("tradeoff-" + base.name) : fs::path(options.out_dir);
+    studies::check_run_dir_free(out, options.force, "add --force to overwrite it");
     studies::Cancellation cancel;
     studies::TradeoffRequest request;
     request.seeds = options.seeds;
@@ -194,7 +202,6 @@ int tradeoff_command(const TradeoffOptions& options) {
         return exit_code_for_signal(cancel.reason());
     }
 
-    const fs::path out = options.out_dir.empty() ? fs::path("out") / base.name : fs::path(options.out_dir);
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec || !fs::is_directory(out))
