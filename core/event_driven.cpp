@@ -168,6 +168,9 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& state)
 EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options options) {
     ForceModel forces;
     forces.build(scene, s);
+    if (forces.has_flow())
+        throw std::runtime_error("event-driven stepping cannot follow a flowing fluid: set fluid.flow = \"still\", "
+                                 "or use a time-stepped integrator");
     if (forces.has_drag() || forces.has_lift() || forces.has_spin_drag())
         throw std::runtime_error(
             "event-driven stepping needs free flight between events: turn off fluid.drag, fluid.lift and "

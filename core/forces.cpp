@@ -38,6 +38,8 @@ void ForceModel::build(const Scene& scene, const State& s) {
     const bool buoyancy = fluid && fl.buoyancy;
     const bool added_mass = fluid && fl.added_mass;
     uniform_gravity_ = !buoyancy && !added_mass;
+    has_flow_ = fluid && fl.flow != FlowKind::Still;
+    flow_ = has_flow_ ? FlowField(scene) : FlowField();
 
     // per-particle gravity only where buoyancy or added mass make it differ
     const bool per_particle_gravity = has_gravity_ && !uniform_gravity_;
@@ -49,6 +51,9 @@ void ForceModel::build(const Scene& scene, const State& s) {
     lift_k_.assign(has_lift_ ? n : 0, 0.0);
     diameter_.assign(has_lift_ ? n : 0, 0.0);
     spin_decay_rate_.assign(has_spin_drag_ ? n : 0, 0.0);
+    // the pressure gradient (buoyancy's partner) and the added mass carry the fluid's acceleration
+    const double fluid_accel_factor = (buoyancy ? 1.0 : 0.0) + (added_mass ? fl.added_mass_coefficient : 0.0);
+    fluid_accel_k_.assign(has_flow_ && fluid_accel_factor > 0.0 ? n : 0, 0.0);
 
     for (std::size_t i = 0; i < n; ++i) {
         const double r = s.radius[i], d = 2.0 * r, m = s.mass[i];
@@ -69,6 +74,7 @@ void ForceModel::build(const Scene& scene, const State& s) {
             diameter_[i] = d;
         }
         if (has_spin_drag_) spin_decay_rate_[i] = 8.0 * kPi * fl.viscosity * r * r * r * s.inv_inertia[i];
+        if (!fluid_accel_k_.empty()) fluid_accel_k_[i] = fluid_accel_factor * displaced / m_eff;
     }
 }
 
@@ -82,17 +88,37 @@ double ForceModel::drag_rate(std::size_t i, const Vec2& v) const {
     return 0.0;
 }
 
+Vec2 ForceModel::lift_acceleration(std::size_t i, double spin, const Vec2& v) const {
+    // F_L = 1/2 rho_f A min(d|w|, C_L,max |v|) sign(w) (z x v): Rubinow-Keller
+    // pi r^3 rho_f w (z x v) while the spin ratio d|w|/|v| is below C_L,max.
+    const double lift = std::min(diameter_[i] * std::abs(spin), lift_coefficient_max_ * v.norm());
+    const double sign = spin > 0.0 ? 1.0 : (spin < 0.0 ? -1.0 : 0.0);
+    return (lift_k_[i] * lift * sign) * Vec2(-v.y(), v.x());
+}
+
 Vec2 ForceModel::other_acceleration(const State& s, std::size_t i, const Vec2& v) const {
     Vec2 a = gravity_accel_.empty() ? gravity_ : gravity_accel_[i];
-    if (has_lift_) {
-        // F_L = 1/2 rho_f A min(d|w|, C_L,max |v|) sign(w) (z x v): Rubinow-Keller
-        // pi r^3 rho_f w (z x v) while the spin ratio d|w|/|v| is below C_L,max.
-        const double w = s.omega[i];
-        const double lift = std::min(diameter_[i] * std::abs(w), lift_coefficient_max_ * v.norm());
-        const double sign = w > 0.0 ? 1.0 : (w < 0.0 ? -1.0 : 0.0);
-        a += (lift_k_[i] * lift * sign) * Vec2(-v.y(), v.x());
-    }
+    if (has_lift_) a += lift_acceleration(i, s.omega[i], v);
     return a;
+}
+
+void ForceModel::kick_one_in_flow(State& s, std::size_t i, double h, bool midpoint, double t) const {
+    // physics.md 12: the same update on the velocity relative to the fluid,
+    // w = v - u(x, t), with u held over the kick (exact for Stokes drag in a
+    // flow steady at the particle's position)
+    const FlowPoint f = flow_.at(s.position[i], t);
+    const double spin = s.omega[i] - 0.5 * f.vorticity();
+    Vec2 base = gravity_accel_.empty() ? gravity_ : gravity_accel_[i];
+    if (!fluid_accel_k_.empty()) base += fluid_accel_k_[i] * f.material_acceleration();
+    const Vec2 w = s.velocity[i] - f.u;
+    Vec2 a = has_lift_ ? base + lift_acceleration(i, spin, w) : base;
+    double beta = has_drag_ ? drag_rate(i, w) : 0.0;
+    if (midpoint && (has_drag_ || has_lift_)) {
+        const Vec2 w_mid = exponential_update(w, a, beta, 0.5 * h);
+        if (has_lift_) a = base + lift_acceleration(i, spin, w_mid);
+        beta = has_drag_ ? drag_rate(i, w_mid) : 0.0;
+    }
+    s.velocity[i] = f.u + exponential_update(w, a, beta, h);
 }
 
 void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) const {
@@ -107,8 +133,12 @@ void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) cons
     s.velocity[i] = exponential_update(v, a, beta, h);
 }
 
-void ForceModel::kick(State& s, double h) const {
+void ForceModel::kick(State& s, double h, double t) const {
     const std::size_t n = s.size();
+    if (has_flow_) {
+        parallel_for(n, threads_, [&](std::size_t i) { kick_one_in_flow(s, i, h, false, t); });
+        return;
+    }
     if (!has_drag_ && !has_lift_) {
         if (!has_gravity_) return;
         if (uniform_gravity_) {
@@ -122,21 +152,34 @@ void ForceModel::kick(State& s, double h) const {
     parallel_for(n, threads_, [&](std::size_t i) { kick_one(s, i, h, false); });
 }
 
-void ForceModel::kick_midpoint(State& s, double h) const {
+void ForceModel::kick_midpoint(State& s, double h, double t) const {
+    if (has_flow_) {
+        parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one_in_flow(s, i, h, true, t); });
+        return;
+    }
     // constant accelerations: the midpoint rule is the plain kick
-    if (!has_drag_ && !has_lift_) return kick(s, h);
+    if (!has_drag_ && !has_lift_) return kick(s, h, t);
     parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one(s, i, h, true); });
 }
 
-void ForceModel::spin_decay(State& s, double h) const {
+void ForceModel::spin_decay(State& s, double h, double t) const {
     if (!has_spin_drag_) return;
+    if (has_flow_) {
+        // the torque acts on the spin relative to the fluid's rotation, half its vorticity
+        parallel_for(s.size(), threads_, [&](std::size_t i) {
+            const double spin_fluid = 0.5 * flow_.at(s.position[i], t).vorticity();
+            s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * std::exp(-spin_decay_rate_[i] * h);
+        });
+        return;
+    }
     parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= std::exp(-spin_decay_rate_[i] * h); });
 }
 
 std::size_t ForceModel::memory_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return bytes(gravity_accel_) + bytes(gravity_mass_) + bytes(quadratic_k_) + bytes(stokes_rate_) +
-           bytes(reynolds_per_speed_) + bytes(lift_k_) + bytes(diameter_) + bytes(spin_decay_rate_);
+           bytes(reynolds_per_speed_) + bytes(lift_k_) + bytes(diameter_) + bytes(spin_decay_rate_) +
+           bytes(fluid_accel_k_);
 }
 
 double ForceModel::potential_energy(const State& s) const {

@@ -39,6 +39,9 @@ struct Sample {
     std::int64_t n = 0;         // particles in the box now
     std::int64_t outflow = 0;   // particles discharged so far (recirculated ones included)
     std::int64_t inflow = 0;    // particles inserted so far (re-inserted ones included)
+    // a flowing fluid (physics.md 12): the clustering index and the settling
+    std::optional<double> strain_fraction;  // fraction of particles where strain dominates (Okubo-Weiss > 0)
+    std::optional<double> settling_speed;   // m/s, mean velocity along g
 };
 
 // Watches Ubar step by step and records the first crossing of the threshold.

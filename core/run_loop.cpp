@@ -1,5 +1,7 @@
 #include "run_loop.hpp"
 
+#include "flow_field.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -21,6 +23,10 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     out.n = static_cast<std::int64_t>(s.size());
     out.outflow = sim.open_boundaries().state().discharged;
     out.inflow = sim.open_boundaries().state().inserted;
+    if (sim.forces().has_flow()) {
+        out.strain_fraction = strain_fraction(s, sim.forces().flow());
+        out.settling_speed = mean_settling_speed(s, sim.scene().forces.gravity);
+    }
     return out;
 }
 

@@ -70,6 +70,11 @@ vector<EnumName<Integrator>> names_of(Integrator) {
     return {{"euler", Integrator::Euler}, {"symplectic-euler", Integrator::SymplecticEuler},
             {"velocity-verlet", Integrator::VelocityVerlet}, {"event-driven", Integrator::EventDriven}};
 }
+vector<EnumName<FlowKind>> names_of(FlowKind) {
+    return {{"still", FlowKind::Still},           {"uniform", FlowKind::Uniform},
+            {"shear", FlowKind::Shear},           {"taylor-green", FlowKind::TaylorGreen},
+            {"poiseuille", FlowKind::Poiseuille}, {"file", FlowKind::File}};
+}
 
 }  // namespace
 
@@ -91,5 +96,6 @@ template const std::vector<EnumName<CollisionModel>>& enum_names<CollisionModel>
 template const std::vector<EnumName<DragModel>>& enum_names<DragModel>();
 template const std::vector<EnumName<LiftModel>>& enum_names<LiftModel>();
 template const std::vector<EnumName<Integrator>>& enum_names<Integrator>();
+template const std::vector<EnumName<FlowKind>>& enum_names<FlowKind>();
 
 }  // namespace pb

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,9 @@ enum class CollisionModel { Crowe, ReportOriginal };  // ReportOriginal: the see
 enum class DragModel { Off, Quadratic, SchillerNaumann };
 enum class LiftModel { Off, Magnus };
 enum class Integrator { Euler, SymplecticEuler, VelocityVerlet, EventDriven };
+// The fluid's prescribed motion (physics.md 12); still: the fluid at rest (physics.md 5).
+enum class FlowKind { Still, Uniform, Shear, TaylorGreen, Poiseuille, File };
+struct FlowGrid;  // a flow read from fluid.flow_file (flow_field.hpp)
 
 // One [[particle]] entry of a scene file.
 struct ExplicitParticle {
@@ -208,6 +212,15 @@ struct FluidParams {
     LiftModel lift = LiftModel::Off;
     double lift_coefficient_max = 0.4;    // C_L = min(spin ratio, this) (physics.md 5.4)
     bool spin_drag = false;
+
+    // The flowing fluid (physics.md 12, one-way coupling): see flow_field.hpp.
+    FlowKind flow = FlowKind::Still;
+    Vec2 flow_velocity = Vec2(0.1, 0.0);  // m/s, uniform
+    double flow_shear_rate = 1.0;         // 1/s, shear: u = (rate (y - height/2), 0)
+    double flow_speed = 0.1;              // m/s, taylor-green U0, poiseuille centre-line speed
+    Vec2 flow_cells = Vec2(1.0, 1.0);     // taylor-green: vortex pairs across the box (whole numbers)
+    std::string flow_file;                // file: CSV x,y,ux,uy[,t] (resolved against the scene file)
+    std::shared_ptr<const FlowGrid> flow_grid;  // file: its contents, read when the scene is read
 };
 
 struct ForceParams {

@@ -248,6 +248,32 @@ KeySpec preset_key() {
     return k;
 }
 
+// The flowing fluid's keys (physics.md 12), a block of [fluid] after its
+// force keys.
+std::vector<KeySpec> flow_keys() {
+    return {
+        enum_key<FlowKind>("fluid.flow", PB_MEMBER(fluid.flow),
+                           "the fluid's prescribed motion (physics.md 12, one-way coupling): still: at rest; "
+                           "uniform: flow_velocity; shear: (flow_shear_rate (y - height/2), 0); taylor-green: "
+                           "steady cells U0 (sin kx x cos ky y, -(kx/ky) cos kx x sin ky y); poiseuille: "
+                           "flow_speed (1 - (2y/height - 1)^2) along x; file: flow_file. Every fluid force "
+                           "acts on the velocity relative to the fluid. Needs a fluid density"),
+        vector_key("fluid.flow_velocity", PB_MEMBER(fluid.flow_velocity), "m/s",
+                   "uniform: the fluid velocity [ux, uy]"),
+        real_key("fluid.flow_shear_rate", PB_MEMBER(fluid.flow_shear_rate), "1/s", any("flow_shear_rate"),
+                 "shear: du_x/dy (the fluid is at rest at mid-height)"),
+        real_key("fluid.flow_speed", PB_MEMBER(fluid.flow_speed), "m/s", any("flow_speed"),
+                 "taylor-green: U0; poiseuille: the centre-line speed"),
+        vector_key("fluid.flow_cells", PB_MEMBER(fluid.flow_cells), "",
+                   "taylor-green: vortex pairs across the box [nx, ny], whole numbers >= 1 (kx = 2 pi nx / "
+                   "width, ky = 2 pi ny / height: the sides are streamlines)"),
+        string_key("fluid.flow_file", PB_MEMBER(fluid.flow_file),
+                   "file: CSV rows x,y,ux,uy (m, m/s) on an evenly spaced grid covering the box, bilinear; an "
+                   "optional t column (s) gives frames, linear in time and held outside them; a header row "
+                   "naming the columns is optional; relative to the scene file's folder"),
+    };
+}
+
 }  // namespace
 
 const std::vector<KeySpec>& key_table() {
@@ -373,6 +399,8 @@ const std::vector<KeySpec>& key_table() {
             if (k.key == "box.shear_rate")
                 for (int i = 0; i < BoxParams::kSides; ++i)
                     for (auto& side : side_keys(i)) out.push_back(side);
+            if (k.key == "fluid.spin_drag")
+                for (auto& flow : flow_keys()) out.push_back(flow);
         }
         return out;
     }();

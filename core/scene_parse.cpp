@@ -4,6 +4,7 @@
 
 #include "builtin_scenes.hpp"
 #include "format.hpp"
+#include "flow_field.hpp"
 #include "scene_keys.hpp"
 
 #include <toml++/toml.h>
@@ -396,6 +397,25 @@ void apply_override(toml::table& root, const Override& o, Origins& origins) {
 
 // ---- parsing ----
 
+// fluid.flow = "file": the grid is read with the scene, a relative path from
+// the scene file's folder (a built-in scene's from the working directory);
+// the scene keeps the absolute path, so its scene.toml reads it from anywhere.
+void read_flow_file(Scene& scene, const Origins& origins) {
+    if (scene.fluid.flow != FlowKind::File) return;
+    const std::string where = origins.at_any({"fluid.flow_file", "fluid.flow"});
+    if (scene.fluid.flow_file.empty())
+        fail(where, "fluid.flow = \"file\" needs fluid.flow_file: accepted the path of a CSV file x,y,ux,uy[,t]");
+    namespace fs = std::filesystem;
+    fs::path path(scene.fluid.flow_file);
+    const bool from_file = !scene.source.empty() && scene.source.rfind("builtin:", 0) != 0 &&
+                           scene.source.rfind("--", 0) != 0;
+    if (path.is_relative() && from_file) path = fs::path(scene.source).parent_path() / path;
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(path, ec);
+    scene.fluid.flow_file = (ec ? path : absolute).lexically_normal().string();
+    scene.fluid.flow_grid = read_flow_grid(scene.fluid.flow_file, where);
+}
+
 Scene parse_impl(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
                  const std::string& fallback_name) {
     toml::table root;
@@ -482,6 +502,7 @@ Scene parse_impl(const std::string& text, const std::string& source, const std::
         scene.explicit_particles.push_back(e.p);
     }
 
+    read_flow_file(scene, origins);
     validate_with_origins(scene, origins);
     return scene;
 }

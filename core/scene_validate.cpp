@@ -2,6 +2,7 @@
 // several keys. Messages point at the --set or line most likely to blame.
 #include "scene_file.hpp"
 
+#include "flow_field.hpp"
 #include "format.hpp"
 #include "scene_keys.hpp"
 
@@ -400,6 +401,50 @@ void check_forces(const Scene& s, const Origins& o) {
     }
 }
 
+// The flowing fluid (physics.md 12): it moves a fluid, Taylor-Green cells fit
+// the box whole, a file's grid covers the box, and the event-driven stepper
+// (free flight between events) cannot follow it.
+void check_flow(const Scene& s, const Origins& o) {
+    const auto& fl = s.fluid;
+    if (fl.flow == FlowKind::Still) return;
+    const std::string flow = std::string("fluid.flow = \"") + to_string(fl.flow) + "\"";
+    if (!(fl.density > 0.0))
+        fail(o.at_any({"fluid.flow", "fluid.density", "fluid.preset"}),
+             flow + " needs a fluid, but fluid.density is 0: set fluid.preset or fluid.density (or fluid.flow = "
+                    "\"still\")");
+    if (fl.flow == FlowKind::TaylorGreen) {
+        const Vec2& c = fl.flow_cells;
+        auto whole = [](double x) { return x >= 1.0 && x <= 1e6 && x == std::floor(x); };
+        if (!whole(c.x()) || !whole(c.y()))
+            fail(o.at("fluid.flow_cells"), "fluid.flow_cells = [" + format_number(c.x()) + ", " + format_number(c.y()) +
+                                               "] is not accepted: accepted whole numbers >= 1 (vortex pairs across "
+                                               "the box)");
+    }
+    if (fl.flow == FlowKind::File) {
+        const std::string where = o.at_any({"fluid.flow_file", "fluid.flow"});
+        if (!fl.flow_grid)
+            fail(where, flow + " needs fluid.flow_file, read with the scene: accepted the path of a CSV file "
+                               "x,y,ux,uy[,t]");
+        const FlowGrid& g = *fl.flow_grid;
+        const double slack_x = 1e-9 * s.box.width, slack_y = 1e-9 * s.box.height;
+        if (g.x.front() > slack_x || g.x.back() < s.box.width - slack_x || g.y.front() > slack_y ||
+            g.y.back() < s.box.height - slack_y)
+            fail(o.at_any({"box.width", "box.height", "fluid.flow_file"}),
+                 "fluid.flow_file = " + quoted_string(fl.flow_file) + ": the grid covers x in [" +
+                     format_number(g.x.front()) + ", " + format_number(g.x.back()) + "], y in [" +
+                     format_number(g.y.front()) + ", " + format_number(g.y.back()) + "], not the box (" +
+                     box_text(s.box) + "): accepted a grid covering 0 <= x <= box.width, 0 <= y <= box.height");
+    }
+    if (s.integrator.method == Integrator::EventDriven) {
+        std::vector<std::string> others;
+        for (const auto& e : enum_names<Integrator>())
+            if (e.value != Integrator::EventDriven) others.emplace_back(e.name);
+        fail(o.at_any({"integrator.method", "fluid.flow"}),
+             "integrator.method = \"event-driven\" cannot follow a flowing fluid (" + flow + "): accepted " +
+                 join(others, " | ") + ", or fluid.flow = \"still\"");
+    }
+}
+
 // Explicit particles: finite, positive sizes, inside the box, no overlaps.
 void check_explicit_particles(const Scene& s, const Origins& o) {
     const auto& box = s.box;
@@ -476,6 +521,7 @@ void validate_with_origins(const Scene& s, const Origins& o) {
     check_each_key(s, o);
     check_generated_particles(s, o);
     check_forces(s, o);
+    check_flow(s, o);
     check_entry_keys(s, o, "wall", s.walls, wall_keys());
     check_entry_keys(s, o, "outlet", s.outlets, outlet_keys());
     check_entry_keys(s, o, "inlet", s.inlets, inlet_keys());

@@ -131,23 +131,25 @@ void Simulation::substep() {
     if (boundary_.has_obstacles()) step_start_ = state_.position;  // for the swept obstacle test
     if (open_.active()) open_.begin_step(state_);
     switch (scene_.integrator.method) {
+        // a flowing fluid is taken where the particles are and at the time they are
+        // there: after a drift, at t + h (the time moves with the drift)
         case Integrator::Euler:  // forward Euler: move with the old velocity, then kick
             drift(h);
-            forces_.kick(state_, h);
+            forces_.kick(state_, h, state_.time + h);
             break;
         case Integrator::VelocityVerlet:  // kick, drift, kick
-            forces_.kick_midpoint(state_, 0.5 * h);
+            forces_.kick_midpoint(state_, 0.5 * h, state_.time);
             drift(h);
-            forces_.kick_midpoint(state_, 0.5 * h);
+            forces_.kick_midpoint(state_, 0.5 * h, state_.time + h);
             break;
         case Integrator::SymplecticEuler:
         case Integrator::EventDriven:  // step() hands whole steps to the event-driven stepper
         default:
-            forces_.kick(state_, h);
+            forces_.kick(state_, h, state_.time);
             drift(h);
             break;
     }
-    forces_.spin_decay(state_, h);
+    forces_.spin_decay(state_, h, state_.time + h);
     wrap_periodic();
     boundary_.move_to(state_.time + h);  // moving walls (nothing without)
     find_contacts();

@@ -3,6 +3,7 @@
 #include "studies/output_files.hpp"
 #include "studies/run.hpp"
 
+#include "core/flow_field.hpp"
 #include "core/open_boundaries.hpp"
 #include "core/scene_file.hpp"
 
@@ -23,6 +24,9 @@ TimeseriesColumns timeseries_columns(const Scene& scene) {
     TimeseriesColumns c;
     c.wall_work = has_moving_walls(scene);
     c.flow = OpenBoundaries::in_scene(scene);
+    c.fluid_flow = scene.fluid.flow != FlowKind::Still;
+    c.settling = c.fluid_flow && scene.forces.gravity.squaredNorm() > 0.0;
+    if (c.settling) c.terminal_speed = terminal_speed(scene).value_or(0.0);
     return c;
 }
 
@@ -33,6 +37,9 @@ std::string timeseries_header(const TimeseriesColumns& c) {
     header.pop_back();  // the newline
     if (c.wall_work) header += ",wall_work";
     if (c.flow) header += ",n,outflow,inflow";
+    if (c.fluid_flow) header += ",strain_fraction";
+    if (c.settling) header += ",settling_speed";
+    if (c.settling && c.terminal_speed > 0.0) header += ",settling_ratio";
     return header + "\n";
 }
 
@@ -44,6 +51,12 @@ std::string timeseries_row(const Sample& s, const TimeseriesColumns& c) {
     if (c.flow)
         extra += format(",%lld,%lld,%lld", static_cast<long long>(s.n), static_cast<long long>(s.outflow),
                         static_cast<long long>(s.inflow));
+    auto optional_number = [](const std::optional<double>& x) { return x ? format(",%.9g", *x) : std::string(","); };
+    if (c.fluid_flow) extra += optional_number(s.strain_fraction);
+    if (c.settling) extra += optional_number(s.settling_speed);
+    if (c.settling && c.terminal_speed > 0.0)
+        extra += optional_number(s.settling_speed ? std::optional<double>(*s.settling_speed / c.terminal_speed)
+                                                  : std::nullopt);
     return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g%s\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
                   static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
@@ -199,6 +212,13 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
             .add("queued", static_cast<long long>(sim.open_boundaries().queued()))
             .add("discharge_rate", rate)
             .add("discharge_mass_rate", mass_rate);
+    }
+    if (columns.fluid_flow) {
+        // the flowing fluid (physics.md 12): the particles' response against the flow's time scale
+        summary.add("stokes_number", stokes_number(scene))
+            .add("particle_response_time", particle_response_time(scene))
+            .add("flow_time_scale", flow_time_scale(scene))
+            .add("terminal_speed", terminal_speed(scene));
     }
     summary.raw("parameters", scene_to_json(scene));
     write_file_atomic((out / "summary.json").string(), summary.str() + "\n");

@@ -28,6 +28,12 @@ extern const char* const kTimeseriesHeader;
 struct TimeseriesColumns {
     bool wall_work = false;  // moving walls: wall_work (J, physics.md 10.2)
     bool flow = false;       // open sides, outlets, inlets: n, outflow, inflow (physics.md 10.4)
+    // a flowing fluid (physics.md 12): strain_fraction; with gravity also
+    // settling_speed (m/s) and, where the still fluid has a terminal speed,
+    // settling_ratio = settling_speed / terminal speed
+    bool fluid_flow = false;
+    bool settling = false;
+    double terminal_speed = 0.0;  // m/s, 0: no settling_ratio column
 };
 TimeseriesColumns timeseries_columns(const Scene& scene);
 std::string timeseries_header(const TimeseriesColumns& columns = {});

@@ -63,6 +63,28 @@ BenchCase pile_case(long n) {
     return c;
 }
 
+// The cost of a flowing fluid: the taylor-green scene scaled to N at the same
+// area fraction (cells of the same size), and the same scene in still water.
+// Same drag, buoyancy, added mass and spin drag in both; the difference is the
+// flow evaluation (physics.md 12).
+std::vector<BenchCase> fluid_cases(long n) {
+    Scene base = load_scene("taylor-green");
+    const double scale = std::sqrt(double(n) / double(base.particles.count));
+    const double side = base.box.width * scale;
+    const double cells = std::max(1.0, std::round(base.fluid.flow_cells.x() * scale));
+    std::vector<BenchCase> out;
+    for (const char* flow : {"still", "taylor-green"}) {
+        BenchCase c;
+        c.label = format("%s N=%ld", std::string(flow) == "still" ? "still-fluid" : "flowing-fluid", n);
+        c.scene = load_scene("taylor-green", {format("particles.count=%ld", n), format("box.width=%.17g", side),
+                                              format("box.height=%.17g", side), format("fluid.flow=\"%s\"", flow),
+                                              format("fluid.flow_cells=[%.17g,%.17g]", cells, cells)});
+        c.warmup_steps = 10;
+        out.push_back(c);
+    }
+    return out;
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t m = v.size() / 2;
@@ -76,6 +98,8 @@ int bench_command(const BenchOptions& options) {
     std::vector<BenchCase> cases;
     for (long n : options.sizes) cases.push_back(gas_case(n));
     if (options.pile_size > 0) cases.push_back(pile_case(options.pile_size));
+    if (options.flow_size > 0)
+        for (auto& c : fluid_cases(options.flow_size)) cases.push_back(c);
 
     const std::string machine = machine_description();
     std::printf("# particlebox bench on %s\n# median of %d repeats of ~%.2g s each\n", machine.c_str(),
