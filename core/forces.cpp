@@ -119,6 +119,13 @@ void ForceModel::kick_one_in_flow(State& s, std::size_t i, double h, bool midpoi
         beta = has_drag_ ? drag_rate(i, w_mid) : 0.0;
     }
     s.velocity[i] = f.u + exponential_update(w, a, beta, h);
+    // spin drag in the same pass, over the kick's duration, towards half the
+    // vorticity here (one flow evaluation per particle and kick; velocity
+    // Verlet's two half kicks make it a symmetric splitting)
+    if (has_spin_drag_) {
+        const double spin_fluid = 0.5 * f.vorticity();
+        s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * std::exp(-spin_decay_rate_[i] * h);
+    }
 }
 
 void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) const {
@@ -162,16 +169,9 @@ void ForceModel::kick_midpoint(State& s, double h, double t) const {
     parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one(s, i, h, true); });
 }
 
-void ForceModel::spin_decay(State& s, double h, double t) const {
-    if (!has_spin_drag_) return;
-    if (has_flow_) {
-        // the torque acts on the spin relative to the fluid's rotation, half its vorticity
-        parallel_for(s.size(), threads_, [&](std::size_t i) {
-            const double spin_fluid = 0.5 * flow_.at(s.position[i], t).vorticity();
-            s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * std::exp(-spin_decay_rate_[i] * h);
-        });
-        return;
-    }
+void ForceModel::spin_decay(State& s, double h) const {
+    // in a flowing fluid the kicks relax the spin (kick_one_in_flow)
+    if (!has_spin_drag_ || has_flow_) return;
     parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= std::exp(-spin_decay_rate_[i] * h); });
 }
 

@@ -42,10 +42,10 @@ public:
     // of the kick (second order, for velocity Verlet).
     void kick_midpoint(State& s, double h) const { kick_midpoint(s, h, s.time); }
     void kick_midpoint(State& s, double h, double t) const;
-    // Spin drag over h: exact exponential decay of omega (Stokes torque)
-    // towards half the local vorticity of the fluid at time t.
-    void spin_decay(State& s, double h) const { spin_decay(s, h, s.time); }
-    void spin_decay(State& s, double h, double t) const;
+    // Spin drag over h: exact exponential decay of omega (Stokes torque). In a
+    // flowing fluid the kicks do it instead, towards half the local vorticity
+    // (one flow evaluation per particle and kick), and this does nothing.
+    void spin_decay(State& s, double h) const;
 
     // Acceleration from forces other than drag, and the drag rate beta
     // (F_D = -m_eff beta v), for particle i at velocity v: exposed for tests.

@@ -149,7 +149,7 @@ void Simulation::substep() {
             drift(h);
             break;
     }
-    forces_.spin_decay(state_, h, state_.time + h);
+    forces_.spin_decay(state_, h);
     wrap_periodic();
     boundary_.move_to(state_.time + h);  // moving walls (nothing without)
     find_contacts();

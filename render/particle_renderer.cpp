@@ -1,4 +1,5 @@
 #include "particle_renderer.hpp"
+#include "flow_arrows.hpp"
 
 #include "wall_renderer.hpp"
 
@@ -284,6 +285,7 @@ BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams
     draw_rects(rects.data(), 6, options.background, vw, vh);
     const WallShapes shapes = wall_shapes(box, scene, state.time, view, options);
     stats_.draw_calls += walls_->draw(shapes.under, vw, vh);
+    if (options.flow) stats_.draw_calls += walls_->draw(flow_arrow_lines(*options.flow, view, kFlowArrowColor), vw, vh);
 
     // instance stream: x, y, r, angle, value; periodic boxes add the images
     // of disks that cross an edge, and clip to the interior

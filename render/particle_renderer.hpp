@@ -36,6 +36,9 @@ struct DrawOptions {
     Rgb outside{0.06f, 0.06f, 0.08f};     // letterbox around the box
     Rgb wall_color{0.78f, 0.79f, 0.82f};
     float wall_px = 0.0f;     // wall frame thickness; 0: automatic (about 1/200 of the image)
+    // A flowing fluid's samples (flow_arrows.hpp), drawn as arrows beneath the
+    // particles; null: none. Not owned.
+    const struct FlowSamples* flow = nullptr;
     // Room kept free outside the box (beyond the margin) for an info panel,
     // px: the box shrinks or moves so that nothing is drawn there.
     double reserve_left = 0.0, reserve_top = 0.0, reserve_bottom = 0.0;

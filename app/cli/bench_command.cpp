@@ -63,23 +63,24 @@ BenchCase pile_case(long n) {
     return c;
 }
 
-// The cost of a flowing fluid: the taylor-green scene scaled to N at the same
-// area fraction (cells of the same size), and the same scene in still water.
-// Same drag, buoyancy, added mass and spin drag in both; the difference is the
-// flow evaluation (physics.md 12).
+// The cost of a flowing fluid: the settling-cells scene scaled to N at the
+// same area fraction (cells of the same size), and the same scene in still
+// water. The particles settle in both, so both move and evaluate the same
+// drag (at Re > 0), buoyancy, added mass and spin drag; the difference is the
+// flow (physics.md 12).
 std::vector<BenchCase> fluid_cases(long n) {
-    Scene base = load_scene("taylor-green");
+    Scene base = load_scene("settling-cells");
     const double scale = std::sqrt(double(n) / double(base.particles.count));
     const double side = base.box.width * scale;
     const double cells = std::max(1.0, std::round(base.fluid.flow_cells.x() * scale));
     std::vector<BenchCase> out;
-    for (const char* flow : {"still", "taylor-green"}) {
+    for (const char* flow : {"still", "taylor-green"}) {  // still: the same keys, the fluid at rest
         BenchCase c;
         c.label = format("%s N=%ld", std::string(flow) == "still" ? "still-fluid" : "flowing-fluid", n);
-        c.scene = load_scene("taylor-green", {format("particles.count=%ld", n), format("box.width=%.17g", side),
+        c.scene = load_scene("settling-cells", {format("particles.count=%ld", n), format("box.width=%.17g", side),
                                               format("box.height=%.17g", side), format("fluid.flow=\"%s\"", flow),
                                               format("fluid.flow_cells=[%.17g,%.17g]", cells, cells)});
-        c.warmup_steps = 10;
+        c.warmup_steps = 1000;  // settled to their terminal speed (tau_p = 0.09 s = 190 steps)
         out.push_back(c);
     }
     return out;

@@ -4,6 +4,7 @@
 #include "vtk_writer.hpp"
 
 #ifdef PARTICLEBOX_HAVE_RENDER
+#include "render/flow_arrows.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/png.hpp"
 #endif
@@ -242,6 +243,12 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     info.fluid = scene_.fluid.preset;
     if (opt_.video) info.playback = playback_text(opt_.speed);
     info.place = static_cast<render::OverlayPlace>(overlay_place_);
+    // a flowing fluid: its arrows beneath the particles (physics.md 12)
+    render::FlowSamples flow;
+    if (sim.forces().has_flow()) {
+        flow = render::sample_flow(sim.forces().flow(), scene_.box, state.time);
+        draw.flow = &flow;
+    }
     auto& r = *renderer_;
     r.renderer.render_frame_rgba(state, sim.scene(), draw, &info, width_, height_, r.rgba);
 #else
