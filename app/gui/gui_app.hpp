@@ -96,6 +96,7 @@ private:
                      const std::string& mark_label);
     // A slider over one value of edit_ (value points into it), applied live
     // as `key`; the plot mark reads "<mark> = <value in mark_format>".
+    void build_flow();
     void scene_slider(const char* label, double* value, double lo, double hi, const char* format, bool log_scale,
                       const char* key, const char* mark, const char* mark_format);
     // A plot mark at the current time; edits in quick succession share one.

@@ -4,6 +4,7 @@
 #include "gui_widgets.hpp"
 
 #include "core/builtin_scenes.hpp"
+#include "core/flow_field.hpp"
 #include "core/init.hpp"
 
 #include <imgui.h>
@@ -165,6 +166,7 @@ void GuiApp::build_panel() {
             apply_scene(e, "fluid.spin_drag", e.fluid.spin_drag ? "true" : "false",
                         e.fluid.spin_drag ? "spin drag on" : "spin drag off");
         log_widget("fluid.spin_drag");
+        build_flow();
     }
 
     ImGui::SetNextItemOpen(true, open_cond);
@@ -237,6 +239,23 @@ void GuiApp::build_panel() {
     ImGui::PopItemWidth();
     ImGui::End();
 }
+// The flowing fluid (physics.md 12): the scene's kind of flow, a slider for
+// its speed (or shear rate) and the Stokes number it makes.
+void GuiApp::build_flow() {
+    Scene& e = edit_;
+    if (e.fluid.flow == FlowKind::Still) return;
+    ImGui::TextColored(kDimColor, "flow: %s", to_string(e.fluid.flow));
+    if (e.fluid.flow == FlowKind::TaylorGreen || e.fluid.flow == FlowKind::Poiseuille)
+        scene_slider("flow speed", &e.fluid.flow_speed, 0.0, 1.0, "%.3g m/s", false, "fluid.flow_speed", "U0",
+                     "%.3g");
+    else if (e.fluid.flow == FlowKind::Shear)
+        scene_slider("shear rate", &e.fluid.flow_shear_rate, -20.0, 20.0, "%.3g 1/s", false,
+                     "fluid.flow_shear_rate", "rate", "%.3g");
+    const auto st = stokes_number(e);
+    if (st) ImGui::TextColored(kDimColor, "Stokes number St = %.3g", *st);
+    help_marker("St = tau_p / tau_f: the particles' response time against the flow's (physics.md 12)");
+}
+
 void GuiApp::build_boundaries() {
     Scene& e = edit_;
     // the floor's vibration, live; Gamma = A (2 pi f)^2 / g says whether a

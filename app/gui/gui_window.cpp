@@ -7,6 +7,7 @@
 #include "core/parallel.hpp"
 #include "core/init.hpp"
 #include "core/scene_file.hpp"
+#include "render/flow_arrows.hpp"
 #include "render/png.hpp"
 #include "render/text.hpp"
 
@@ -250,7 +251,13 @@ void GuiApp::draw_frame() {
     g_box_x = bx;
     g_box_y = dh - (by + bh);
     // clears the whole window (the panels cover the rest), then the box
-    view_ = particles_.draw(sim_->state(), sim_->scene(), draw_options(), bw, bh);
+    render::DrawOptions options = draw_options();
+    render::FlowSamples flow;  // a flowing fluid: its arrows beneath the particles
+    if (sim_->forces().has_flow()) {
+        flow = render::sample_flow(sim_->forces().flow(), sim_->scene().box, sim_->state().time);
+        options.flow = &flow;
+    }
+    view_ = particles_.draw(sim_->state(), sim_->scene(), options, bw, bh);
     gl_.Viewport(0, 0, dw, dh);
     imgui_renderer_.render(ImGui::GetDrawData());
 }
