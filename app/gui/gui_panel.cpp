@@ -246,7 +246,7 @@ void GuiApp::build_flow() {
     if (e.fluid.flow == FlowKind::Still) return;
     ImGui::TextColored(kDimColor, "flow: %s", to_string(e.fluid.flow));
     if (e.fluid.flow == FlowKind::TaylorGreen || e.fluid.flow == FlowKind::Poiseuille)
-        scene_slider("flow speed", &e.fluid.flow_speed, 0.0, 1.0, "%.3g m/s", false, "fluid.flow_speed", "U0",
+        scene_slider("flow speed", &e.fluid.flow_speed, 1e-4, 1.0, "%.3g m/s", true, "fluid.flow_speed", "U0",
                      "%.3g");
     else if (e.fluid.flow == FlowKind::Shear)
         scene_slider("shear rate", &e.fluid.flow_shear_rate, -20.0, 20.0, "%.3g 1/s", false,

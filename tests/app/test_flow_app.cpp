@@ -122,3 +122,39 @@ TEST_CASE("flow app: bad flows exit 2 with one line naming the key") {
     }
     fs::remove_all(dir);
 }
+
+TEST_CASE("flow app: a run in a flow cut by SIGINT resumes to the bytes of the uninterrupted run") {
+    // the flow is a function of position and time only: the checkpoint's
+    // state and time are all it needs, and scene.toml names the flow file by
+    // its absolute path
+    const auto dir = scratch_dir("flow_sigint");
+    fs::create_directories(dir / "scenes");
+    {
+        std::ofstream out(dir / "scenes" / "cells.csv");  // a time-dependent field: two frames
+        out << "x,y,ux,uy,t\n";
+        for (const double t : {0.0, 4.0})
+            for (int j = 0; j < 5; ++j)
+                for (int i = 0; i < 5; ++i)
+                    out << 0.025 * i << "," << 0.025 * j << "," << (t > 0 ? 0.02 : -0.01) * (j - 2) / 2.0 << ","
+                        << 0.01 * (i - 2) / 2.0 << "," << t << "\n";
+    }
+    const std::string common = "--set fluid.flow_file=cells.csv --set particles.count=150 --tmax 6 --threads 1 -q";
+    std::ofstream(dir / "scenes" / "s.toml") << "[box]\nwidth = 0.1\nheight = 0.1\n[particles]\nradius = 0.001\n"
+                                                "layout = \"random\"\nmax_speed = 0.01\n[fluid]\npreset = \"water\"\n"
+                                                "drag = \"schiller-naumann\"\nspin_drag = true\nlift = \"magnus\"\n"
+                                                "flow = \"file\"\n[forces]\ngravity = [0.0, -9.81]\n"
+                                                "[integrator]\nmethod = \"velocity-verlet\"\ndt = 0.0005\n"
+                                                "[run]\nstop_at_ubar = 0.0\n";
+    // --set paths are taken from the scene file's folder too
+    const std::string args = "run " + (dir / "scenes" / "s.toml").string() + " " + common + " ";
+    const auto whole = run_particlebox(args + "--out " + (dir / "whole").string());
+    INFO(whole.err);
+    REQUIRE(whole.exit_code == 0);
+    REQUIRE(interrupt_after_first_checkpoint(args, dir / "cut", 1.0, dir / "cut.err") == 130);
+    const auto resumed = run_particlebox("run --resume " + (dir / "cut").string() + " -q");
+    INFO(resumed.err);
+    CHECK(resumed.exit_code == 0);
+    CHECK(read_text(dir / "cut" / "final_state.csv") == read_text(dir / "whole" / "final_state.csv"));
+    CHECK(read_text(dir / "cut" / "timeseries.csv") == read_text(dir / "whole" / "timeseries.csv"));
+    fs::remove_all(dir);
+}
