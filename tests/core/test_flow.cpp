@@ -450,3 +450,32 @@ TEST_CASE("flow: Stokes number and terminal speed follow their definitions") {
     const double weight = (s.particles.density - (s.fluid.buoyancy ? s.fluid.density : 0.0)) * V * 9.81;
     CHECK(drag == doctest::Approx(weight).epsilon(1e-9));
 }
+
+TEST_CASE("flow: heavy particles gather on the strain lines of Taylor-Green cells, tracers stay spread") {
+    // physics.md 12.4 (Maxey 1987): the clustering index strain_fraction is
+    // 1/2 for particles spread uniformly over square cells; heavy particles
+    // with St ~ 0.5 are flung out of the vortex cores onto the strain lines,
+    // neutrally buoyant tracers (buoyancy + added mass) follow the flow, which
+    // keeps a uniform spread uniform. 300 particles (r = 0.2 mm) in an
+    // air-like gas, dilute (area fraction 0.4 %), 30 flow times. Accepted:
+    // heavy >= 0.8 (scripts/flow-study measures ~1.0 at this St), tracers
+    // within 0.1 of 1/2 (binomial sd of 300 draws: 0.03).
+    pb::Scene base = pb::load_scene("taylor-green", {"particles.count=300", "particles.radius=0.0002",
+                                                     "fluid.preset=none", "fluid.density=1.2", "fluid.viscosity=1.8e-5",
+                                                     "fluid.spin_drag=false", "run.t_max=12"});
+    auto index_after = [](pb::Scene scene) {
+        pb::Simulation sim(scene);
+        const long n = std::lround(scene.run.t_max / scene.integrator.dt);
+        for (long i = 0; i < n; ++i) sim.step();
+        return *pb::strain_fraction(sim.state(), sim.forces().flow());
+    };
+    pb::Scene heavy = base;
+    heavy.particles.density = 400.0;  // St = 0.5
+    REQUIRE(*pb::stokes_number(heavy) == doctest::Approx(0.5).epsilon(0.01));
+    pb::Scene tracer = base;
+    tracer.particles.density = tracer.fluid.density;
+    const double h = index_after(heavy), t = index_after(tracer);
+    MESSAGE("strain_fraction after 30 flow times: heavy (St 0.5) " << h << ", tracers " << t);
+    CHECK(h >= 0.8);
+    CHECK(std::abs(t - 0.5) <= 0.1);
+}
