@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -90,6 +91,9 @@ std::vector<double> axis_of(std::vector<double> values, const char* name, const 
 std::shared_ptr<const FlowGrid> read_flow_grid(const std::string& path, const std::string& where) {
     const std::string prefix = "fluid.flow_file = " + quoted_string(path) + ": ";
     auto fail = [&](const std::string& what) { scene_detail::fail(where, prefix + what); };
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))  // not a folder, device or pipe that never ends
+        fail("is not a file; accepted a CSV file x,y,ux,uy[,t] (a relative path is taken from the scene file's folder)");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail("cannot be read; accepted a CSV file x,y,ux,uy[,t] (a relative path is taken from the scene file's folder)");
 
