@@ -5,12 +5,14 @@
 
 namespace pb::render {
 
-FlowSamples sample_flow(const pb::FlowField& flow, const pb::BoxParams& box, double t, int per_side) {
+FlowSamples sample_flow(const pb::FlowField& flow, const pb::BoxParams& box, double t, int per_side,
+                        int min_per_side) {
     FlowSamples out;
     const double longer = std::max(box.width, box.height);
     out.spacing = longer / std::max(1, per_side);
-    const int nx = std::max(1, int(std::lround(box.width / out.spacing)));
-    const int ny = std::max(1, int(std::lround(box.height / out.spacing)));
+    const int least = std::max(1, min_per_side);
+    const int nx = std::max(least, int(std::lround(box.width / out.spacing)));
+    const int ny = std::max(least, int(std::lround(box.height / out.spacing)));
     const double dx = box.width / nx, dy = box.height / ny;
     out.spacing = std::min(dx, dy);
     for (int j = 0; j < ny; ++j)

@@ -20,8 +20,10 @@ struct FlowSamples {
 };
 
 // The flow at time t on a grid of about per_side points along the box's
-// longer side (cell centres, so none lies on a wall).
-FlowSamples sample_flow(const pb::FlowField& flow, const pb::BoxParams& box, double t, int per_side = 16);
+// longer side and at least min_per_side along the shorter (a narrow channel
+// still shows its profile), at cell centres, so none lies on a wall.
+FlowSamples sample_flow(const pb::FlowField& flow, const pb::BoxParams& box, double t, int per_side = 16,
+                        int min_per_side = 5);
 
 // Each sample as an arrow (a shaft and two head strokes) in view pixels, the
 // fastest 0.85 of the spacing long, the others in proportion (a still sample

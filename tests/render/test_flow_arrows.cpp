@@ -18,7 +18,7 @@ TEST_CASE("flow arrows: samples at cell centres, arrows along the velocity, the 
     scene.fluid.flow = pb::FlowKind::Shear;  // u = (rate (y - H/2), 0): right above mid-height, left below
     scene.fluid.flow_shear_rate = 2.0;
     const pb::FlowField flow(scene);
-    const auto samples = pb::render::sample_flow(flow, scene.box, 0.0, 8);
+    const auto samples = pb::render::sample_flow(flow, scene.box, 0.0, 8, 4);
     REQUIRE(samples.points.size() == 8 * 4);
     CHECK(samples.spacing == doctest::Approx(0.025));
     for (std::size_t k = 0; k < samples.points.size(); ++k)
@@ -39,6 +39,14 @@ TEST_CASE("flow arrows: samples at cell centres, arrows along the velocity, the 
         CHECK(d.norm() == doctest::Approx(expected));
     }
     CHECK(longest == doctest::Approx(0.85 * view.to_pixels(0.025)));
+
+    // a narrow channel keeps at least min_per_side rows: 40 x 5 in a 1 x 0.025 m box
+    pb::BoxParams channel = scene.box;
+    channel.width = 1.0;
+    channel.height = 0.025;
+    const auto narrow = pb::render::sample_flow(flow, channel, 0.0, 40, 5);
+    CHECK(narrow.points.size() == 40 * 5);
+    CHECK(narrow.spacing == doctest::Approx(0.005));
 
     scene.fluid.flow = pb::FlowKind::Still;
     CHECK(pb::render::flow_arrow_lines(pb::render::sample_flow(pb::FlowField(scene), scene.box, 0.0), view,
