@@ -18,6 +18,8 @@
 #    log's Gamma is A (2 pi f)^2 / g and the dumped state is still valid
 # 6. a click in the panel, then a press on a particle in the box starts a
 #    drag (the box gets the mouse back once the pointer leaves the panel)
+# 7. a flowing fluid (taylor-green): the flow-speed slider changes
+#    fluid.flow_speed live and the dumped state is still valid
 set -euo pipefail
 
 PB=${1:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
@@ -256,5 +258,26 @@ wait_for '"event":"release","id":1' 5
 xdotool key Escape
 wait "$app" || fail "the pick run exited with status $?"
 echo "ok: after a click in the panel, a press on particle 1 drags it"
+
+# ---- 7. a flowing fluid: the flow-speed slider ---------------------------------------
+# taylor-green: 200 spheres in a 0.1 m box (walled here, for gui_check's inside
+# test; the cells' sides are streamlines), U0 = 0.02 m/s on a log slider over
+# [1e-4, 1] m/s (0.02 sits at 0.58 of its width)
+EVLOG=ev_flow.jsonl
+"$PB" gui taylor-green --set box.boundary=walls --panel-layout test --log-events ev_flow.jsonl --exit-after-frames 3000 --max-fps 60 \
+    --dump-state state_flow.csv >app.out 2>app.err &
+app=$!
+wait_for '"event":"layout"' 20
+xdotool search --sync --name '^particlebox' windowfocus --sync
+drag_slider fluid.flow_speed 0.58 0.8
+wait_for '"key":"fluid.flow_speed"' 5
+sleep 0.3
+xdotool key Escape
+wait "$app" || fail "the flow run exited with status $?"
+U=$(grep '"key":"fluid.flow_speed"' ev_flow.jsonl | grep -v '"event":"widget"' | tail -n 1 |
+    sed -E 's/.*"value":([-0-9.eE+]+).*/\1/')
+is "$U > 0.05 && $U < 0.5" || fail "flow speed $U after the drag, expected about 0.16 m/s"
+"$CHECK" state state_flow.csv 0.1 0.1 200 || fail "state after the flow run"
+echo "ok: flow speed U0 = $U m/s"
 
 echo "gui test: all passed"
