@@ -243,9 +243,12 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     info.fluid = scene_.fluid.preset;
     if (opt_.video) info.playback = playback_text(opt_.speed);
     info.place = static_cast<render::OverlayPlace>(overlay_place_);
-    // a flowing fluid: its arrows beneath the particles (physics.md 12)
+    // a flowing fluid: its arrows beneath the particles, its kind and St in the panel (physics.md 12)
     render::FlowSamples flow;
     if (sim.forces().has_flow()) {
+        const auto st = stokes_number(scene_);
+        info.extra.push_back(std::string("flow: ") + to_string(scene_.fluid.flow) +
+                             (st ? format("   St = %.3g", *st) : std::string()));
         flow = render::sample_flow(sim.forces().flow(), scene_.box, state.time);
         draw.flow = &flow;
     }
