@@ -4,6 +4,7 @@
 #include "vtk_writer.hpp"
 
 #ifdef PARTICLEBOX_HAVE_RENDER
+#include "render/flow_arrows.hpp"
 #include "render/offscreen_renderer.hpp"
 #include "render/png.hpp"
 #include "render/run_frame.hpp"
@@ -212,10 +213,19 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
 #ifdef PARTICLEBOX_HAVE_RENDER
     const State& state = sim.state();
     auto& r = *renderer_;
-    const render::DrawOptions draw = r.scale.next(state, s.t);
+    render::DrawOptions draw = r.scale.next(state, s.t);
     render::OverlayInfo info =
         render::run_overlay(scene_, state, s.ubar, static_cast<render::OverlayPlace>(overlay_place_));
     if (opt_.video) info.playback = playback_text(opt_.speed);
+    // a flowing fluid: its arrows beneath the particles, its kind and St in the panel (physics.md 12)
+    render::FlowSamples flow;
+    if (sim.forces().has_flow()) {
+        const auto st = stokes_number(scene_);
+        info.extra.push_back(std::string("flow: ") + to_string(scene_.fluid.flow) +
+                             (st ? format("   St = %.3g", *st) : std::string()));
+        flow = render::sample_flow(sim.forces().flow(), scene_.box, state.time);
+        draw.flow = &flow;
+    }
     r.renderer.render_frame_rgba(state, sim.scene(), draw, &info, width_, height_, r.rgba);
 #else
     (void)sim;
