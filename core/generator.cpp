@@ -143,8 +143,77 @@ ParticleGenerator::ParticleGenerator(const BoxParams& box, const ParticleParams&
 
 double ParticleGenerator::draw_radius() {
     const auto& pp = particles_;
-    if (pp.radius_min > 0.0 && pp.radius_max > 0.0) return rng_.uniform(pp.radius_min, pp.radius_max);
+    switch (pp.distribution()) {
+        case SizeDistribution::Single: return pp.radius;
+        case SizeDistribution::Uniform: return rng_.uniform(pp.radius_min, pp.radius_max);
+        case SizeDistribution::Discrete: {
+            const std::vector<double> n = pp.number_fractions();
+            const double u = rng_.uniform();
+            double cumulative = 0.0;
+            std::size_t last = 0;
+            for (std::size_t k = 0; k < n.size(); ++k) {
+                if (!(n[k] > 0.0)) continue;
+                last = k;
+                cumulative += n[k];
+                if (u < cumulative) return pp.radii[k];
+            }
+            return pp.radii[last];  // rounding left u just above the sum
+        }
+        case SizeDistribution::Lognormal: {
+            // validation keeps at least 1e-3 of the distribution inside the truncation
+            const double lo = pp.lognormal_min(), hi = pp.lognormal_max();
+            for (;;) {
+                const double r = pp.radius_median * std::exp(pp.radius_sigma * rng_.normal());
+                if (lo <= r && r <= hi) return r;
+            }
+        }
+    }
     return pp.radius;
+}
+
+std::vector<double> ParticleGenerator::draw_radii(std::size_t n) {
+    std::vector<double> out;
+    out.reserve(n);
+    if (particles_.distribution() != SizeDistribution::Discrete) {
+        for (std::size_t i = 0; i < n; ++i) out.push_back(draw_radius());
+        return out;
+    }
+    const std::vector<std::size_t> counts = discrete_counts(n, particles_.number_fractions());
+    for (std::size_t k = 0; k < counts.size(); ++k) out.insert(out.end(), counts[k], particles_.radii[k]);
+    // Fisher-Yates with the generator's own stream
+    for (std::size_t i = out.size(); i > 1; --i) {
+        const auto j = std::min(static_cast<std::size_t>(rng_.uniform() * double(i)), i - 1);
+        std::swap(out[i - 1], out[j]);
+    }
+    return out;
+}
+
+std::vector<std::size_t> discrete_counts(std::size_t n, const std::vector<double>& fractions) {
+    std::vector<std::size_t> counts(fractions.size(), 0);
+    std::vector<std::pair<double, std::size_t>> remainders;  // (-remainder, k): largest first, then by k
+    std::size_t assigned = 0;
+    for (std::size_t k = 0; k < fractions.size(); ++k) {
+        const double share = double(n) * std::max(fractions[k], 0.0);
+        counts[k] = static_cast<std::size_t>(std::floor(share));
+        assigned += counts[k];
+        remainders.emplace_back(-(share - std::floor(share)), k);
+    }
+    std::sort(remainders.begin(), remainders.end());
+    // fractions summing to 1 within rounding leave fewer left over than radii;
+    // a sum just above 1 may have assigned one too many
+    for (std::size_t i = 0; assigned < n && !remainders.empty(); i = (i + 1) % remainders.size()) {
+        ++counts[remainders[i].second];
+        ++assigned;
+    }
+    for (std::size_t i = remainders.size(); assigned > n && i-- > 0;) {
+        const std::size_t k = remainders[i].second;
+        if (counts[k] > 0) {
+            --counts[k];
+            --assigned;
+        }
+        if (i == 0 && assigned > n) i = remainders.size();
+    }
+    return counts;
 }
 
 std::optional<Vec2> ParticleGenerator::place_in_region(const Region& region, double radius, Occupancy& occupied,

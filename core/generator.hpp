@@ -77,9 +77,16 @@ public:
     // [particles] table (a group's sizes and speeds) in the scene's box.
     ParticleGenerator(const BoxParams& box, const ParticleParams& particles, const Rng& rng);
 
-    // A radius: uniform in [radius_min, radius_max] when both are given (one
-    // draw), else particles.radius (no draw).
+    // One radius of the size distribution (physics.md 11.1): single, no draw;
+    // uniform, one draw; discrete, one draw picking a radius with its number
+    // fraction; lognormal, normal draws until one falls inside the truncation.
+    // (An inlet's stream: the fractions hold on average.)
     double draw_radius();
+    // The radii of a population of n at once. A discrete mixture gets its
+    // counts exactly (discrete_counts), in an order shuffled with the
+    // generator's stream so that the population is well mixed; the others
+    // are n draw_radius() in turn.
+    std::vector<double> draw_radii(std::size_t n);
 
     // A random centre in `region` where a disk of `radius` overlaps nothing in
     // `occupied`, and lies inside the region -- except along a periodic axis
@@ -116,6 +123,12 @@ private:
     ParticleParams particles_;
     Rng rng_;
 };
+
+// The counts of a discrete mixture of n particles with these number
+// fractions (summing to 1): n f_k rounded down, then the particles left over
+// one each to the largest remainders n f_k - floor(n f_k) (ties: the first
+// radius). The counts sum to n exactly and each is within 1 of n f_k.
+std::vector<std::size_t> discrete_counts(std::size_t n, const std::vector<double>& fractions);
 
 // The grid layout: the most particles of radius r it places in the box, and
 // the first n of its centres (n at most that capacity). Walls: centres at

@@ -92,8 +92,7 @@ State make_initial_state(const Scene& scene) {
     const long n = pp.count;
     // none generated: the particles come from inlets (validation allows 0 only then)
     if (n == 0) return s;
-    std::vector<double> radii(n);
-    for (auto& r : radii) r = generator.draw_radius();
+    const std::vector<double> radii = generator.draw_radii(static_cast<std::size_t>(n));
     const double r_max = *std::max_element(radii.begin(), radii.end());
 
     const std::vector<Vec2> positions =

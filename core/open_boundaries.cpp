@@ -146,7 +146,7 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
 
     // what is there: every particle present, and each new one as it is placed
     const ParticleParams& pp = scene_.particles;
-    double r_max = std::max(pp.radius, pp.radius_max);
+    double r_max = std::max({pp.radius, pp.radius_max, pp.largest_radius()});
     for (double r : s.radius) r_max = std::max(r_max, r);
     for (const auto& q : state_.queue) r_max = std::max(r_max, q.radius);
     Occupancy occupied(scene_.box, r_max, s.size() + 16);

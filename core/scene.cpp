@@ -1,5 +1,6 @@
 #include "scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pb {
@@ -18,6 +19,49 @@ double Scene::resolved_rest_velocity() const {
     // A resting contact gains |g| dt of approach speed per step; a few times
     // that separates "resting" from "impact" (physics.md 7.3).
     return 4.0 * forces.gravity.norm() * step_dt();
+}
+
+double ParticleParams::smallest_radius() const {
+    switch (distribution()) {
+        case SizeDistribution::Uniform: return radius_min;
+        case SizeDistribution::Discrete: {
+            double r = radii.empty() ? radius : radii.front();
+            for (std::size_t k = 0; k < radii.size(); ++k)
+                if (k < fractions.size() && fractions[k] > 0.0) r = std::min(r, radii[k]);
+            return r;
+        }
+        case SizeDistribution::Lognormal: return lognormal_min();
+        case SizeDistribution::Single: break;
+    }
+    return radius;
+}
+
+double ParticleParams::largest_radius() const {
+    switch (distribution()) {
+        case SizeDistribution::Uniform: return radius_max;
+        case SizeDistribution::Discrete: {
+            double r = radii.empty() ? radius : 0.0;
+            for (std::size_t k = 0; k < radii.size(); ++k)
+                if (k < fractions.size() && fractions[k] > 0.0) r = std::max(r, radii[k]);
+            return r;
+        }
+        case SizeDistribution::Lognormal: return lognormal_max();
+        case SizeDistribution::Single: break;
+    }
+    return radius;
+}
+
+std::vector<double> ParticleParams::number_fractions() const {
+    std::vector<double> n(radii.size(), 0.0);
+    double total = 0.0;
+    for (std::size_t k = 0; k < n.size() && k < fractions.size(); ++k) {
+        const double r = radii[k];
+        n[k] = fraction_by == FractionBy::Mass ? fractions[k] / (r * r * r) : fractions[k];
+        total += n[k];
+    }
+    if (total > 0.0)
+        for (double& x : n) x /= total;
+    return n;
 }
 
 const std::vector<FluidPreset>& fluid_presets() {
@@ -66,6 +110,11 @@ vector<EnumName<DragModel>> names_of(DragModel) {
             {"schiller-naumann", DragModel::SchillerNaumann}};
 }
 vector<EnumName<LiftModel>> names_of(LiftModel) { return {{"off", LiftModel::Off}, {"magnus", LiftModel::Magnus}}; }
+vector<EnumName<SizeDistribution>> names_of(SizeDistribution) {
+    return {{"single", SizeDistribution::Single}, {"uniform", SizeDistribution::Uniform},
+            {"discrete", SizeDistribution::Discrete}, {"lognormal", SizeDistribution::Lognormal}};
+}
+vector<EnumName<FractionBy>> names_of(FractionBy) { return {{"number", FractionBy::Number}, {"mass", FractionBy::Mass}}; }
 vector<EnumName<Integrator>> names_of(Integrator) {
     return {{"euler", Integrator::Euler}, {"symplectic-euler", Integrator::SymplecticEuler},
             {"velocity-verlet", Integrator::VelocityVerlet}, {"event-driven", Integrator::EventDriven}};
@@ -91,5 +140,7 @@ template const std::vector<EnumName<CollisionModel>>& enum_names<CollisionModel>
 template const std::vector<EnumName<DragModel>>& enum_names<DragModel>();
 template const std::vector<EnumName<LiftModel>>& enum_names<LiftModel>();
 template const std::vector<EnumName<Integrator>>& enum_names<Integrator>();
+template const std::vector<EnumName<SizeDistribution>>& enum_names<SizeDistribution>();
+template const std::vector<EnumName<FractionBy>>& enum_names<FractionBy>();
 
 }  // namespace pb

@@ -29,6 +29,10 @@ enum class CollisionModel { Crowe, ReportOriginal };  // ReportOriginal: the see
 enum class DragModel { Off, Quadratic, SchillerNaumann };
 enum class LiftModel { Off, Magnus };
 enum class Integrator { Euler, SymplecticEuler, VelocityVerlet, EventDriven };
+// Radii of a population (physics.md 11.1): one radius, uniform in
+// [radius_min, radius_max], a discrete mixture, or a truncated lognormal.
+enum class SizeDistribution { Single, Uniform, Discrete, Lognormal };
+enum class FractionBy { Number, Mass };  // what a discrete mixture's fractions count
 
 // One [[particle]] entry of a scene file.
 struct ExplicitParticle {
@@ -174,6 +178,33 @@ struct ParticleParams {
     double max_speed = 0.1;    // m/s (uniform: speeds in [0, max]; maxwell: mean speed)
     double max_omega = 0.5;    // rad/s, spins uniform in [-max, max]
     std::uint64_t seed = 1;
+
+    // ---- the size distribution (physics.md 11.1) ----
+    // Empty: uniform when radius_min and radius_max are both > 0, else single
+    // (the rule scene files had before the key existed).
+    std::optional<SizeDistribution> size_distribution;
+    std::vector<double> radii;      // m, discrete: the radii
+    std::vector<double> fractions;  // discrete: the fraction of each radius (sum 1)
+    FractionBy fraction_by = FractionBy::Number;
+    double radius_median = 0.02;    // m, lognormal: median radius
+    double radius_sigma = 0.2;      // lognormal: standard deviation of ln r
+
+    SizeDistribution distribution() const {
+        if (size_distribution) return *size_distribution;
+        return radius_min > 0.0 && radius_max > 0.0 ? SizeDistribution::Uniform : SizeDistribution::Single;
+    }
+    // The interval a lognormal is truncated to: radius_min / radius_max where
+    // given (> 0), else median exp(-/+ 3 sigma).
+    double lognormal_min() const { return radius_min > 0.0 ? radius_min : radius_median * std::exp(-3.0 * radius_sigma); }
+    double lognormal_max() const { return radius_max > 0.0 ? radius_max : radius_median * std::exp(3.0 * radius_sigma); }
+    // Number fractions of a discrete mixture (physics.md 11.1): the fractions
+    // as given, or from mass fractions w_k as n_k proportional to w_k / r_k^3
+    // (one density, and a sphere's and a disk's volume both go as r^3);
+    // normalised to sum 1.
+    std::vector<double> number_fractions() const;
+    // The smallest and largest radius the distribution can give, m.
+    double smallest_radius() const;
+    double largest_radius() const;
 };
 
 struct CollisionParams {

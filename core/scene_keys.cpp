@@ -248,6 +248,52 @@ KeySpec preset_key() {
     return k;
 }
 
+// ---- mixtures (physics.md 11.1): the size distribution of [particles] ----
+
+// particles.size_distribution: unset, it reads as the rule before the key
+// (uniform when radius_min and radius_max are both given, else single).
+KeySpec size_distribution_key() {
+    KeySpec k{"particles.size_distribution", Kind::Choice, "",
+              "single: every radius particles.radius; uniform: radii uniform in [radius_min, radius_max]; "
+              "discrete: the radii with their fractions (counts honoured exactly, physics.md 11.1); lognormal: "
+              "ln r normal (radius_median, radius_sigma) truncated to [radius_min, radius_max]",
+              Range{}, {}, {}, {}, "uniform if radius_min and radius_max are given, else single"};
+    k.choices = [] { return names_of(enum_names<SizeDistribution>()); };
+    k.get = [](const Scene& s) { return Value(std::string(to_string(s.particles.distribution()))); };
+    k.set = [](Scene& s, const Value& v) {
+        const auto e = enum_from_string<SizeDistribution>(std::get<std::string>(v));
+        if (e) s.particles.size_distribution = *e;
+        return e.has_value();
+    };
+    return k;
+}
+
+template <class Ref>
+KeySpec numbers_key(const char* key, Ref ref, const char* unit, const char* meaning) {
+    return stored_key<Region4>(key, Kind::Numbers, ref, unit, Range{}, meaning);
+}
+
+// The block of the key table these keys take, after particles.seed.
+std::vector<KeySpec> size_distribution_keys() {
+    return {
+        size_distribution_key(),
+        numbers_key("particles.radii", [](auto& s) -> auto& { return s.particles.radii; }, "m",
+                    "discrete: the radii (each > 0)"),
+        numbers_key("particles.fractions", [](auto& s) -> auto& { return s.particles.fractions; }, "",
+                    "discrete: the fraction of each radius, one per radius, each >= 0, summing to 1; the counts "
+                    "are count x fraction rounded so that they sum to count (largest remainders)"),
+        enum_key<FractionBy>("particles.fraction_by", [](auto& s) -> auto& { return s.particles.fraction_by; },
+                             "number: fractions of the count; mass: fractions of the mass (n_k proportional to "
+                             "w_k / r_k^3)"),
+        real_key("particles.radius_median", [](auto& s) -> auto& { return s.particles.radius_median; }, "m",
+                 above("radius_median", 0), "lognormal: the median radius"),
+        real_key("particles.radius_sigma", [](auto& s) -> auto& { return s.particles.radius_sigma; }, "",
+                 at_least("radius_sigma", 0),
+                 "lognormal: standard deviation of ln r; truncated to [radius_min, radius_max] (each 0 = median "
+                 "exp(-/+ 3 sigma))"),
+    };
+}
+
 }  // namespace
 
 const std::vector<KeySpec>& key_table() {
@@ -273,11 +319,12 @@ const std::vector<KeySpec>& key_table() {
                          "number of generated particles (ignored when [[particle]] entries are given; 0 only "
                          "with an [[inlet]]: the box fills from it)"),
         real_key("particles.radius", PB_MEMBER(particles.radius), "m", above("r", 0),
-                 "particle radius (unless radius_min and radius_max are both given)"),
+                 "particle radius (size_distribution single)"),
         real_key("particles.radius_min", PB_MEMBER(particles.radius_min), "m", at_least("radius_min", 0),
-                 "with radius_max: radii uniform in [radius_min, radius_max]; 0 = not used (give both or neither)"),
+                 "uniform: the smallest radius (with radius_max and no size_distribution: uniform); lognormal: "
+                 "the truncation below; 0 = not used (uniform: give both or neither)"),
         real_key("particles.radius_max", PB_MEMBER(particles.radius_max), "m", at_least("radius_max", 0),
-                 "see radius_min; radius_min <= radius_max"),
+                 "uniform: the largest radius; lognormal: the truncation above; radius_min <= radius_max"),
         real_key("particles.density", PB_MEMBER(particles.density), "kg/m^3", above("density", 0),
                  "particle material density; mass = density x volume (glass 2500, steel 7800, polystyrene 1050)"),
         enum_key<Shape>("particles.shape", PB_MEMBER(particles.shape),
@@ -365,7 +412,7 @@ const std::vector<KeySpec>& key_table() {
         real_key("run.tau_threshold", PB_MEMBER(run.tau_threshold), "", {"tau_threshold", 0, 1, true, true},
                  "the Ubar level that defines the decay time tau"),
     };
-    // the sides go right after [box]'s own keys
+    // the sides go right after [box]'s own keys, the size distribution after [particles]'
     static const std::vector<KeySpec> with_sides = [] {
         std::vector<KeySpec> out;
         for (const auto& k : table) {
@@ -373,6 +420,8 @@ const std::vector<KeySpec>& key_table() {
             if (k.key == "box.shear_rate")
                 for (int i = 0; i < BoxParams::kSides; ++i)
                     for (auto& side : side_keys(i)) out.push_back(side);
+            if (k.key == "particles.seed")
+                for (auto& size : size_distribution_keys()) out.push_back(size);
         }
         return out;
     }();
@@ -599,6 +648,7 @@ std::string accepted_text(Kind kind, const Range& range, const std::vector<std::
         case Kind::Vector: return "[x, y], finite";
         case Kind::Points: return "[[x, y], ...], finite";
         case Kind::Region: return "[x0, y0, x1, y1], finite";
+        case Kind::Numbers: return "[a, b, ...], finite";
     }
     return "";
 }

@@ -37,9 +37,10 @@ std::string nearest(const std::string& name, const std::vector<std::string>& can
 
 // ---- values -------------------------------------------------------------------------
 
-// Points: an array of [x, y] (polyline vertices); Region: [x0, y0, x1, y1].
-enum class Kind { Float, Integer, Boolean, String, Choice, Vector, Points, Region };
-using Region4 = std::vector<double>;  // always 4 numbers
+// Points: an array of [x, y] (polyline vertices); Region: [x0, y0, x1, y1];
+// Numbers: an array of any length (a mixture's radii), held as a Region4.
+enum class Kind { Float, Integer, Boolean, String, Choice, Vector, Points, Region, Numbers };
+using Region4 = std::vector<double>;  // 4 numbers (Kind::Region), or any (Kind::Numbers)
 using Value = std::variant<double, std::int64_t, bool, std::string, Vec2, std::vector<Vec2>, Region4>;
 
 // A value as messages show it: shortest numbers, quoted strings.
@@ -149,5 +150,17 @@ struct Origins {
 // ---- validation (scene_validate.cpp) ------------------------------------------------
 
 void validate_with_origins(const Scene& scene, const Origins& origins);
+
+// ---- mixtures (scene_validate_mix.cpp) ------------------------------------------------
+
+// How messages name a population's keys and where they point: [particles]
+// ("particles.radii") or one [[group]] ("[[group]] #2 radii").
+struct PopulationKeys {
+    std::function<std::string(const std::string&)> name;   // leaf -> the key as messages say it
+    std::function<std::string(const std::string&)> where;  // leaf -> its line or --set
+};
+// A size distribution that can be drawn: what it needs given, fractions
+// summing to 1, a truncation that keeps part of a lognormal.
+void check_size_distribution(const Scene& scene, const ParticleParams& population, const PopulationKeys& keys);
 
 }  // namespace pb::scene_detail

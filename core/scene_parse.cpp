@@ -131,6 +131,13 @@ Value read_value(const std::string& key, Kind kind, const std::string& accepted,
                                 elements(a->size()) + (numbers ? "" : " that are not all numbers"));
             fail(where, key + " must be an array of 4 numbers [x0, y0, x1, y1], got " + got);
         }
+        case Kind::Numbers: {
+            const toml::array* a = node.as_array();
+            const auto numbers = a ? numbers_of(*a) : std::nullopt;
+            if (numbers) return *numbers;
+            fail(where, key + " must be an array of numbers [a, b, ...], got " +
+                            (a ? "an array of " + elements(a->size()) + " that are not all numbers" : got));
+        }
     }
     fail(where, key + ": unsupported kind");
 }

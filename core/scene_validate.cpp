@@ -61,6 +61,10 @@ void check_each_key(const Scene& s, const Origins& o) {
                     fail(where, spec.key + " = " + show(v) + " is not finite: accepted [x, y], finite");
                 break;
             }
+            case Kind::Numbers:
+                for (const double x : std::get<Region4>(v))
+                    if (!std::isfinite(x)) fail(where, spec.key + " = " + show(v) + " is not finite: accepted finite numbers");
+                break;
             case Kind::Boolean:
             case Kind::String:
             case Kind::Points:
@@ -99,6 +103,7 @@ void check_entry_keys(const Scene& s, const Origins& o, const char* array, const
                     for (const auto& p : std::get<std::vector<Vec2>>(v)) ok = ok && finite(p);
                     break;
                 case Kind::Region:
+                case Kind::Numbers:
                     for (const double x : std::get<Region4>(v)) ok = ok && std::isfinite(x);
                     break;
                 case Kind::Boolean:
@@ -283,12 +288,20 @@ void check_outlets(const Scene& s, const Origins& o) {
     }
 }
 
+// The key that sets a population's largest radius, for messages.
+std::string largest_radius_key(const ParticleParams& pp) {
+    switch (pp.distribution()) {
+        case SizeDistribution::Single: return "particles.radius";
+        case SizeDistribution::Discrete: return "particles.radii";
+        default: return "particles.radius_max";
+    }
+}
+
 // Inlets: a region in the box with room for a particle; times in order;
 // unique names; no groups yet.
 void check_inlets(const Scene& s, const Origins& o) {
     const auto& pp = s.particles;
-    const bool spread = pp.radius_min > 0.0 && pp.radius_max > 0.0;
-    const double r = spread ? pp.radius_max : pp.radius;  // the largest radius an inlet draws
+    const double r = pp.largest_radius();  // the largest radius an inlet draws
     for (std::size_t i = 0; i < s.inlets.size(); ++i) {
         const InletParams& in = s.inlets[i];
         const std::string entry = entry_name("inlet", i);
@@ -305,7 +318,7 @@ void check_inlets(const Scene& s, const Origins& o) {
                      "): accepted 0 <= x0 < x1 <= box.width and 0 <= y0 < y1 <= box.height");
         const Vec2 size = in.region_hi - in.region_lo;
         if (size.x() < 2.0 * r || size.y() < 2.0 * r) {
-            const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
+            const std::string rkey = largest_radius_key(pp);
             const std::string where = o.override_of(rkey).empty() ? o.entry_at("inlet", i, "region") : o.at(rkey);
             fail(where, region + " is too small for one particle of radius " + format_number(r) + " m (" + rkey +
                             "): accepted x1 - x0 >= 2 r and y1 - y0 >= 2 r");
@@ -330,8 +343,8 @@ void check_inlets(const Scene& s, const Origins& o) {
 void check_generated_particles(const Scene& s, const Origins& o) {
     const auto& box = s.box;
     const auto& pp = s.particles;
-    const bool spread = pp.radius_min > 0.0 || pp.radius_max > 0.0;
-    if (spread && !(pp.radius_min > 0.0 && pp.radius_max > 0.0)) {
+    const bool legacy_spread = !pp.size_distribution && (pp.radius_min > 0.0 || pp.radius_max > 0.0);
+    if (legacy_spread && !(pp.radius_min > 0.0 && pp.radius_max > 0.0)) {
         const std::string given = pp.radius_min > 0.0 ? "particles.radius_min" : "particles.radius_max";
         const std::string missing = pp.radius_min > 0.0 ? "particles.radius_max" : "particles.radius_min";
         fail(o.at_any({given.c_str()}),
@@ -342,22 +355,24 @@ void check_generated_particles(const Scene& s, const Origins& o) {
     if (steps > 1e12)
         fail(o.at_any({"run.t_max", "integrator.dt"}),
              "run.t_max / integrator.dt = " + format_number(steps) + " steps: accepted at most 1e12");
-    if (spread && pp.radius_min > pp.radius_max)
+    if (pp.distribution() == SizeDistribution::Uniform && pp.radius_min > pp.radius_max)
         fail(o.at_any({"particles.radius_min", "particles.radius_max"}),
              "particles.radius_min = " + format_number(pp.radius_min) + " is larger than particles.radius_max = " +
                  format_number(pp.radius_max) + ": accepted radius_min <= radius_max");
+    check_size_distribution(s, pp, {[](const std::string& k) { return "particles." + k; },
+                                    [&o](const std::string& k) { return o.at("particles." + k); }});
     if (!s.explicit_particles.empty()) return;
     if (pp.count == 0 && s.inlets.empty())
         fail(o.at_any({"particles.count"}),
              "particles.count = 0 and no [[inlet]]: a scene needs particles: accepted count >= 1, [[particle]] "
              "entries, or an [[inlet]] that fills the box");
-    const std::string rkey = spread ? "particles.radius_max" : "particles.radius";
-    const double r = spread ? pp.radius_max : pp.radius;
+    const std::string rkey = largest_radius_key(pp);
+    const double r = pp.largest_radius();
     if (2.0 * r > box.width || 2.0 * r > box.height)
         fail(o.at_any({rkey.c_str(), "box.width", "box.height"}),
              rkey + " = " + format_number(r) + " does not fit in the box (" + box_text(box) +
                  "): accepted 2 r <= box.width and 2 r <= box.height");
-    const double r_small = spread ? pp.radius_min : pp.radius;
+    const double r_small = pp.smallest_radius();
     const double fraction = pp.count * kPi * r_small * r_small / (box.width * box.height);
     if (fraction > kMaxAreaFraction)
         fail(o.at_any({"particles.count", "particles.radius", "particles.radius_min", "box.width", "box.height"}),

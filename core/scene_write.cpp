@@ -69,11 +69,15 @@ std::string entries_json(const Scene& s, const char* array, const std::vector<T>
     return quoted_string(array) + ": [" + (items.empty() ? "" : "\n    " + join(items, ",\n    ") + "\n  ") + "]";
 }
 
+// The README's type column.
+const char* kind_name(Kind kind) {
+    static const char* const names[] = {"float",  "integer", "boolean", "string", "string", "[float, float]",
+                                        "[[float, float], ...]", "[float, float, float, float]", "[float, ...]"};
+    return names[static_cast<int>(kind)];
+}
+
 template <class T>
 std::string entries_markdown(const char* array, const std::vector<EntryKey<T>>& keys) {
-    static const char* const kind_names[] = {"float",  "integer",        "boolean",
-                                             "string", "string",         "[float, float]",
-                                             "[[float, float], ...]", "[float, float, float, float]"};
     auto cell = [](const std::string& s) {
         std::string out;
         for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
@@ -83,7 +87,7 @@ std::string entries_markdown(const char* array, const std::vector<EntryKey<T>>& 
     out += "| key | type | unit | default | accepted | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
     for (const auto& k : keys) {
         const std::vector<std::string> choices = k.choices ? k.choices() : std::vector<std::string>{};
-        out += std::string("| `") + k.name + "` | " + kind_names[static_cast<int>(k.kind)] + " | " + k.unit + " | `" +
+        out += std::string("| `") + k.name + "` | " + kind_name(k.kind) + " | " + k.unit + " | `" +
                k.default_text + "` | " + cell(accepted_text(k.kind, k.range, choices)) + " | " + cell(k.meaning) +
                " |\n";
     }
@@ -178,11 +182,10 @@ std::string scene_keys_markdown() {
         out += "| key | type | unit | default | accepted | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
         for (const auto& spec : key_table()) {
             if (section_of(spec.key) != section) continue;
-            static const char* const kind_names[] = {"float", "integer", "boolean", "string", "string", "[float, float]"};
             std::string def = spec.default_text ? std::string(spec.default_text)
                                                 : "`" + value_text(spec.get(defaults)) + "`";
             if (spec.key == "name") def += " (or the file's stem)";
-            out += "| `" + spec.key + "` | " + kind_names[static_cast<int>(spec.kind)] + " | " + spec.unit + " | " +
+            out += "| `" + spec.key + "` | " + kind_name(spec.kind) + " | " + spec.unit + " | " +
                    def + " | " + cell(accepted_text(spec)) + " | " + cell(spec.meaning) + " |\n";
         }
         out += "\n";
