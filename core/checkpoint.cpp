@@ -160,6 +160,16 @@ std::string checkpoint_to_text(const Simulation& sim, const RunProgress& progres
             out << "oq " << q.id << " " << q.inlet << " " << hex(q.radius) << " " << hex(q.mass) << " "
                 << hex(q.inertia) << "\n";
     }
+    if (sim.scene().has_groups()) {
+        // each particle's population, then each queued one's (written only for
+        // scenes with [[group]], so others' files are as before)
+        out << "groups " << s.size();
+        for (std::size_t i = 0; i < s.size(); ++i) out << " " << (i < s.group.size() ? s.group[i] : 0);
+        const auto& queue = sim.open_boundaries().state().queue;
+        out << " " << queue.size();
+        for (const QueuedParticle& q : queue) out << " " << q.group;
+        out << "\n";
+    }
     out << "end\n";
     return out.str();
 }
@@ -320,6 +330,14 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
         if (n == 0) r.fail("has no particles");
         // a closed box: no particle ever left, the next id follows the largest
         for (std::int32_t id : s.id) s.next_id = std::max(s.next_id, id + 1);
+    }
+    if (r.line_if("groups")) {
+        if (r.integer() != static_cast<std::int64_t>(s.size())) r.fail("has groups for another number of particles");
+        for (std::size_t i = 0; i < s.size(); ++i) s.group[i] = static_cast<std::int32_t>(r.integer());
+        const auto queued = r.integer();
+        const std::size_t in_queue = cp.open_boundaries ? cp.open_boundaries->queue.size() : 0;
+        if (queued != static_cast<std::int64_t>(in_queue)) r.fail("has groups for another queue");
+        for (std::size_t k = 0; k < in_queue; ++k) cp.open_boundaries->queue[k].group = static_cast<std::int32_t>(r.integer());
     }
     r.line("end");
     return cp;

@@ -141,8 +141,7 @@ ParticleGenerator::ParticleGenerator(const Scene& scene, const Rng& rng)
 ParticleGenerator::ParticleGenerator(const BoxParams& box, const ParticleParams& particles, const Rng& rng)
     : box_(box), particles_(particles), rng_(rng) {}
 
-double ParticleGenerator::draw_radius() {
-    const auto& pp = particles_;
+double ParticleGenerator::draw_radius(const ParticleParams& pp) {
     switch (pp.distribution()) {
         case SizeDistribution::Single: return pp.radius;
         case SizeDistribution::Uniform: return rng_.uniform(pp.radius_min, pp.radius_max);

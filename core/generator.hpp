@@ -61,6 +61,9 @@ struct Motion {
     double omega = 0.0;            // rad/s
 };
 
+// The random stream of [[group]] k (from 1) starts at its seed + k times this.
+constexpr std::uint64_t kGroupSeedStride = 0xD1B54A32D192ED03ull;
+
 // Placement tries per particle before place_in_region gives up.
 constexpr long kDefaultPlacementTries = 20000;
 
@@ -81,7 +84,10 @@ public:
     // uniform, one draw; discrete, one draw picking a radius with its number
     // fraction; lognormal, normal draws until one falls inside the truncation.
     // (An inlet's stream: the fractions hold on average.)
-    double draw_radius();
+    double draw_radius() { return draw_radius(particles_); }
+    // The same for another population's sizes, from this generator's stream
+    // (an inlet of a [[group]]).
+    double draw_radius(const ParticleParams& population);
     // The radii of a population of n at once. A discrete mixture gets its
     // counts exactly (discrete_counts), in an order shuffled with the
     // generator's stream so that the population is well mixed; the others

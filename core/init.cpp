@@ -1,5 +1,6 @@
 #include "init.hpp"
 
+#include "format.hpp"
 #include "generator.hpp"
 
 #include <algorithm>
@@ -63,6 +64,78 @@ void check_masses(const Scene& scene, const State& s, const char* keys) {
         }
 }
 
+// Each [[group]] after the particles already there: its radii (counts exact
+// for a discrete mixture), its places in its region -- the grid of the
+// region, or random, never overlapping anything placed before -- then its
+// velocities and spins, from a stream of its own.
+void add_groups(const Scene& scene, State& s) {
+    if (scene.groups.empty()) return;
+    double r_max = 0.0;
+    std::size_t total = s.size();
+    for (double r : s.radius) r_max = std::max(r_max, r);
+    for (const GroupParams& g : scene.groups) {
+        r_max = std::max(r_max, g.particles.largest_radius());
+        total += static_cast<std::size_t>(g.particles.count);
+    }
+    Occupancy occupied(scene.box, r_max, total);
+    occupied.add_all(s);
+    const double kappa = scene.inertia_factor();
+    for (std::size_t k = 0; k < scene.groups.size(); ++k) {
+        const GroupParams& group = scene.groups[k];
+        const ParticleParams& pp = group.particles;
+        const std::int32_t id = static_cast<std::int32_t>(k) + 1;
+        // a stream per group, apart from the [particles] one and the inlets'
+        ParticleGenerator generator(scene.box, pp, Rng(pp.seed + kGroupSeedStride * std::uint64_t(id)));
+        const std::vector<double> radii = generator.draw_radii(static_cast<std::size_t>(pp.count));
+        if (radii.empty()) continue;
+        const Region region = group.has_region() ? Region{group.region_lo, group.region_hi} : whole_box(scene.box);
+        std::vector<Vec2> centres;
+        centres.reserve(radii.size());
+        auto does_not_fit = [&](std::size_t placed) {
+            std::ostringstream msg;
+            msg << scene.source << ": [[group]] #" << (k + 1) << " (" << quoted_string(group.name)
+                << ") count = " << pp.count << " does not fit its region: placed " << placed
+                << " without overlaps, then found no room (accepted a count, sizes and region with room for "
+                   "them; random layout jams near area fraction 0.5)";
+            throw SceneError(msg.str());
+        };
+        if (pp.layout == Layout::Grid) {
+            // the grid of the region as if it were a walled box, shifted into place;
+            // sites that overlap particles already there are skipped
+            const double r_big = *std::max_element(radii.begin(), radii.end());
+            BoxParams sub;
+            sub.width = region.hi.x() - region.lo.x();
+            sub.height = region.hi.y() - region.lo.y();
+            sub.set_boundary(Boundary::Walls);
+            const long capacity = grid_capacity(sub, r_big);
+            std::vector<Vec2> sites = grid_positions(sub, std::min<long>(capacity, pp.count), r_big);
+            bool all_free = true;
+            for (const Vec2& x : sites) all_free = all_free && !occupied.overlaps(x + region.lo, r_big);
+            if (!all_free) sites = grid_positions(sub, capacity, r_big);
+            for (const Vec2& x : sites) {
+                if (centres.size() == radii.size()) break;
+                const Vec2 centre = x + region.lo;
+                if (occupied.overlaps(centre, r_big)) continue;
+                occupied.add(centre, radii[centres.size()]);
+                centres.push_back(centre);
+            }
+            if (centres.size() < radii.size()) does_not_fit(centres.size());
+        } else {
+            for (double r : radii) {
+                const std::optional<Vec2> centre = generator.place_in_region(region, r, occupied);
+                if (!centre) does_not_fit(centres.size());
+                centres.push_back(*centre);
+            }
+        }
+        std::vector<double> masses(radii.size());
+        for (std::size_t i = 0; i < radii.size(); ++i) masses[i] = particle_mass(scene, radii[i], pp.density);
+        const std::vector<Motion> motions = generator.draw_motions(masses);
+        for (std::size_t i = 0; i < radii.size(); ++i)
+            s.add(centres[i], motions[i].velocity, radii[i], masses[i], kappa, 0.0, motions[i].omega, id);
+    }
+    check_masses(scene, s, "[[group]] radius and density");
+}
+
 }  // namespace
 
 double particle_mass(const Scene& scene, double radius, double density) {
@@ -82,6 +155,7 @@ State make_initial_state(const Scene& scene) {
             s.add(Vec2(p.x, p.y), Vec2(p.vx, p.vy), r, m, kappa, p.angle, p.omega);
         }
         check_masses(scene, s, "[[particle]] radius, density and mass");
+        add_groups(scene, s);
         return s;
     }
 
@@ -90,8 +164,11 @@ State make_initial_state(const Scene& scene) {
     const auto& pp = scene.particles;
     ParticleGenerator generator(scene);
     const long n = pp.count;
-    // none generated: the particles come from inlets (validation allows 0 only then)
-    if (n == 0) return s;
+    // none generated: the particles come from groups or inlets (validation allows 0 only then)
+    if (n == 0) {
+        add_groups(scene, s);
+        return s;
+    }
     const std::vector<double> radii = generator.draw_radii(static_cast<std::size_t>(n));
     const double r_max = *std::max_element(radii.begin(), radii.end());
 
@@ -105,6 +182,7 @@ State make_initial_state(const Scene& scene) {
     for (long i = 0; i < n; ++i)
         s.add(positions[i], motions[i].velocity, radii[i], masses[i], kappa, 0.0, motions[i].omega);
     check_masses(scene, s, "particles.radius and particles.density");
+    add_groups(scene, s);
     return s;
 }
 

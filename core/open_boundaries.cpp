@@ -96,6 +96,7 @@ bool OpenBoundaries::leaves(const State& s, std::size_t i, std::int32_t& reinser
 void OpenBoundaries::remove_leaving(State& s, bool& changed) {
     // a stable compaction: the particles that stay keep their order
     std::size_t kept = 0;
+    s.group.resize(s.size(), 0);
     for (std::size_t i = 0; i < s.size(); ++i) {
         std::int32_t reinsert_at = -1;
         if (leaves(s, i, reinsert_at)) {
@@ -103,7 +104,7 @@ void OpenBoundaries::remove_leaving(State& s, bool& changed) {
             state_.discharged_mass += s.mass[i];
             if (!state_.first_outflow) state_.first_outflow = s.time;
             if (reinsert_at >= 0)
-                state_.queue.push_back({s.id[i], reinsert_at, s.radius[i], s.mass[i], s.inertia[i]});
+                state_.queue.push_back({s.id[i], reinsert_at, s.radius[i], s.mass[i], s.inertia[i], s.group[i]});
             continue;
         }
         if (kept != i) {
@@ -117,6 +118,7 @@ void OpenBoundaries::remove_leaving(State& s, bool& changed) {
             s.inertia[kept] = s.inertia[i];
             s.inv_inertia[kept] = s.inv_inertia[i];
             s.id[kept] = s.id[i];
+            s.group[kept] = s.group[i];
         }
         ++kept;
     }
@@ -124,6 +126,7 @@ void OpenBoundaries::remove_leaving(State& s, bool& changed) {
     auto shrink = [&](auto& a) { a.resize(kept); };
     shrink(s.position); shrink(s.velocity); shrink(s.angle); shrink(s.omega); shrink(s.radius);
     shrink(s.mass); shrink(s.inv_mass); shrink(s.inertia); shrink(s.inv_inertia); shrink(s.id);
+    shrink(s.group);
     changed = true;
 }
 
@@ -147,6 +150,7 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
     // what is there: every particle present, and each new one as it is placed
     const ParticleParams& pp = scene_.particles;
     double r_max = std::max({pp.radius, pp.radius_max, pp.largest_radius()});
+    for (const GroupParams& g : scene_.groups) r_max = std::max(r_max, g.particles.largest_radius());
     for (double r : s.radius) r_max = std::max(r_max, r);
     for (const auto& q : state_.queue) r_max = std::max(r_max, q.radius);
     Occupancy occupied(scene_.box, r_max, s.size() + 16);
@@ -166,7 +170,7 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
             waiting.push_back(q);
             continue;
         }
-        s.add(*x, in.velocity, q.radius, q.mass, kappa);
+        s.add(*x, in.velocity, q.radius, q.mass, kappa, 0.0, 0.0, q.group);
         s.id.back() = q.id;  // the same particle again: its id, and its inertia exactly
         s.inertia.back() = q.inertia;
         s.inv_inertia.back() = 1.0 / q.inertia;
@@ -178,12 +182,15 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
 
     for (std::size_t k = 0; k < inlets.size(); ++k) {
         const InletParams& in = inlets[k];
+        // validation makes the group name one of the scene's populations
+        const int g = std::max(0, scene_.find_population(in.group));
+        const ParticleParams& population = scene_.population(g);
         for (std::int64_t n = 0; n < owed[k] && !full[k]; ++n) {
-            const double r = generator_->draw_radius();
+            const double r = generator_->draw_radius(population);
             const std::optional<Vec2> x =
                 generator_->place_in_region({in.region_lo, in.region_hi}, r, occupied, kInletPlacementTries);
             if (!x) break;
-            s.add(*x, in.velocity, r, particle_mass(scene_, r, pp.density), kappa);
+            s.add(*x, in.velocity, r, particle_mass(scene_, r, population.density), kappa, 0.0, 0.0, g);
             ++state_.made[k];
             ++state_.inserted;
             changed = true;

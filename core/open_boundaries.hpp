@@ -48,6 +48,7 @@ struct QueuedParticle {
     double radius = 0.0;     // m
     double mass = 0.0;       // kg
     double inertia = 0.0;    // kg m^2
+    std::int32_t group = 0;  // its population (State::group)
 };
 
 // Everything the open boundaries carry from step to step (for checkpoints),

@@ -64,6 +64,35 @@ std::vector<double> ParticleParams::number_fractions() const {
     return n;
 }
 
+int Scene::find_population(const std::string& name) const {
+    if (name.empty() || name == kParticlesGroup) return 0;
+    for (std::size_t k = 0; k < groups.size(); ++k)
+        if (groups[k].name == name) return static_cast<int>(k) + 1;
+    return -1;
+}
+
+Material Scene::material_of(int g) const {
+    if (g == 0) return {collision.restitution, collision.friction};
+    const GroupParams& group = groups[g - 1];
+    return {group.restitution.value_or(collision.restitution), group.friction.value_or(collision.friction)};
+}
+
+Material Scene::pair_material(int a, int b) const {
+    const Material ma = material_of(a), mb = material_of(b);
+    // unlisted pairs: the mean of the two materials (physics.md 11.1)
+    Material m{0.5 * (ma.restitution + mb.restitution), 0.5 * (ma.friction + mb.friction)};
+    if (a == b) m = ma;
+    for (const ContactParams& c : contacts) {
+        if (c.groups.size() != 2) continue;
+        const int x = find_population(c.groups[0]), y = find_population(c.groups[1]);
+        if ((x == a && y == b) || (x == b && y == a)) {
+            if (c.restitution) m.restitution = *c.restitution;
+            if (c.friction) m.friction = *c.friction;
+        }
+    }
+    return m;
+}
+
 const std::vector<FluidPreset>& fluid_presets() {
     // physics.md 6.1; "none" is vacuum (no fluid forces at all).
     static const std::vector<FluidPreset> presets = {

@@ -207,6 +207,33 @@ struct ParticleParams {
     double largest_radius() const;
 };
 
+// One [[group]]: a named population with its own sizes, density, speeds and
+// layout, placed in a region, and its own material (physics.md 11.1).
+struct GroupParams {
+    std::string name;
+    // every [particles] key: a copy of [particles] with the keys the group
+    // gives (its size keys as a block: a group that gives any of them takes
+    // the defaults for the others, not [particles]')
+    ParticleParams particles;
+    Vec2 region_lo = Vec2::Zero(), region_hi = Vec2::Zero();  // m; all zero: the whole box
+    std::optional<double> restitution;  // e with its own kind and the walls; empty: collision.restitution
+    std::optional<double> friction;     // f likewise; empty: collision.friction
+    bool has_region() const { return region_hi != Vec2::Zero() || region_lo != Vec2::Zero(); }
+};
+
+// One [[contact]]: the pair values between two groups.
+struct ContactParams {
+    std::vector<std::string> groups;    // two names ("particles" is the [particles] population)
+    std::optional<double> restitution;  // empty: the rule for unlisted pairs
+    std::optional<double> friction;
+};
+
+// e and f of one contact.
+struct Material {
+    double restitution = 0.8;
+    double friction = 0.5;
+};
+
 struct CollisionParams {
     double restitution = 0.8;       // e, particle-particle
     double friction = 0.5;          // f, particle-particle
@@ -269,6 +296,8 @@ struct Scene {
     std::vector<WallParams> walls;      // [[wall]] obstacles
     std::vector<OutletParams> outlets;  // [[outlet]]
     std::vector<InletParams> inlets;    // [[inlet]]
+    std::vector<GroupParams> groups;    // [[group]]: populations 1, 2, ... ([particles] is 0)
+    std::vector<ContactParams> contacts;  // [[contact]]
     CollisionParams collision;
     FluidParams fluid;
     ForceParams forces;
@@ -285,6 +314,21 @@ struct Scene {
     // The threshold below which normal impacts are perfectly inelastic.
     double resolved_rest_velocity() const;
     bool has_fluid() const { return fluid.density > 0.0; }
+    // ---- groups and materials (physics.md 11.1) ----
+    bool has_groups() const { return !groups.empty(); }
+    // Populations: 0 is [particles], 1 + k the group k.
+    int population_count() const { return 1 + static_cast<int>(groups.size()); }
+    const ParticleParams& population(int g) const { return g == 0 ? particles : groups[g - 1].particles; }
+    std::string population_name(int g) const { return g == 0 ? std::string(kParticlesGroup) : groups[g - 1].name; }
+    // The population of a name ("particles" or "": [particles]); -1: none.
+    int find_population(const std::string& name) const;
+    // A population's own material, with its kind.
+    Material material_of(int g) const;
+    // The pair (a, b): a [[contact]] naming both, else the mean of the two
+    // materials' e and f (the same as each when a == b).
+    Material pair_material(int a, int b) const;
+    static constexpr const char* kParticlesGroup = "particles";
+
     // e_w and f_w of a side or an obstacle: its own, else collision.wall_*.
     double restitution_of(const SideParams& side) const { return side.restitution.value_or(collision.wall_restitution); }
     double friction_of(const SideParams& side) const { return side.friction.value_or(collision.wall_friction); }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <deque>
 #include <cmath>
 
 namespace pb::scene_detail {
@@ -82,6 +83,11 @@ std::string show(const Value& v) {
         std::string operator()(const std::vector<Vec2>& points) const {
             std::vector<std::string> items;
             for (const auto& p : points) items.push_back((*this)(p));
+            return "[" + join(items, ", ") + "]";
+        }
+        std::string operator()(const Names& names) const {
+            std::vector<std::string> items;
+            for (const auto& n : names) items.push_back(quoted_string(n));
             return "[" + join(items, ", ") + "]";
         }
         std::string operator()(const Region4& numbers) const {
@@ -632,6 +638,118 @@ const std::vector<EntryKey<InletParams>>& inlet_keys() {
     return keys;
 }
 
+// ---- mixtures: [[group]] and [[contact]] (physics.md 11.1) ----
+
+bool is_size_key(const std::string& name) {
+    static const char* const names[] = {"size_distribution", "radius",    "radius_min",    "radius_max",
+                                        "radii",             "fractions", "fraction_by",   "radius_median",
+                                        "radius_sigma"};
+    for (const char* n : names)
+        if (name == n) return true;
+    return false;
+}
+
+namespace {
+
+// A [particles] key as a key of a [[group]] entry: read and written through a
+// scene whose [particles] is the group's.
+EntryKey<GroupParams> group_population_key(const KeySpec& spec) {
+    using G = GroupParams;
+    static std::deque<std::string> names;  // the entry keys' names live as long as the table (a deque keeps them in place)
+    names.push_back(leaf_of(spec.key));
+    const char* name = names.back().c_str();
+    EntryKey<G> k{name, spec.kind, spec.unit, spec.range, spec.default_text ? spec.default_text : "[particles]'s",
+                  spec.meaning, spec.choices, {}, {}, {}};
+    k.get = [get = spec.get](const Scene& s, const G& g) {
+        Scene scratch;
+        scratch.particles = g.particles;
+        (void)s;
+        return get(scratch);
+    };
+    k.set = [set = spec.set](G& g, const Value& v) {
+        Scene scratch;
+        scratch.particles = g.particles;
+        if (!set(scratch, v)) return false;
+        g.particles = scratch.particles;
+        return true;
+    };
+    return k;
+}
+
+}  // namespace
+
+const std::vector<EntryKey<GroupParams>>& group_keys() {
+    using G = GroupParams;
+    static const std::vector<EntryKey<G>> keys = [] {
+        EntryKey<G> region{"region", Kind::Region, "m", Range{}, "the box",
+                           "[x0, y0, x1, y1]: the group is placed in this rectangle (inside the box, x0 < x1, y0 < "
+                           "y1), after [particles] and the groups before it, never overlapping them",
+                           {}, {}, {}, {}};
+        region.get = [](const Scene& s, const G& g) {
+            const Vec2 lo = g.has_region() ? g.region_lo : Vec2(0.0, 0.0);
+            const Vec2 hi = g.has_region() ? g.region_hi : Vec2(s.box.width, s.box.height);
+            return Value(Region4{lo.x(), lo.y(), hi.x(), hi.y()});
+        };
+        region.set = [](G& g, const Value& v) {
+            const auto& r = std::get<Region4>(v);
+            g.region_lo = Vec2(r[0], r[1]);
+            g.region_hi = Vec2(r[2], r[3]);
+            return true;
+        };
+        std::vector<EntryKey<G>> out = {
+            entry_string<G>("name", PB_FIELD(name), "\"\"",
+                            "the group's name ([[contact]] groups, an [[inlet]]'s group, the legend); unique, not "
+                            "\"particles\" (the [particles] population's)"),
+            region,
+            entry_optional<G>("restitution", PB_FIELD(restitution),
+                              [](const Scene& s) { return s.collision.restitution; }, between("e", 0, 1),
+                              "collision.restitution",
+                              "e of this material with its own kind and with the walls (a wall's own value wins)"),
+            entry_optional<G>("friction", PB_FIELD(friction), [](const Scene& s) { return s.collision.friction; },
+                              at_least("f", 0), "collision.friction",
+                              "f of this material with its own kind and with the walls (a wall's own value wins)"),
+        };
+        for (const auto& spec : key_table())
+            if (section_of(spec.key) == "particles" && spec.key != "particles.shape")
+                out.push_back(group_population_key(spec));
+        return out;
+    }();
+    return keys;
+}
+
+const std::vector<EntryKey<ContactParams>>& contact_keys() {
+    using C = ContactParams;
+    static const std::vector<EntryKey<C>> keys = [] {
+        EntryKey<C> groups{"groups", Kind::Names, "", Range{}, "none",
+                           "the two groups of the pair (names of [[group]] entries, or \"particles\" for the "
+                           "[particles] population)",
+                           {}, {}, {}, {}};
+        groups.get = [](const Scene&, const C& c) { return Value(c.groups); };
+        groups.set = [](C& c, const Value& v) {
+            c.groups = std::get<Names>(v);
+            return true;
+        };
+        EntryKey<C> e = entry_optional<C>("restitution", PB_FIELD(restitution), [](const Scene&) { return 0.0; },
+                                          between("e", 0, 1), "the rule for unlisted pairs",
+                                          "e between the two groups");
+        e.get = [](const Scene& s, const C& c) {
+            const int a = c.groups.size() == 2 ? s.find_population(c.groups[0]) : -1;
+            const int b = c.groups.size() == 2 ? s.find_population(c.groups[1]) : -1;
+            return Value(c.restitution ? *c.restitution
+                                       : (a >= 0 && b >= 0 ? s.pair_material(a, b).restitution : 0.0));
+        };
+        EntryKey<C> f = entry_optional<C>("friction", PB_FIELD(friction), [](const Scene&) { return 0.0; },
+                                          at_least("f", 0), "the rule for unlisted pairs", "f between the two groups");
+        f.get = [](const Scene& s, const C& c) {
+            const int a = c.groups.size() == 2 ? s.find_population(c.groups[0]) : -1;
+            const int b = c.groups.size() == 2 ? s.find_population(c.groups[1]) : -1;
+            return Value(c.friction ? *c.friction : (a >= 0 && b >= 0 ? s.pair_material(a, b).friction : 0.0));
+        };
+        return std::vector<EntryKey<C>>{groups, e, f};
+    }();
+    return keys;
+}
+
 #undef PB_FIELD
 
 std::string entry_name(const char* array, std::size_t i) {
@@ -649,6 +767,7 @@ std::string accepted_text(Kind kind, const Range& range, const std::vector<std::
         case Kind::Points: return "[[x, y], ...], finite";
         case Kind::Region: return "[x0, y0, x1, y1], finite";
         case Kind::Numbers: return "[a, b, ...], finite";
+        case Kind::Names: return "[\"a\", \"b\"]";
     }
     return "";
 }

@@ -39,9 +39,11 @@ std::string nearest(const std::string& name, const std::vector<std::string>& can
 
 // Points: an array of [x, y] (polyline vertices); Region: [x0, y0, x1, y1];
 // Numbers: an array of any length (a mixture's radii), held as a Region4.
-enum class Kind { Float, Integer, Boolean, String, Choice, Vector, Points, Region, Numbers };
+// Names: an array of strings (the groups of a [[contact]]).
+enum class Kind { Float, Integer, Boolean, String, Choice, Vector, Points, Region, Numbers, Names };
 using Region4 = std::vector<double>;  // 4 numbers (Kind::Region), or any (Kind::Numbers)
-using Value = std::variant<double, std::int64_t, bool, std::string, Vec2, std::vector<Vec2>, Region4>;
+using Names = std::vector<std::string>;
+using Value = std::variant<double, std::int64_t, bool, std::string, Vec2, std::vector<Vec2>, Region4, Names>;
 
 // A value as messages show it: shortest numbers, quoted strings.
 std::string show(const Value& v);
@@ -113,6 +115,13 @@ struct EntryKey {
 const std::vector<EntryKey<WallParams>>& wall_keys();
 const std::vector<EntryKey<OutletParams>>& outlet_keys();
 const std::vector<EntryKey<InletParams>>& inlet_keys();
+// [[group]]: its own keys (name, region, restitution, friction), then every
+// [particles] key but shape (one shape per scene); [[contact]].
+const std::vector<EntryKey<GroupParams>>& group_keys();
+const std::vector<EntryKey<ContactParams>>& contact_keys();
+// The [[group]] keys of the size distribution (given any, the others take
+// their defaults rather than [particles]').
+bool is_size_key(const std::string& name);
 // "[[wall]] #2", for messages (i from 0)
 std::string entry_name(const char* array, std::size_t i);
 // The accepted text of a kind and range (the README and messages).
@@ -162,5 +171,8 @@ struct PopulationKeys {
 // A size distribution that can be drawn: what it needs given, fractions
 // summing to 1, a truncation that keeps part of a lognormal.
 void check_size_distribution(const Scene& scene, const ParticleParams& population, const PopulationKeys& keys);
+// [[group]] entries (names, regions that hold them, sizes, a time-stepped
+// integrator), [[contact]] entries (two known groups) and an inlet's group.
+void check_groups(const Scene& scene, const Origins& origins);
 
 }  // namespace pb::scene_detail

@@ -131,6 +131,16 @@ Value read_value(const std::string& key, Kind kind, const std::string& accepted,
                                 elements(a->size()) + (numbers ? "" : " that are not all numbers"));
             fail(where, key + " must be an array of 4 numbers [x0, y0, x1, y1], got " + got);
         }
+        case Kind::Names: {
+            const toml::array* a = node.as_array();
+            Names names;
+            if (a)
+                for (const auto& element : *a)
+                    if (element.is_string()) names.emplace_back(*element.value<std::string_view>());
+            if (a && names.size() == a->size()) return names;
+            fail(where, key + " must be an array of strings [\"a\", \"b\"], got " +
+                            (a ? "an array of " + elements(a->size()) + " that are not all strings" : got));
+        }
         case Kind::Numbers: {
             const toml::array* a = node.as_array();
             const auto numbers = a ? numbers_of(*a) : std::nullopt;
@@ -158,7 +168,7 @@ std::string keys_of_section(const std::string& section) {
 
 // The arrays of tables, as [[name]].
 const std::vector<std::string>& array_names() {
-    static const std::vector<std::string> names = {"particle", "wall", "outlet", "inlet"};
+    static const std::vector<std::string> names = {"particle", "wall", "outlet", "inlet", "group", "contact"};
     return names;
 }
 
@@ -256,7 +266,8 @@ std::vector<ParticleEntry> read_particles(const toml::node& node, Origins& origi
 // entry keys; `given` gets the names each entry gave.
 template <class T>
 std::vector<T> read_entries(const toml::node& node, const char* array, const std::vector<EntryKey<T>>& keys,
-                            Origins& origins, std::vector<std::vector<std::string>>& given) {
+                            Origins& origins, std::vector<std::vector<std::string>>& given,
+                            const std::function<T(const toml::table&)>& prototype = {}) {
     auto where_of = [&](const toml::node& n) { return where_of_node(origins, array, n); };
     const toml::array* entries = node.as_array();
     if (!entries || !entries->is_array_of_tables())
@@ -269,7 +280,7 @@ std::vector<T> read_entries(const toml::node& node, const char* array, const std
     for (std::size_t i = 0; i < entries->size(); ++i) {
         const toml::table& table = *entries->get(i)->as_table();
         const std::string entry = entry_name(array, i);
-        T e;
+        T e = prototype ? prototype(table) : T{};
         given.emplace_back();
         for (auto&& [k, value] : table) {
             const std::string name(k.str());
@@ -448,6 +459,7 @@ Scene parse_impl(const std::string& text, const std::string& source, const std::
         }
     };
     std::vector<std::vector<std::string>> walls_given, unused_given;
+    const toml::node* group_node = nullptr;
     for (auto&& [k, node] : root) {
         const std::string name(k.str());
         if (name == "particle") {
@@ -459,6 +471,10 @@ Scene parse_impl(const std::string& text, const std::string& source, const std::
             scene.outlets = read_entries(node, "outlet", outlet_keys(), origins, unused_given);
         } else if (name == "inlet") {
             scene.inlets = read_entries(node, "inlet", inlet_keys(), origins, unused_given);
+        } else if (name == "group") {
+            group_node = &node;  // read once [particles] is known: groups start from it
+        } else if (name == "contact") {
+            scene.contacts = read_entries(node, "contact", contact_keys(), origins, unused_given);
         } else if (is_section(name)) {
             read_table(name, node);
         } else {
@@ -480,6 +496,32 @@ Scene parse_impl(const std::string& text, const std::string& source, const std::
         if (origins.level_of("fluid.density") < origins.level_of("fluid.preset")) scene.fluid.density = preset.density;
         if (origins.level_of("fluid.viscosity") < origins.level_of("fluid.preset"))
             scene.fluid.viscosity = preset.viscosity;
+    }
+
+    // a [[group]] is a copy of [particles] with the keys it gives; its size
+    // keys as a block (given any, the others are the defaults)
+    if (group_node) {
+        auto prototype = [&scene](const toml::table& table) {
+            GroupParams g;
+            g.particles = scene.particles;
+            bool sizes = false;
+            for (auto&& [k, value] : table) sizes |= is_size_key(std::string(k.str()));
+            if (sizes) {
+                const ParticleParams defaults;
+                auto& p = g.particles;
+                p.size_distribution = defaults.size_distribution;
+                p.radius = defaults.radius;
+                p.radius_min = defaults.radius_min;
+                p.radius_max = defaults.radius_max;
+                p.radii = defaults.radii;
+                p.fractions = defaults.fractions;
+                p.fraction_by = defaults.fraction_by;
+                p.radius_median = defaults.radius_median;
+                p.radius_sigma = defaults.radius_sigma;
+            }
+            return g;
+        };
+        scene.groups = read_entries<GroupParams>(*group_node, "group", group_keys(), origins, unused_given, prototype);
     }
 
     // explicit particles: fill in the defaults

@@ -68,6 +68,7 @@ void check_each_key(const Scene& s, const Origins& o) {
             case Kind::Boolean:
             case Kind::String:
             case Kind::Points:
+            case Kind::Names:
             case Kind::Region: break;
         }
     }
@@ -107,6 +108,7 @@ void check_entry_keys(const Scene& s, const Origins& o, const char* array, const
                     for (const double x : std::get<Region4>(v)) ok = ok && std::isfinite(x);
                     break;
                 case Kind::Boolean:
+                case Kind::Names:
                 case Kind::String: break;
             }
             if (!ok) fail(where, what + (spec.kind == Kind::Float || spec.kind == Kind::Integer ? " is out of range"
@@ -327,10 +329,6 @@ void check_inlets(const Scene& s, const Origins& o) {
             fail(o.entry_at("inlet", i, "t_stop"),
                  entry + " t_stop = " + format_number(in.t_stop) + " is before t_start = " + format_number(in.t_start) +
                      ": accepted t_stop >= t_start");
-        if (!in.group.empty())
-            fail(o.entry_at("inlet", i, "group"),
-                 entry + " group = " + quoted_string(in.group) +
-                     ": named groups come with a later issue; accepted \"\" (the [particles] sizes and material)");
         for (std::size_t j = 0; j < i; ++j)
             if (!in.name.empty() && s.inlets[j].name == in.name)
                 fail(o.entry_at("inlet", i, "name"), entry + " name = " + quoted_string(in.name) + " is also " +
@@ -362,10 +360,10 @@ void check_generated_particles(const Scene& s, const Origins& o) {
     check_size_distribution(s, pp, {[](const std::string& k) { return "particles." + k; },
                                     [&o](const std::string& k) { return o.at("particles." + k); }});
     if (!s.explicit_particles.empty()) return;
-    if (pp.count == 0 && s.inlets.empty())
+    if (pp.count == 0 && s.inlets.empty() && s.groups.empty())
         fail(o.at_any({"particles.count"}),
-             "particles.count = 0 and no [[inlet]]: a scene needs particles: accepted count >= 1, [[particle]] "
-             "entries, or an [[inlet]] that fills the box");
+             "particles.count = 0 and no [[inlet]] or [[group]]: a scene needs particles: accepted count >= 1, "
+             "[[particle]] entries, or an [[inlet]] that fills the box, or [[group]] entries");
     const std::string rkey = largest_radius_key(pp);
     const double r = pp.largest_radius();
     if (2.0 * r > box.width || 2.0 * r > box.height)
@@ -494,6 +492,9 @@ void validate_with_origins(const Scene& s, const Origins& o) {
     check_entry_keys(s, o, "wall", s.walls, wall_keys());
     check_entry_keys(s, o, "outlet", s.outlets, outlet_keys());
     check_entry_keys(s, o, "inlet", s.inlets, inlet_keys());
+    check_entry_keys(s, o, "group", s.groups, group_keys());
+    check_entry_keys(s, o, "contact", s.contacts, contact_keys());
+    check_groups(s, o);
     check_sides(s, o);
     check_walls(s, o);
     check_inlets(s, o);

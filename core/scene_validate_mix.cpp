@@ -88,4 +88,72 @@ void check_size_distribution(const Scene& s, const ParticleParams& p, const Popu
     }
 }
 
+void check_groups(const Scene& s, const Origins& o) {
+    std::vector<std::string> known = {quoted_string(Scene::kParticlesGroup)};
+    for (const auto& g : s.groups) known.push_back(quoted_string(g.name));
+    for (std::size_t i = 0; i < s.groups.size(); ++i) {
+        const GroupParams& g = s.groups[i];
+        const std::string entry = entry_name("group", i);
+        if (g.name.empty() || g.name == Scene::kParticlesGroup)
+            fail(o.entry_at("group", i, "name"),
+                 entry + " name = " + quoted_string(g.name) +
+                     ": accepted a name that is not empty and not \"particles\" (the [particles] population's)");
+        for (std::size_t j = 0; j < i; ++j)
+            if (s.groups[j].name == g.name)
+                fail(o.entry_at("group", i, "name"),
+                     entry + " name = " + quoted_string(g.name) + " is also " + entry_name("group", j) +
+                         "'s: accepted unique names");
+        if (s.integrator.method == Integrator::EventDriven)
+            fail(o.at_any({"integrator.method"}),
+                 "integrator.method = \"event-driven\" does not take [[group]] materials: accepted a time-stepped "
+                 "integrator with [[group]] entries");
+        check_size_distribution(s, g.particles,
+                                {[entry](const std::string& k) { return entry + " " + k; },
+                                 [&o, i](const std::string& k) { return o.entry_at("group", i, k); }});
+        const Vec2 lo = g.has_region() ? g.region_lo : Vec2(0.0, 0.0);
+        const Vec2 hi = g.has_region() ? g.region_hi : Vec2(s.box.width, s.box.height);
+        const std::string region = entry + " region = [" + format_number(lo.x()) + ", " + format_number(lo.y()) +
+                                   ", " + format_number(hi.x()) + ", " + format_number(hi.y()) + "]";
+        if (!(hi.x() > lo.x() && hi.y() > lo.y()))
+            fail(o.entry_at("group", i, "region"), region + " is empty: accepted x0 < x1 and y0 < y1");
+        if (lo.x() < 0.0 || lo.y() < 0.0 || hi.x() > s.box.width || hi.y() > s.box.height)
+            fail(o.entry_at("group", i, "region", true),
+                 region + " is not inside the box: accepted 0 <= x0 < x1 <= box.width and 0 <= y0 < y1 <= box.height");
+        if (g.particles.count == 0) continue;
+        const double r = g.particles.largest_radius(), r_small = g.particles.smallest_radius();
+        const double w = hi.x() - lo.x(), h = hi.y() - lo.y();
+        if (2.0 * r > w || 2.0 * r > h)
+            fail(o.entry_at("group", i, "region", true),
+                 region + " does not fit one particle of the group (radius " + format_number(r) +
+                     " m): accepted a region at least 2 r wide and high");
+        // densest packing of disks, pi / (2 sqrt 3)
+        const double fraction = g.particles.count * 3.14159265358979323846 * r_small * r_small / (w * h);
+        if (fraction > 0.9069)
+            fail(o.entry_at("group", i, "count"),
+                 entry + " count = " + std::to_string(g.particles.count) + " does not fit its region: area fraction " +
+                     format_rounded(fraction) + " of " + region.substr(entry.size() + 1) +
+                     ", accepted at most 0.9069 (densest packing)");
+    }
+    for (std::size_t i = 0; i < s.contacts.size(); ++i) {
+        const ContactParams& c = s.contacts[i];
+        const std::string entry = entry_name("contact", i);
+        if (c.groups.size() != 2)
+            fail(o.entry_at("contact", i, "groups"),
+                 entry + " groups has " + std::to_string(c.groups.size()) +
+                     " names: accepted two names of groups, e.g. groups = [\"large\", \"small\"]");
+        for (const auto& name : c.groups)
+            if (s.find_population(name) < 0 || name.empty())
+                fail(o.entry_at("contact", i, "groups"),
+                     entry + " groups names " + quoted_string(name) + ", which is no group: accepted " +
+                         join(known, " | "));
+    }
+    for (std::size_t i = 0; i < s.inlets.size(); ++i) {
+        const InletParams& in = s.inlets[i];
+        if (s.find_population(in.group) < 0)
+            fail(o.entry_at("inlet", i, "group"),
+                 entry_name("inlet", i) + " group = " + quoted_string(in.group) + " names no [[group]]: accepted \"\" | " +
+                     join(known, " | "));
+    }
+}
+
 }  // namespace pb::scene_detail

@@ -72,7 +72,8 @@ std::string entries_json(const Scene& s, const char* array, const std::vector<T>
 // The README's type column.
 const char* kind_name(Kind kind) {
     static const char* const names[] = {"float",  "integer", "boolean", "string", "string", "[float, float]",
-                                        "[[float, float], ...]", "[float, float, float, float]", "[float, ...]"};
+                                        "[[float, float], ...]", "[float, float, float, float]", "[float, ...]",
+                                        "[string, ...]"};
     return names[static_cast<int>(kind)];
 }
 
@@ -127,6 +128,8 @@ std::string scene_to_toml(const Scene& scene) {
     entries_toml(out, scene, "wall", scene.walls, wall_keys());
     entries_toml(out, scene, "outlet", scene.outlets, outlet_keys());
     entries_toml(out, scene, "inlet", scene.inlets, inlet_keys());
+    entries_toml(out, scene, "group", scene.groups, group_keys());
+    entries_toml(out, scene, "contact", scene.contacts, contact_keys());
     return out;
 }
 
@@ -165,6 +168,9 @@ std::string scene_to_json(const Scene& scene) {
     members.push_back(entries_json(scene, "wall", scene.walls, wall_keys()));
     members.push_back(entries_json(scene, "outlet", scene.outlets, outlet_keys()));
     members.push_back(entries_json(scene, "inlet", scene.inlets, inlet_keys()));
+    // only when there are some, so that summaries of other scenes stay as they were
+    if (!scene.groups.empty()) members.push_back(entries_json(scene, "group", scene.groups, group_keys()));
+    if (!scene.contacts.empty()) members.push_back(entries_json(scene, "contact", scene.contacts, contact_keys()));
     return "{\n  " + join(members, ",\n  ") + "\n}\n";
 }
 
@@ -200,6 +206,8 @@ std::string scene_keys_markdown() {
     out += "\n" + entries_markdown("wall", wall_keys());
     out += "\n" + entries_markdown("outlet", outlet_keys());
     out += "\n" + entries_markdown("inlet", inlet_keys());
+    out += "\n" + entries_markdown("group", group_keys());
+    out += "\n" + entries_markdown("contact", contact_keys());
     return out;
 }
 

@@ -45,6 +45,9 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
                          const std::optional<EventDrivenState>& event_driven, std::vector<std::uint64_t> inlet_rng,
                          const std::optional<OpenBoundaryState>& open_boundaries) {
     state_ = std::move(state);
+    for (std::int32_t g : state_.group)
+        if (g < 0 || g >= scene_.population_count())
+            throw std::runtime_error("restore: a particle's group is not one of the scene's populations");
     rebuild();
     counters_ = counters;
     counters_.wall_work.resize(boundary_.wall_count(), 0.0);
@@ -74,7 +77,12 @@ void Simulation::rebuild() {
     const bool crowe_pairs = c.model == CollisionModel::Crowe;
     bool wall_friction = false;
     for (const WallElement& w : boundary_.walls()) wall_friction |= w.friction > 0.0;
-    rotation_active_ = (crowe_pairs && c.friction > 0.0) || forces_.changes_spin() || report_walls ||
+    state_.group.resize(state_.size(), 0);  // a state assembled in code may have none
+    build_materials();
+    bool pair_friction = c.friction > 0.0;
+    for (const Material& m : pair_materials_) pair_friction |= m.friction > 0.0;
+    for (const Material& m : wall_materials_) wall_friction |= m.friction > 0.0;
+    rotation_active_ = (crowe_pairs && pair_friction) || forces_.changes_spin() || report_walls ||
                        (!report_walls && wall_friction);
     // lazy angles only while spins are constant and the time-stepped loop runs
     // (the event-driven stepper turns each particle's angle itself)
@@ -83,6 +91,38 @@ void Simulation::rebuild() {
     event_driven_.reset();
     if (scene_.integrator.method == Integrator::EventDriven)
         event_driven_ = std::make_unique<EventDrivenStepper>(scene_, state_);
+}
+
+void Simulation::build_materials() {
+    materials_ = scene_.has_groups();
+    pair_materials_.clear();
+    wall_materials_.clear();
+    if (!materials_) return;
+    populations_ = scene_.population_count();
+    const int G = populations_;
+    pair_materials_.resize(std::size_t(G) * G);
+    for (int a = 0; a < G; ++a)
+        for (int b = 0; b < G; ++b) pair_materials_[std::size_t(a) * G + b] = scene_.pair_material(a, b);
+    // A wall that gives its own e or f keeps it; otherwise a group's own
+    // value is its value with the walls too; otherwise collision.wall_*.
+    const auto& elements = boundary_.walls();
+    const std::size_t W = elements.size();
+    wall_materials_.resize(std::size_t(G) * W);
+    for (int g = 0; g < G; ++g) {
+        const GroupParams* group = g > 0 ? &scene_.groups[g - 1] : nullptr;
+        for (std::size_t k = 0; k < W; ++k) {
+            const WallElement& w = elements[k];
+            const bool side = w.kind == WallElement::Kind::BoxSide;
+            const std::optional<double>& own_e = side ? scene_.box.side(int(w.side)).restitution
+                                                      : scene_.walls[w.obstacle].restitution;
+            const std::optional<double>& own_f = side ? scene_.box.side(int(w.side)).friction
+                                                      : scene_.walls[w.obstacle].friction;
+            Material m{w.restitution, w.friction};
+            if (!own_e && group && group->restitution) m.restitution = *group->restitution;
+            if (!own_f && group && group->friction) m.friction = *group->friction;
+            wall_materials_[std::size_t(g) * W + k] = m;
+        }
+    }
 }
 
 void Simulation::advance_angles() {
@@ -105,7 +145,7 @@ std::size_t Simulation::memory_bytes() const {
     const State& s = state_;
     return bytes_of(s.position) + bytes_of(s.velocity) + bytes_of(s.angle) + bytes_of(s.omega) +
            bytes_of(s.radius) + bytes_of(s.mass) + bytes_of(s.inv_mass) + bytes_of(s.inertia) +
-           bytes_of(s.inv_inertia) + bytes_of(s.id) + forces_.memory_bytes() + finder_.memory_bytes() +
+           bytes_of(s.inv_inertia) + bytes_of(s.id) + bytes_of(s.group) + forces_.memory_bytes() + finder_.memory_bytes() +
            bytes_of(pairs_) + bytes_of(walls_) + bytes_of(pair_impact_) + bytes_of(wall_impact_) +
            bytes_of(support_order_) + bytes_of(previous_pairs_) + bytes_of(order_);
 }
@@ -187,6 +227,7 @@ void Simulation::reorder_by_cell() {
     permute(s.position); permute(s.velocity); permute(s.angle); permute(s.omega);
     permute(s.radius); permute(s.mass); permute(s.inv_mass); permute(s.inertia);
     permute(s.inv_inertia); permute(s.id);
+    if (s.group.size() == n) permute(s.group);
     forces_.build(scene_, state_);
     finder_.invalidate();
 }
@@ -286,37 +327,58 @@ void Simulation::resolve_velocities() {
     // Passes stop when nothing approaches (to 1e-9 of the rest velocity).
     const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
     bool changed = true;
-    for (int pass = 0; pass < std::max(1, c.iterations) && changed; ++pass) {
-        changed = false;
-        for (std::size_t k = 0; k < n_pairs; ++k) {
-            const auto& p = pairs_[k];
-            const int i = p.i, j = p.j;
-            ContactAccumulator collision;
-            const double d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal,
-                                           s.radius[i], s.radius[j], s.inv_mass[i], s.inv_mass[j],
-                                           s.inv_inertia[i], s.inv_inertia[j], c.restitution, c.friction,
-                                           rest_velocity, collision);
-            pair_impact_[k] |= collision.impact;
-            changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
-        }
-        for (std::size_t k = 0; k < n_walls; ++k) {
-            const auto& w = walls_[k];
-            ContactAccumulator collision;
-            const WallElement& element = elements[w.wall];
-            const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal,
-                                           s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
-                                           element.restitution, element.friction, rest_velocity, collision,
-                                           element.point_velocity);
-            if (element.moving) add_wall_work(w.wall, w.normal, collision, element.point_velocity);
-            wall_impact_[k] |= collision.impact;
-            changed |= d * s.inv_mass[w.i] > velocity_tolerance;
-        }
-    }
+    for (int pass = 0; pass < std::max(1, c.iterations) && changed; ++pass)
+        changed = materials_ ? velocity_pass<true>(rest_velocity, velocity_tolerance, n_pairs, n_walls)
+                             : velocity_pass<false>(rest_velocity, velocity_tolerance, n_pairs, n_walls);
     // (the support pass orders contacts along gravity: none without it)
     if (rest_velocity > 0.0 && changed && scene_.forces.gravity != Vec2::Zero()) propagate_support();
 
     for (char impact : pair_impact_) counters_.collisions += impact;
     for (char impact : wall_impact_) counters_.wall_hits += impact;
+}
+
+template <bool kMaterials>
+bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs,
+                               std::size_t n_walls) {
+    auto& s = state_;
+    const auto& c = scene_.collision;
+    const auto& elements = boundary_.walls();
+    bool changed = false;
+    for (std::size_t k = 0; k < n_pairs; ++k) {
+        const auto& p = pairs_[k];
+        const int i = p.i, j = p.j;
+        double e = c.restitution, f = c.friction;
+        if constexpr (kMaterials) {
+            const Material& m = pair_materials_[std::size_t(s.group[i]) * populations_ + s.group[j]];
+            e = m.restitution;
+            f = m.friction;
+        }
+        ContactAccumulator collision;
+        const double d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal,
+                                       s.radius[i], s.radius[j], s.inv_mass[i], s.inv_mass[j],
+                                       s.inv_inertia[i], s.inv_inertia[j], e, f, rest_velocity, collision);
+        pair_impact_[k] |= collision.impact;
+        changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
+    }
+    for (std::size_t k = 0; k < n_walls; ++k) {
+        const auto& w = walls_[k];
+        ContactAccumulator collision;
+        const WallElement& element = elements[w.wall];
+        double e = element.restitution, f = element.friction;
+        if constexpr (kMaterials) {
+            const Material& m = wall_materials_[std::size_t(s.group[w.i]) * elements.size() + w.wall];
+            e = m.restitution;
+            f = m.friction;
+        }
+        const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal,
+                                       s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
+                                       e, f, rest_velocity, collision,
+                                       element.point_velocity);
+        if (element.moving) add_wall_work(w.wall, w.normal, collision, element.point_velocity);
+        wall_impact_[k] |= collision.impact;
+        changed |= d * s.inv_mass[w.i] > velocity_tolerance;
+    }
+    return changed;
 }
 
 void Simulation::propagate_support() {

@@ -134,6 +134,12 @@ private:
     void wrap_periodic();
     void find_contacts();
     void resolve_velocities();
+    // One Gauss-Seidel pass over the contacts; with kMaterials each contact
+    // takes e and f from the tables of the particles' groups (scenes with
+    // [[group]]), else collision.* and the wall's. True if any impulse changed.
+    template <bool kMaterials>
+    bool velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs, std::size_t n_walls);
+    void build_materials();
     void propagate_support();
     void resolve_report_original_pairs();
     void remove_overlaps();
@@ -174,6 +180,11 @@ private:
     std::vector<std::int32_t> order_;  // scratch of reorder_by_cell
 
     bool rotation_active_ = false;  // omega can change (friction, spin drag, report walls)
+    // scenes with [[group]]: e and f per pair of populations (G x G) and per
+    // population and wall element (G x walls), physics.md 11.1
+    bool materials_ = false;
+    int populations_ = 1;
+    std::vector<Material> pair_materials_, wall_materials_;
     double min_radius_ = 0.0;
 };
 

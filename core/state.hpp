@@ -35,6 +35,7 @@ struct State {
     std::vector<double> inertia;      // (N) kg m^2 about the centre
     std::vector<double> inv_inertia;  // (N) 1/(kg m^2)
     std::vector<std::int32_t> id;     // (N) stable identity (rows of final_state.csv)
+    std::vector<std::int32_t> group;  // (N) population: 0 [particles], 1 + k the scene's [[group]] k
     // The id the next new particle gets. Ids are never reused, also once
     // particles have left (open boundaries); while none has left, ids are
     // 0 .. N-1 as they always were.
@@ -44,7 +45,7 @@ struct State {
 
     // Appends one particle; inertia = kappa m r^2 (kappa 2/5 sphere, 1/2 disk).
     void add(const Vec2& x, const Vec2& v, double radius_m, double mass_kg,
-             double kappa, double angle_rad = 0.0, double omega_rad_s = 0.0) {
+             double kappa, double angle_rad = 0.0, double omega_rad_s = 0.0, std::int32_t group_id = 0) {
         position.push_back(x);
         velocity.push_back(v);
         angle.push_back(angle_rad);
@@ -58,6 +59,9 @@ struct State {
         // a state assembled array by array (tests) may not have set next_id
         next_id = std::max(next_id, static_cast<std::int32_t>(id.size()));
         id.push_back(next_id++);
+        // a state assembled array by array may have left the groups out
+        group.resize(id.size() - 1, 0);
+        group.push_back(group_id);
     }
 
     // Removes particle i by moving the last one into its place (ids are kept).
@@ -67,6 +71,7 @@ struct State {
         swap_pop(position); swap_pop(velocity); swap_pop(angle); swap_pop(omega);
         swap_pop(radius); swap_pop(mass); swap_pop(inv_mass); swap_pop(inertia);
         swap_pop(inv_inertia); swap_pop(id);
+        if (group.size() == last + 1) swap_pop(group);
     }
 };
 

@@ -60,19 +60,23 @@ std::string read_or_throw(const fs::path& p) {
 
 }  // namespace
 
-std::string final_state_csv(const State& s) {
+std::string final_state_csv(const State& s, bool with_groups) {
     std::vector<std::size_t> order(s.size());
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
-    std::string out = "id,x,y,vx,vy,angle,omega,radius,mass\n";
-    for (std::size_t i : order)
-        out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.id[i], s.position[i].x(),
+    std::string out = with_groups ? "id,x,y,vx,vy,angle,omega,radius,mass,group\n" : "id,x,y,vx,vy,angle,omega,radius,mass\n";
+    for (std::size_t i : order) {
+        out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", s.id[i], s.position[i].x(),
                       s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), angle_at(s, i), s.omega[i],
                       s.radius[i], s.mass[i]);
+        out += with_groups ? format(",%d\n", i < s.group.size() ? s.group[i] : 0) : std::string("\n");
+    }
     return out;
 }
 
-void write_final_state(const std::string& path, const State& s) { write_file_atomic(path, final_state_csv(s)); }
+void write_final_state(const std::string& path, const State& s, bool with_groups) {
+    write_file_atomic(path, final_state_csv(s, with_groups));
+}
 
 SavedRun load_saved_run(const fs::path& dir) {
     if (!fs::exists(dir / kCheckpointFile))
@@ -146,7 +150,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     // what was written stays; the state is written only if it is valid
     if (result.interrupted) save_checkpoint(sim, result.progress);
     timeseries.commit();
-    if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state());
+    if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state(), sim.scene().has_groups());
     if (complete) fs::remove(out / kCheckpointFile, ec);
 
     const Counters& counters = sim.counters();

@@ -33,8 +33,9 @@ TimeseriesColumns timeseries_columns(const Scene& scene);
 std::string timeseries_header(const TimeseriesColumns& columns = {});
 std::string timeseries_row(const Sample& s, const TimeseriesColumns& columns = {});
 // final_state.csv: one row per particle in id order, every double exact (%.17g).
-std::string final_state_csv(const State& s);
-void write_final_state(const std::string& path, const State& s);
+// with_groups (scenes with [[group]]): a last column, group (0 [particles], 1 + k group k)
+std::string final_state_csv(const State& s, bool with_groups = false);
+void write_final_state(const std::string& path, const State& s, bool with_groups = false);
 
 struct RunDirectoryOptions {
     int threads = 1;

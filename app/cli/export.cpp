@@ -284,7 +284,7 @@ void Exporter::take_frame(const Simulation& sim, const Sample& s, bool png, long
     last_framed_ = true;
     if (opt_.vtk) {
         const std::string name = "particles_" + format("%05ld", frame_count_) + ".vtp";
-        write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state));
+        write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state, sim.scene().has_groups()));
         vtk_entries_.emplace_back(s.t, name);
         const std::string walls = "walls_" + format("%05ld", frame_count_) + ".vtp";
         write_file_atomic((out_ / "vtk" / walls).string(), walls_vtp_text(sim.scene(), state.time));

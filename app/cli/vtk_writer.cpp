@@ -7,7 +7,7 @@
 
 namespace pb {
 
-std::string vtp_text(const State& s) {
+std::string vtp_text(const State& s, bool with_groups) {
     std::vector<std::size_t> order(s.size());
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
@@ -40,6 +40,8 @@ std::string vtp_text(const State& s) {
     scalar("omega", "Float64", [&](std::size_t i) { return format("%.17g", s.omega[i]); });
     scalar("angle", "Float64", [&](std::size_t i) { return format("%.17g", angle_at(s, i)); });
     scalar("id", "Int32", [&](std::size_t i) { return format("%d", s.id[i]); });
+    if (with_groups)
+        scalar("group", "Int32", [&](std::size_t i) { return format("%d", i < s.group.size() ? s.group[i] : 0); });
     out += "      </PointData>\n";
     out += "    </Piece>\n";
     out += "  </PolyData>\n";

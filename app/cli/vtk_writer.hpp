@@ -13,8 +13,9 @@
 namespace pb {
 
 // The .vtp text of a state: Points (x y 0) in id order, PointData arrays
-// radius, velocity (3 components), omega, angle, id.
-std::string vtp_text(const State& s);
+// radius, velocity (3 components), omega, angle, id, and with_groups (scenes
+// with [[group]]) group.
+std::string vtp_text(const State& s, bool with_groups = false);
 
 // The .pvd text: one DataSet per (time, file name relative to the .pvd).
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries);

@@ -172,3 +172,174 @@ TEST_CASE("mixture: scene keys read, write back and refuse bad mixtures with one
           std::string::npos);
     CHECK(refused("radii = [0.01, \"a\"]\n").find("particles.radii must be an array of numbers") != std::string::npos);
 }
+
+// ---- groups and materials ----
+
+#include "core/checkpoint.hpp"
+#include "core/simulation.hpp"
+
+namespace {
+
+using pb::Vec2;
+
+const char* const kGroupScene = R"(
+[box]
+width = 1.0
+height = 1.0
+[particles]
+count = 30
+radius = 0.01
+layout = "random"
+[collision]
+restitution = 0.9
+friction = 0.2
+[[group]]
+name = "large"
+count = 4
+radius = 0.05
+density = 7800.0
+region = [0.0, 0.5, 1.0, 1.0]
+restitution = 0.5
+friction = 0.0
+[[group]]
+name = "small"
+count = 20
+size_distribution = "discrete"
+radii = [0.008, 0.012]
+fractions = [0.5, 0.5]
+layout = "random"
+region = [0.0, 0.0, 1.0, 0.4]
+[[contact]]
+groups = ["large", "particles"]
+restitution = 0.3
+)";
+
+}  // namespace
+
+TEST_CASE("groups: populations placed in their regions with their sizes, ids in the state") {
+    const pb::Scene scene = pb::parse_scene(kGroupScene, "groups.toml");
+    REQUIRE(scene.groups.size() == 2);
+    CHECK(scene.population_count() == 3);
+    CHECK(scene.find_population("small") == 2);
+    CHECK(scene.find_population("particles") == 0);
+    CHECK(scene.find_population("none") == -1);
+    // a group gives radius: its sizes are its own, its speeds and layout [particles]'
+    CHECK(scene.groups[0].particles.distribution() == pb::SizeDistribution::Single);
+    CHECK(scene.groups[0].particles.layout == pb::Layout::Random);
+    CHECK(scene.groups[0].particles.max_speed == scene.particles.max_speed);
+
+    const pb::State s = pb::make_initial_state(scene);
+    REQUIRE(s.size() == 54);
+    std::map<int, int> count;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        ++count[s.group[i]];
+        if (s.group[i] == 1) {
+            CHECK(s.radius[i] == 0.05);
+            CHECK(s.position[i].y() >= 0.5 + 0.05);  // inside its region
+            CHECK(s.mass[i] == doctest::Approx(7800.0 * 4.0 / 3.0 * 3.141592653589793 * 0.05 * 0.05 * 0.05));
+        }
+        if (s.group[i] == 2) CHECK(s.position[i].y() <= 0.4 - s.radius[i]);
+        for (std::size_t j = 0; j < i; ++j)
+            REQUIRE((s.position[i] - s.position[j]).norm() >= s.radius[i] + s.radius[j]);
+    }
+    CHECK(count[0] == 30);
+    CHECK(count[1] == 4);
+    CHECK(count[2] == 20);
+    // the discrete group's counts exact: 10 and 10
+    int small = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) small += s.group[i] == 2 && s.radius[i] == 0.008;
+    CHECK(small == 10);
+
+    // written and read back: the same groups and contacts
+    const pb::Scene again = pb::parse_scene(pb::scene_to_toml(scene), "again.toml");
+    REQUIRE(again.groups.size() == 2);
+    CHECK(again.groups[1].particles.radii == scene.groups[1].particles.radii);
+    CHECK(again.groups[0].region_lo == scene.groups[0].region_lo);
+    CHECK(again.contacts.size() == 1);
+    CHECK(pb::make_initial_state(again).position == s.position);
+}
+
+TEST_CASE("groups: pair values from [[contact]], else the mean of the two materials") {
+    const pb::Scene scene = pb::parse_scene(kGroupScene, "groups.toml");
+    // listed: large-particles e = 0.3, f not given -> the rule (0.0 + 0.2) / 2
+    CHECK(scene.pair_material(1, 0).restitution == 0.3);
+    CHECK(scene.pair_material(0, 1).friction == doctest::Approx(0.1));
+    // unlisted: large-small, the mean of 0.5 and small's 0.9 (collision.restitution)
+    CHECK(scene.pair_material(1, 2).restitution == doctest::Approx(0.7));
+    CHECK(scene.pair_material(2, 1).friction == doctest::Approx(0.1));
+    // a material with itself: its own
+    CHECK(scene.pair_material(1, 1).restitution == 0.5);
+    CHECK(scene.pair_material(2, 2).restitution == 0.9);
+}
+
+TEST_CASE("groups: a head-on impact takes the pair's e, a wall impact the group's unless the wall has its own") {
+    // Frictionless head-on impact of equal disks: the relative normal
+    // velocity reverses times e exactly (physics.md 2.5).
+    pb::Scene scene = pb::parse_scene(kGroupScene, "groups.toml");
+    scene.forces.gravity = Vec2(0.0, 0.0);
+    scene.collision.rest_velocity = 0.0;
+    scene.box.left.restitution = 0.25;  // the left side's own value wins over a group's
+    pb::State s;
+    const double m = 1.0;
+    s.add(Vec2(0.30, 0.5), Vec2(1.0, 0.0), 0.05, m, 0.4, 0.0, 0.0, 1);    // large
+    s.add(Vec2(0.4001, 0.5), Vec2(-1.0, 0.0), 0.05, m, 0.4, 0.0, 0.0, 2);  // small
+    s.add(Vec2(0.5, 0.0501), Vec2(0.0, -1.0), 0.05, m, 0.4, 0.0, 0.0, 1);  // large, towards the floor
+    s.add(Vec2(0.0501, 0.8), Vec2(-1.0, 0.0), 0.05, m, 0.4, 0.0, 0.0, 1);  // large, towards the left side
+    pb::Simulation sim(scene, s);
+    sim.step();
+    const pb::State& t = sim.state();
+    // large-small: e = (0.5 + 0.9) / 2 = 0.7 -> each bounces back at 0.7
+    CHECK(t.velocity[0].x() == doctest::Approx(-0.7).epsilon(1e-12));
+    CHECK(t.velocity[1].x() == doctest::Approx(0.7).epsilon(1e-12));
+    // the floor has no value of its own: the group's e = 0.5
+    CHECK(t.velocity[2].y() == doctest::Approx(0.5).epsilon(1e-12));
+    // the left side has its own e = 0.25
+    CHECK(t.velocity[3].x() == doctest::Approx(0.25).epsilon(1e-12));
+}
+
+TEST_CASE("groups: a checkpoint keeps each particle's group") {
+    pb::Scene scene = pb::parse_scene(kGroupScene, "groups.toml");
+    pb::Simulation sim(scene);
+    sim.step();
+    const std::string text = pb::checkpoint_to_text(sim, pb::RunProgress{}, 0);
+    CHECK(text.find("\ngroups 54 ") != std::string::npos);
+    pb::Checkpoint cp = pb::checkpoint_from_text(text, "cp");
+    CHECK(cp.state.group == sim.state().group);
+    // a scene without groups writes no such line
+    pb::Simulation plain(pb::parse_scene("[particles]\ncount = 5\n", "plain.toml"));
+    CHECK(pb::checkpoint_to_text(plain, pb::RunProgress{}, 0).find("groups") == std::string::npos);
+}
+
+TEST_CASE("groups: bad groups and contacts are refused with one line naming the key") {
+    auto refused = [&](const std::string& text) {
+        try {
+            pb::parse_scene(text, "bad.toml");
+        } catch (const pb::SceneError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    const std::string base = "[particles]\ncount = 5\n";
+    const std::string unknown = refused(base + "[[group]]\nname = \"a\"\ncount = 2\n[[contact]]\ngroups = [\"a\", \"b\"]\n");
+    CHECK(unknown.find("bad.toml:7: [[contact]] #1 groups names \"b\", which is no group") == 0);
+    const std::string big = refused(base + "[[group]]\nname = \"a\"\ncount = 2\nradius = 0.2\nregion = [0.0, 0.0, 0.3, 0.3]\n");
+    CHECK(big.find("[[group]] #1 region = [0, 0, 0.3, 0.3] does not fit one particle") != std::string::npos);
+    const std::string many = refused(base + "[[group]]\nname = \"a\"\ncount = 500\nradius = 0.02\nregion = [0.0, 0.0, 0.3, 0.3]\n");
+    CHECK(many.find("[[group]] #1 count = 500 does not fit its region") != std::string::npos);
+    CHECK(refused(base + "[[group]]\nname = \"particles\"\n").find("name = \"particles\"") != std::string::npos);
+    CHECK(refused(base + "[[group]]\nname = \"a\"\n[[group]]\nname = \"a\"\n").find("unique") != std::string::npos);
+    CHECK(refused(base + "[[group]]\nname = \"a\"\nfractions = [0.5]\nsize_distribution = \"discrete\"\nradii = [0.01, 0.02]\n")
+              .find("[[group]] #1 fractions") != std::string::npos);
+    CHECK(refused(base + "[[contact]]\ngroups = [\"particles\"]\n").find("groups has 1 names") != std::string::npos);
+    CHECK(refused(base + "[[contact]]\ngroups = [1, 2]\n").find("must be an array of strings") != std::string::npos);
+    CHECK(refused(base + "[[group]]\nname = \"a\"\nshape = \"disk\"\n").find("unknown key 'shape' in [[group]] #1") !=
+          std::string::npos);
+    // a random group that is accepted but jams: one line from the placement
+    const std::string jam = refused(base + "[[group]]\nname = \"a\"\ncount = 60\nradius = 0.02\nlayout = \"random\"\n"
+                                           "region = [0.0, 0.0, 0.3, 0.3]\n");
+    CHECK(jam == "accepted");
+    CHECK_THROWS_AS(pb::make_initial_state(pb::parse_scene(base + "[[group]]\nname = \"a\"\ncount = 60\nradius = 0.02\n"
+                                                                  "layout = \"random\"\nregion = [0.0, 0.0, 0.3, 0.3]\n",
+                                                           "jam.toml")),
+                    pb::SceneError);
+}

@@ -982,7 +982,7 @@ TEST_CASE("invalid boundaries are rejected with the key and what is accepted") {
         {"[[inlet]]\nname = \"a\"\nregion = [0.1, 0.1, 0.5, 0.5]\n[[inlet]]\nname = \"a\"\nregion = [0.1, 0.5, 0.5, 0.7]\n",
          "test.toml:5: [[inlet]] #2 name = \"a\" is also [[inlet]] #1's: accepted unique names"},
         {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\ngroup = \"large\"\n",
-         "test.toml:3: [[inlet]] #1 group = \"large\": named groups come with a later issue; accepted \"\""},
+         "test.toml:3: [[inlet]] #1 group = \"large\" names no [[group]]: accepted \"\" | \"particles\""},
     };
     for (const auto& c : cases) {
         CAPTURE(c.text);
