@@ -12,7 +12,8 @@ endif()
 set(PB_BUILTIN_SCENES
   friction restitution report-original passive-forces particle-count fluid
   haff gas pile bounce
-  silo hopper incline vibrated-bed conveyor couette sediment)
+  silo hopper incline vibrated-bed conveyor couette sediment
+  eos brazil-nut bidisperse)
 set(PB_SCENE_DIR ${CMAKE_SOURCE_DIR}/assets/scenes)
 set(PB_SCENE_FILES "")
 foreach(name IN LISTS PB_BUILTIN_SCENES)

@@ -100,13 +100,14 @@ void add_groups(const Scene& scene, State& s) {
             throw SceneError(msg.str());
         };
         if (pp.layout == Layout::Grid) {
-            // the grid of the region as if it were a walled box, shifted into place;
-            // sites that overlap particles already there are skipped
+            // the grid of the region tiled as a periodic box would be (centres at
+            // least r from its edges), shifted into place; sites that overlap
+            // particles already there are skipped
             const double r_big = *std::max_element(radii.begin(), radii.end());
             BoxParams sub;
             sub.width = region.hi.x() - region.lo.x();
             sub.height = region.hi.y() - region.lo.y();
-            sub.set_boundary(Boundary::Walls);
+            sub.set_boundary(Boundary::Periodic);
             const long capacity = grid_capacity(sub, r_big);
             std::vector<Vec2> sites = grid_positions(sub, std::min<long>(capacity, pp.count), r_big);
             bool all_free = true;

@@ -30,10 +30,21 @@ Rgb interpolate(const std::uint32_t (&stops)[N], double t) {
             channel(a, 0) + f * (channel(b, 0) - channel(a, 0))};
 }
 
+// Okabe & Ito's colour-blind safe palette, most distinct first, then grey.
+constexpr std::uint32_t kGroups[kGroupColors] = {0x56b4e9, 0xe69f00, 0x009e73, 0xf0e442,
+                                                 0xcc79a7, 0xd55e00, 0x0072b2, 0xbbbbbb};
+
 }  // namespace
 
 Rgb colormap(Colormap map, double t) {
     switch (map) {
+        case Colormap::Groups: {
+            // constant blocks, no blending between neighbours
+            t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
+            const int k = std::min(kGroupColors - 1, static_cast<int>(t * kGroupColors));
+            const std::uint32_t c = kGroups[k];
+            return {((c >> 16) & 0xff) / 255.0f, ((c >> 8) & 0xff) / 255.0f, (c & 0xff) / 255.0f};
+        }
         case Colormap::BlueRed: return interpolate(kBlueRed, t);
         case Colormap::Viridis: break;
     }

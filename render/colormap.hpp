@@ -13,7 +13,11 @@ struct Rgb {
 enum class Colormap {
     Viridis,   // perceptually uniform sequential (matplotlib's default): speed
     BlueRed,   // diverging blue - white - red (ColorBrewer RdBu): signed spin
+    Groups,    // categorical (Okabe-Ito, colour-blind safe): population k at t = (k + 1/2) / kGroupColors
 };
+
+// Distinct colours of the group palette; population k takes colour k mod this.
+constexpr int kGroupColors = 8;
 
 // The colour at t in [0, 1] (clamped): piecewise linear between control points.
 Rgb colormap(Colormap map, double t);

@@ -246,6 +246,22 @@ void draw_overlay(ImDrawList* dl, const BoxView& view, const OverlayInfo& info, 
 void draw_color_bar(ImDrawList* dl, const BoxView& view, const ColorRange& range) {
     if (!view.has_color_bar) return;
     const float px = view.font_px;
+    if (range.map == Colormap::Groups) {
+        // a legend: one swatch and name per population, from the top of the strip
+        const ImU32 ink = IM_COL32(225, 225, 225, 255);
+        const float x0 = static_cast<float>(view.bar_x0), w = static_cast<float>(view.bar_x1 - view.bar_x0);
+        const float line_h = std::round(px * 1.5f);
+        float y = static_cast<float>(view.top);
+        add_text(dl, px, ImVec2(x0, y), ink, range.label);
+        for (std::size_t k = 0; k < range.categories.size(); ++k) {
+            if (range.categories[k].empty()) continue;  // a population left out of the legend
+            y += line_h;
+            const Rgb c = colormap(Colormap::Groups, (double(k % kGroupColors) + 0.5) / kGroupColors);
+            dl->AddRectFilled(ImVec2(x0, y + px * 0.15f), ImVec2(x0 + w, y + px * 0.15f + w), to_u32(c));
+            add_text(dl, px, ImVec2(x0 + w + px * 0.4f, y), ink, range.categories[k]);
+        }
+        return;
+    }
     const float x0 = static_cast<float>(view.bar_x0), x1 = static_cast<float>(view.bar_x1);
     const float y0 = static_cast<float>(view.bar_y0), y1 = static_cast<float>(view.bar_y1);
     // the map in thin bands, top = hi

@@ -103,7 +103,7 @@ ColorRange resolve_color_range(const pb::State& state, const DrawOptions& option
                 top = 0.0;
                 for (const auto& v : state.velocity) top = std::max(top, v.norm());
             }
-            range = {0.0, top > 0.0 ? top : 1.0, Colormap::Viridis, "speed", "m/s"};
+            range = {0.0, top > 0.0 ? top : 1.0, Colormap::Viridis, "speed", "m/s", {}};
             if (options.range_hi > options.range_lo) range.lo = options.range_lo, range.hi = options.range_hi;
             break;
         }
@@ -114,8 +114,15 @@ ColorRange resolve_color_range(const pb::State& state, const DrawOptions& option
                 for (double w : state.omega) top = std::max(top, std::abs(w));
             }
             if (!(top > 0.0)) top = 1.0;
-            range = {-top, top, Colormap::BlueRed, "spin", "rad/s"};
+            range = {-top, top, Colormap::BlueRed, "spin", "rad/s", {}};
             if (options.range_hi > options.range_lo) range.lo = options.range_lo, range.hi = options.range_hi;
+            break;
+        }
+        case ColorMode::Group: {
+            // value k mod kGroupColors lands at the middle of its block
+            range = {0.0, double(kGroupColors), Colormap::Groups, "group", "", {}};
+            range.categories = options.group_names;
+            if (range.categories.empty()) range.categories = {"particles"};
             break;
         }
     }
@@ -200,9 +207,9 @@ void ParticleRenderer::init(const GlFunctions& gl) {
     gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     gl.BindVertexArray(0);
 
-    gl.GenTextures(2, colormap_tex_);
-    const Colormap maps[] = {Colormap::Viridis, Colormap::BlueRed};
-    for (int i = 0; i < 2; ++i) {
+    gl.GenTextures(3, colormap_tex_);
+    const Colormap maps[] = {Colormap::Viridis, Colormap::BlueRed, Colormap::Groups};
+    for (int i = 0; i < 3; ++i) {
         const auto table = colormap_table(maps[i]);
         gl.BindTexture(GL_TEXTURE_2D, colormap_tex_[i]);
         gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -228,10 +235,10 @@ void ParticleRenderer::shutdown() {
     gl.DeleteBuffers(3, buffers);
     const GLuint arrays[] = {disk_vao_, rect_vao_};
     gl.DeleteVertexArrays(2, arrays);
-    gl.DeleteTextures(2, colormap_tex_);
+    gl.DeleteTextures(3, colormap_tex_);
     disk_program_ = rect_program_ = 0;
     disk_vao_ = quad_vbo_ = instance_vbo_ = rect_vao_ = rect_vbo_ = 0;
-    colormap_tex_[0] = colormap_tex_[1] = 0;
+    colormap_tex_[0] = colormap_tex_[1] = colormap_tex_[2] = 0;
     gl_ = nullptr;
 }
 
@@ -298,6 +305,8 @@ BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams
         double value = 0.0;
         if (options.color_mode == ColorMode::Speed) value = state.velocity[i].norm();
         if (options.color_mode == ColorMode::Spin) value = state.omega[i];
+        if (options.color_mode == ColorMode::Group)
+            value = (i < state.group.size() ? state.group[i] % kGroupColors : 0) + 0.5;
         auto push = [&](double px, double py) {
             const float inst[] = {static_cast<float>(px), static_cast<float>(py),
                                   static_cast<float>(r), static_cast<float>(a),
@@ -333,7 +342,7 @@ BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams
         gl.Uniform1f(u_disk_spot_, options.show_spot ? kSpotSize : 0.0f);
         gl.Uniform1i(u_disk_map_, 0);
         gl.ActiveTexture(GL_TEXTURE0);
-        gl.BindTexture(GL_TEXTURE_2D, colormap_tex_[range.map == Colormap::BlueRed ? 1 : 0]);
+        gl.BindTexture(GL_TEXTURE_2D, colormap_tex_[range.map == Colormap::BlueRed ? 1 : range.map == Colormap::Groups ? 2 : 0]);
         gl.BindVertexArray(disk_vao_);
         gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
         // orphan last frame's storage, then fill

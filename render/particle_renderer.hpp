@@ -21,6 +21,7 @@ enum class ColorMode {
     Flat,   // every particle DrawOptions::flat_color
     Speed,  // |v| through viridis, [0, speed_max]
     Spin,   // omega through blue-white-red, [-omega_max, omega_max]
+    Group,  // the particle's population (State::group) in the group palette, a legend of group_names
 };
 
 struct DrawOptions {
@@ -30,6 +31,7 @@ struct DrawOptions {
     double omega_max = 0.0;   // rad/s, half-width of the spin scale; 0: the state's largest |omega|
     // A fixed scale (both finite, lo < hi): overrides speed_max / omega_max.
     double range_lo = NAN, range_hi = NAN;
+    std::vector<std::string> group_names;  // Group: the legend's names, by population ("": left out)
     bool show_spot = true;    // the light spot at half radius in the angle direction
     bool color_bar = true;    // reserve room for (and, with an overlay pass, draw) a colour bar
     Rgb background{0.12f, 0.13f, 0.16f};  // box interior
@@ -45,8 +47,9 @@ struct DrawOptions {
 struct ColorRange {
     double lo = 0.0, hi = 1.0;
     Colormap map = Colormap::Viridis;
-    std::string label;  // "speed" | "spin"
-    std::string unit;   // "m/s" | "rad/s"
+    std::string label;  // "speed" | "spin" | "group"
+    std::string unit;   // "m/s" | "rad/s" | ""
+    std::vector<std::string> categories;  // Group: a legend of these names instead of a bar
 };
 // The range of DrawOptions' colour mode for this state (Flat: an unused 0..1).
 ColorRange resolve_color_range(const pb::State& state, const DrawOptions& options);
@@ -119,7 +122,7 @@ private:
     GLuint disk_program_ = 0, rect_program_ = 0;
     GLuint disk_vao_ = 0, quad_vbo_ = 0, instance_vbo_ = 0;
     GLuint rect_vao_ = 0, rect_vbo_ = 0;
-    GLuint colormap_tex_[2] = {0, 0};  // Viridis, BlueRed
+    GLuint colormap_tex_[3] = {0, 0, 0};  // Viridis, BlueRed, Groups
     GLint u_disk_viewport_ = -1, u_disk_origin_ = -1, u_disk_scale_ = -1,
           u_disk_value_ = -1, u_disk_use_map_ = -1, u_disk_flat_ = -1,
           u_disk_spot_ = -1, u_disk_map_ = -1;

@@ -68,11 +68,12 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
         for (int i = 0; i < 5; ++i)
             if (o == names[i]) overlay_place_ = i;
         if (overlay_place_ < 0) throw SceneError("--overlay " + o + ": accepted auto, side, top, bottom or off");
-        const char* modes[] = {"flat", "speed", "spin"};
+        // in render::ColorMode's order
+        const char* modes[] = {"flat", "speed", "spin", "group"};
         color_mode_ = -1;
-        for (int i = 0; i < 3; ++i)
+        for (int i = 0; i < 4; ++i)
             if (opt_.color == modes[i]) color_mode_ = i;
-        if (color_mode_ < 0) throw SceneError("--color " + opt_.color + ": accepted flat, speed or spin");
+        if (color_mode_ < 0) throw SceneError("--color " + opt_.color + ": accepted flat, speed, spin or group");
         if (opt_.color_range != "auto") {
             static const std::regex re(R"(^\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*:\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*$)");
             std::smatch m;
@@ -210,7 +211,15 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     const State& state = sim.state();
     render::DrawOptions draw;
     draw.color_mode = static_cast<render::ColorMode>(color_mode_);
-    if (draw.color_mode != render::ColorMode::Flat) {
+    if (draw.color_mode == render::ColorMode::Group) {
+        // the legend leaves out an empty [particles] population (a scene of groups only)
+        std::vector<char> present(scene_.population_count(), 0);
+        for (std::int32_t g : state.group)
+            if (g >= 0 && g < scene_.population_count()) present[g] = 1;
+        for (int g = 0; g < scene_.population_count(); ++g)
+            draw.group_names.push_back(g == 0 && !present[0] ? std::string() : scene_.population_name(g));
+    }
+    if (draw.color_mode != render::ColorMode::Flat && draw.color_mode != render::ColorMode::Group) {
         if (std::isfinite(range_lo_)) {
             draw.range_lo = range_lo_;
             draw.range_hi = range_hi_;

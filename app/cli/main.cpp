@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--fps", ex.fps, "video frames per second (default 30)");
     run_cmd->add_option("--speed", ex.speed, "video playback speed: simulated seconds per video second (default 1: real time)");
     run_cmd->add_option("--overlay", ex.overlay, "frame info panel: auto (beside the box if room, else above) | side | top | bottom | off");
-    run_cmd->add_option("--color", ex.color, "particle colour on frames and video: speed (default) | spin | flat");
+    run_cmd->add_option("--color", ex.color, "particle colour on frames and video: speed (default) | spin | flat | group (a scene's [[group]] populations, with a legend)");
     run_cmd->add_option("--color-range", ex.color_range, "colour scale: auto (follows the run) | MIN:MAX (m/s or rad/s)");
     run_cmd->add_option("--plot-log", ex.plot_log, "log axes in ubar.png, energy.png: auto (log-log for Haff-type cooling) | none | x | y | xy");
     run_cmd->add_flag("--vtk", ex.vtk, "write vtk/particles_00000.vtp ... and vtk/particles.pvd (ParaView)");

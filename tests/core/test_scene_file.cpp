@@ -381,7 +381,7 @@ TEST_CASE("every built-in scene parses, validates and is named after its file") 
                                                "particle-count", "fluid",       "haff",            "gas",
                                                "pile",           "bounce",      "silo",            "hopper",
                                                "incline",        "vibrated-bed", "conveyor",       "couette",
-                                               "sediment"};
+                                               "sediment",       "eos",         "brazil-nut",      "bidisperse"};
     REQUIRE(builtin_scenes().size() == expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) {
         const BuiltinScene& b = builtin_scenes()[i];
