@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace pb {
 
@@ -17,6 +18,19 @@ struct Impulse {
     bool applied = false;
     double normal = 0.0;      // J_n, N s (negative for an approaching pair)
     double tangential = 0.0;  // J_t, N s along t0
+};
+
+// The impulses a measurement sums over an interval (physics.md 11.2): the
+// pair virial sum |r_ij| |J_n| (N s m) and the normal impulse on each wall
+// element (N s, indexed like BoundaryModel::walls()). Filled only while a
+// [measure] asks for pressure.
+struct ImpulseTally {
+    double virial = 0.0;
+    std::vector<double> wall;
+    void clear() {
+        virial = 0.0;
+        std::fill(wall.begin(), wall.end(), 0.0);
+    }
 };
 
 // Unit tangent t0 = z x n (n turned by +90 degrees).

@@ -482,9 +482,12 @@ void EventDrivenStepper::process_pair(State& s, std::size_t i, std::size_t j) {
             applied = true;
         }
     } else {
-        applied = collide_pair(s.velocity[i], s.omega[i], s.velocity[j], s.omega[j], n, s.radius[i], s.radius[j],
-                               s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j], e, f, 0.0)
-                      .applied;
+        const Impulse impulse = collide_pair(s.velocity[i], s.omega[i], s.velocity[j], s.omega[j], n, s.radius[i],
+                                             s.radius[j], s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i],
+                                             s.inv_inertia[j], e, f, 0.0);
+        applied = impulse.applied;
+        // exactly at contact: r_ij . J_j = dist |J_n|
+        if (tally_) tally_->virial += dist * -impulse.normal;
     }
     if (applied) {
         ++st_.stats.collisions;
@@ -521,7 +524,11 @@ void EventDrivenStepper::process_wall(State& s, std::size_t i, std::size_t wall)
     if (vn > 0.0) {
         const double e = settle ? 0.0 : element.restitution;
         if (boundary_.report_walls()) collide_wall_report(v, s.omega[i], n, e);
-        else collide_wall(v, s.omega[i], n, r, s.inv_mass[i], s.inv_inertia[i], e, element.friction, 0.0);
+        else {
+            const Impulse impulse =
+                collide_wall(v, s.omega[i], n, r, s.inv_mass[i], s.inv_inertia[i], e, element.friction, 0.0);
+            if (tally_) tally_->wall[wall] += -impulse.normal;
+        }
         ++st_.stats.wall_hits;
         st_.last_collision[i] = st_.now;
         if (log_)

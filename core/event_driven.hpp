@@ -82,6 +82,7 @@
 #pragma once
 
 #include "boundary.hpp"
+#include "collision.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
@@ -168,6 +169,8 @@ public:
     const EventDrivenStats& stats() const { return st_.stats; }
     std::int64_t collisions() const { return st_.stats.collisions; }
     std::int64_t wall_hits() const { return st_.stats.wall_hits; }
+    // [measure] pressure: every impact's impulse is added here while set (nullptr: off).
+    void set_impulse_tally(ImpulseTally* tally) { tally_ = tally; }
     // Every impact is appended here while set (nullptr: off).
     void set_event_log(std::vector<EventRecord>* log) { log_ = log; }
     // Wall elements (bit k: BoundaryModel::walls()[k]; for a walled box 0 left,
@@ -231,6 +234,7 @@ private:
 
     EventDrivenState st_;
     std::vector<EventRecord>* log_ = nullptr;
+    ImpulseTally* tally_ = nullptr;
 };
 
 }  // namespace pb

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace pb {
 
@@ -39,7 +40,15 @@ struct Sample {
     std::int64_t n = 0;         // particles in the box now
     std::int64_t outflow = 0;   // particles discharged so far (recirculated ones included)
     std::int64_t inflow = 0;    // particles inserted so far (re-inserted ones included)
+    // [measure] (physics.md 11.2), over the output interval that ends here
+    double pressure = 0.0;             // N/m: kinetic term plus the pair virial
+    std::vector<double> wall_pressure; // N/m: left, right, floor, ceiling, then each [[wall]]
+    double kT = 0.0;                   // J, fluctuation kinetic energy per particle
 };
+
+// Granular temperature (physics.md 11.2): kT = (1/N) sum 1/2 m |v - u|^2,
+// u the centre-of-mass velocity; 0 for an empty state.
+double granular_temperature(const State& s);
 
 // Watches Ubar step by step and records the first crossing of the threshold.
 class TauTracker {

@@ -6,6 +6,41 @@
 
 namespace pb {
 
+namespace {
+
+// [measure] (physics.md 11.2) over the output interval that ends now: the
+// virial pressure P = (1/(2A)) [sum m |v - u|^2 + (1/dt) sum |r_ij| |J_n|]
+// (the kinetic term at the end of the interval; the impulses over it), and
+// the pressure on each box side and obstacle, sum |J_n| / (L dt).
+void measure(const Simulation& sim, Sample& out) {
+    const Scene& scene = sim.scene();
+    const State& s = sim.state();
+    const Counters& c = sim.counters();
+    const double kT = granular_temperature(s);
+    if (scene.measure.temperature) out.kT = kT;
+    if (!scene.measure.pressure) return;
+    const double area = scene.box.width * scene.box.height;
+    const double span = s.time - c.interval_start;
+    // (the first row, at the start: the kinetic term alone)
+    const double per_time = span > 0.0 ? 1.0 / span : 0.0;
+    out.pressure = (2.0 * double(s.size()) * kT + c.interval_impulses.virial * per_time) / (2.0 * area);
+    out.wall_pressure.assign(BoxParams::kSides + scene.walls.size(), 0.0);
+    std::vector<double> length(out.wall_pressure.size(), 0.0);
+    for (int side = 0; side < BoxParams::kSides; ++side) length[side] = side < 2 ? scene.box.height : scene.box.width;
+    const auto& elements = sim.boundary().walls();
+    for (std::size_t k = 0; k < elements.size() && k < c.interval_impulses.wall.size(); ++k) {
+        const WallElement& w = elements[k];
+        const bool side = w.kind == WallElement::Kind::BoxSide;
+        const std::size_t slot = side ? static_cast<std::size_t>(w.side) : BoxParams::kSides + std::size_t(w.obstacle);
+        out.wall_pressure[slot] += c.interval_impulses.wall[k] * per_time;
+        if (!side) length[slot] += (w.b - w.a).norm();
+    }
+    for (std::size_t k = 0; k < out.wall_pressure.size(); ++k)
+        out.wall_pressure[k] = length[k] > 0.0 ? out.wall_pressure[k] / length[k] : 0.0;
+}
+
+}  // namespace
+
 Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     const State& s = sim.state();
     Sample out;
@@ -21,6 +56,7 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
     out.n = static_cast<std::int64_t>(s.size());
     out.outflow = sim.open_boundaries().state().discharged;
     out.inflow = sim.open_boundaries().state().inserted;
+    if (sim.scene().measure.any()) measure(sim, out);
     return out;
 }
 

@@ -278,6 +278,14 @@ struct IntegratorParams {
     int substeps = 1;     // steps of dt/substeps per step
 };
 
+// [measure] (physics.md 11.2): what a run measures beyond the defaults. Off,
+// nothing is accumulated and no column is written.
+struct MeasureParams {
+    bool pressure = false;     // pressure (virial, N/m) and the pressure on each box side and obstacle
+    bool temperature = false;  // kT (J): the fluctuation kinetic energy per particle
+    bool any() const { return pressure || temperature; }
+};
+
 struct RunParams {
     double t_max = 300.0;          // s of simulated time
     double stop_at_ubar = 0.2;     // stop once Ubar reaches this (0: never stop early)
@@ -303,6 +311,7 @@ struct Scene {
     ForceParams forces;
     IntegratorParams integrator;
     RunParams run;
+    MeasureParams measure;
 
     // Moment of inertia factor kappa in I = kappa m r^2.
     double inertia_factor() const { return particles.shape == Shape::Disk ? 0.5 : 0.4; }

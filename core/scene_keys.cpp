@@ -410,6 +410,16 @@ const std::vector<KeySpec>& key_table() {
         integer_key<int>("integrator.substeps", PB_MEMBER(integrator.substeps), between("substeps", 1, INT_MAX),
                          "steps of dt/substeps per step"),
 
+        // ---- [measure] (physics.md 11.2) ----
+        bool_key("measure.pressure", PB_MEMBER(measure.pressure),
+                 "timeseries: pressure (N/m, the kinetic term plus the virial of the pair impulses over each output "
+                 "interval, physics.md 11.2) and p_left, p_right, p_floor, p_ceiling, p_wall1, ... (the normal "
+                 "impulse on each box side and [[wall]] over its length and the interval); summary.json "
+                 "pressure_mean over the second half"),
+        bool_key("measure.temperature", PB_MEMBER(measure.temperature),
+                 "timeseries: kT (J), the kinetic energy of the velocity fluctuations per particle, (1/N) sum 1/2 "
+                 "m |v - u|^2 with u the centre-of-mass velocity; summary.json kT_mean over the second half"),
+
         real_key("run.t_max", PB_MEMBER(run.t_max), "s", above("t_max", 0), "simulated time at which a run stops"),
         real_key("run.stop_at_ubar", PB_MEMBER(run.stop_at_ubar), "", between("stop_at_ubar", 0, 1, true),
                  "stop once Ubar = U_avg/U_initial reaches this (0 = never stop early)"),

@@ -51,6 +51,10 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
     rebuild();
     counters_ = counters;
     counters_.wall_work.resize(boundary_.wall_count(), 0.0);
+    // a checkpoint is taken where an output interval begins
+    counters_.interval_impulses.wall.assign(boundary_.wall_count(), 0.0);
+    counters_.interval_impulses.virial = 0.0;
+    counters_.interval_start = state_.time;
     previous_pairs_ = std::move(report_contacts);
     if (open_boundaries) open_.restore(*open_boundaries, inlet_rng);
     else if (open_.active() || !inlet_rng.empty())
@@ -79,6 +83,8 @@ void Simulation::rebuild() {
     for (const WallElement& w : boundary_.walls()) wall_friction |= w.friction > 0.0;
     state_.group.resize(state_.size(), 0);  // a state assembled in code may have none
     build_materials();
+    measure_impulses_ = scene_.measure.pressure;
+    counters_.interval_impulses.wall.resize(boundary_.wall_count(), 0.0);
     bool pair_friction = c.friction > 0.0;
     for (const Material& m : pair_materials_) pair_friction |= m.friction > 0.0;
     for (const Material& m : wall_materials_) wall_friction |= m.friction > 0.0;
@@ -89,8 +95,10 @@ void Simulation::rebuild() {
     if (rotation_active_ || scene_.integrator.method == Integrator::EventDriven) advance_angles();
     min_radius_ = state_.size() ? *std::min_element(state_.radius.begin(), state_.radius.end()) : 0.0;
     event_driven_.reset();
-    if (scene_.integrator.method == Integrator::EventDriven)
+    if (scene_.integrator.method == Integrator::EventDriven) {
         event_driven_ = std::make_unique<EventDrivenStepper>(scene_, state_);
+        if (measure_impulses_) event_driven_->set_impulse_tally(&counters_.interval_impulses);
+    }
 }
 
 void Simulation::build_materials() {
@@ -328,8 +336,11 @@ void Simulation::resolve_velocities() {
     const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
     bool changed = true;
     for (int pass = 0; pass < std::max(1, c.iterations) && changed; ++pass)
-        changed = materials_ ? velocity_pass<true>(rest_velocity, velocity_tolerance, n_pairs, n_walls)
-                             : velocity_pass<false>(rest_velocity, velocity_tolerance, n_pairs, n_walls);
+        changed = measure_impulses_
+                      ? (materials_ ? velocity_pass<true, true>(rest_velocity, velocity_tolerance, n_pairs, n_walls)
+                                    : velocity_pass<false, true>(rest_velocity, velocity_tolerance, n_pairs, n_walls))
+                      : (materials_ ? velocity_pass<true, false>(rest_velocity, velocity_tolerance, n_pairs, n_walls)
+                                    : velocity_pass<false, false>(rest_velocity, velocity_tolerance, n_pairs, n_walls));
     // (the support pass orders contacts along gravity: none without it)
     if (rest_velocity > 0.0 && changed && scene_.forces.gravity != Vec2::Zero()) propagate_support();
 
@@ -337,7 +348,7 @@ void Simulation::resolve_velocities() {
     for (char impact : wall_impact_) counters_.wall_hits += impact;
 }
 
-template <bool kMaterials>
+template <bool kMaterials, bool kMeasure>
 bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs,
                                std::size_t n_walls) {
     auto& s = state_;
@@ -357,6 +368,8 @@ bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, 
         const double d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal,
                                        s.radius[i], s.radius[j], s.inv_mass[i], s.inv_mass[j],
                                        s.inv_inertia[i], s.inv_inertia[j], e, f, rest_velocity, collision);
+        // r_ij . J_j = |r_ij| push: the centres are r_i + r_j - overlap apart along n
+        if constexpr (kMeasure) counters_.interval_impulses.virial += (s.radius[i] + s.radius[j] - p.overlap) * collision.push;
         pair_impact_[k] |= collision.impact;
         changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
     }
@@ -375,6 +388,7 @@ bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, 
                                        e, f, rest_velocity, collision,
                                        element.point_velocity);
         if (element.moving) add_wall_work(w.wall, w.normal, collision, element.point_velocity);
+        if constexpr (kMeasure) counters_.interval_impulses.wall[w.wall] += collision.push;
         wall_impact_[k] |= collision.impact;
         changed |= d * s.inv_mass[w.i] > velocity_tolerance;
     }
@@ -400,6 +414,7 @@ void Simulation::propagate_support() {
         solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal, s.radius[w.i], 0.0,
                       s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc, element.point_velocity);
         if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
+        if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
     }
     support_order_.resize(pairs_.size());
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -423,6 +438,9 @@ void Simulation::propagate_support() {
         ContactAccumulator acc;
         solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i], s.radius[j],
                       inv_m_i, inv_m_j, s.inv_inertia[i], s.inv_inertia[j], 0.0, 0.0, 0.0, acc);
+        // (with the lower one held, the impulse on the pair is not equal and
+        // opposite: its virial counts the push on the upper particle)
+        if (measure_impulses_) counters_.interval_impulses.virial += (s.radius[i] + s.radius[j] - p.overlap) * acc.push;
     }
 }
 

@@ -43,6 +43,10 @@ struct Counters {
     // BoundaryModel::walls(); zero for walls at rest. (Not in checkpoints of
     // format 2: a resumed run counts from zero.)
     std::vector<double> wall_work;
+    // [measure] pressure: the impulses since reset_interval() (an output
+    // interval), and the time that interval began (physics.md 11.2)
+    ImpulseTally interval_impulses;
+    double interval_start = 0.0;
     double total_wall_work() const {
         double sum = 0.0;
         for (double w : wall_work) sum += w;
@@ -108,7 +112,11 @@ public:
                  const std::optional<EventDrivenState>& event_driven = std::nullopt,
                  std::vector<std::uint64_t> inlet_rng = {},
                  const std::optional<OpenBoundaryState>& open_boundaries = std::nullopt);
-    void reset_interval() { counters_.interval_max_overlap = 0.0; }
+    void reset_interval() {
+        counters_.interval_max_overlap = 0.0;
+        counters_.interval_impulses.clear();
+        counters_.interval_start = state_.time;
+    }
     const ForceModel& forces() const { return forces_; }
     const std::vector<PairContact>& pair_contacts() const { return pairs_; }
     const std::vector<WallContact>& wall_contacts() const { return walls_; }
@@ -137,7 +145,7 @@ private:
     // One Gauss-Seidel pass over the contacts; with kMaterials each contact
     // takes e and f from the tables of the particles' groups (scenes with
     // [[group]]), else collision.* and the wall's. True if any impulse changed.
-    template <bool kMaterials>
+    template <bool kMaterials, bool kMeasure>
     bool velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs, std::size_t n_walls);
     void build_materials();
     void propagate_support();
@@ -183,6 +191,7 @@ private:
     // scenes with [[group]]: e and f per pair of populations (G x G) and per
     // population and wall element (G x walls), physics.md 11.1
     bool materials_ = false;
+    bool measure_impulses_ = false;  // [measure] pressure: tally the impulses (counters_.interval_impulses)
     int populations_ = 1;
     std::vector<Material> pair_materials_, wall_materials_;
     double min_radius_ = 0.0;

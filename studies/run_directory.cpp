@@ -23,6 +23,9 @@ TimeseriesColumns timeseries_columns(const Scene& scene) {
     TimeseriesColumns c;
     c.wall_work = has_moving_walls(scene);
     c.flow = OpenBoundaries::in_scene(scene);
+    c.pressure = scene.measure.pressure;
+    c.obstacles = static_cast<int>(scene.walls.size());
+    c.temperature = scene.measure.temperature;
     return c;
 }
 
@@ -33,6 +36,11 @@ std::string timeseries_header(const TimeseriesColumns& c) {
     header.pop_back();  // the newline
     if (c.wall_work) header += ",wall_work";
     if (c.flow) header += ",n,outflow,inflow";
+    if (c.pressure) {
+        header += ",pressure,p_left,p_right,p_floor,p_ceiling";
+        for (int k = 0; k < c.obstacles; ++k) header += ",p_wall" + std::to_string(k + 1);
+    }
+    if (c.temperature) header += ",kT";
     return header + "\n";
 }
 
@@ -44,6 +52,12 @@ std::string timeseries_row(const Sample& s, const TimeseriesColumns& c) {
     if (c.flow)
         extra += format(",%lld,%lld,%lld", static_cast<long long>(s.n), static_cast<long long>(s.outflow),
                         static_cast<long long>(s.inflow));
+    if (c.pressure) {
+        extra += format(",%.9g", s.pressure);
+        for (std::size_t k = 0; k < std::size_t(4 + c.obstacles); ++k)
+            extra += format(",%.9g", k < s.wall_pressure.size() ? s.wall_pressure[k] : 0.0);
+    }
+    if (c.temperature) extra += format(",%.9g", s.kT);
     return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g%s\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
                   static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
@@ -131,8 +145,10 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     };
 
     RunHooks hooks;
+    std::vector<std::pair<double, std::pair<double, double>>> measured;  // t, (pressure, kT): the summary's means
     hooks.on_sample = [&](const Sample& s) {
         timeseries.write(timeseries_row(s, columns));
+        if (columns.pressure || columns.temperature) measured.push_back({s.t, {s.pressure, s.kT}});
         if (options.on_sample) options.on_sample(sim, s);
     };
     const Cancellation* cancel = options.cancel;
@@ -203,6 +219,22 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
             .add("queued", static_cast<long long>(sim.open_boundaries().queued()))
             .add("discharge_rate", rate)
             .add("discharge_mass_rate", mass_rate);
+    }
+    if (columns.pressure || columns.temperature) {
+        // [measure]: means over the rows of the second half of the run (of this
+        // invocation's rows, after a resume); the first row is the start
+        double p_sum = 0.0, kT_sum = 0.0;
+        long count = 0;
+        const double t_half = 0.5 * result.t_end;
+        for (std::size_t k = 1; k < measured.size(); ++k)
+            if (measured[k].first > t_half) {
+                p_sum += measured[k].second.first;
+                kT_sum += measured[k].second.second;
+                ++count;
+            }
+        const std::optional<double> none;
+        if (columns.pressure) summary.add("pressure_mean", count > 0 ? std::optional<double>(p_sum / count) : none);
+        if (columns.temperature) summary.add("kT_mean", count > 0 ? std::optional<double>(kT_sum / count) : none);
     }
     summary.raw("parameters", scene_to_json(scene));
     write_file_atomic((out / "summary.json").string(), summary.str() + "\n");

@@ -28,6 +28,10 @@ extern const char* const kTimeseriesHeader;
 struct TimeseriesColumns {
     bool wall_work = false;  // moving walls: wall_work (J, physics.md 10.2)
     bool flow = false;       // open sides, outlets, inlets: n, outflow, inflow (physics.md 10.4)
+    // [measure] (physics.md 11.2)
+    bool pressure = false;   // pressure, p_left, p_right, p_floor, p_ceiling, p_wall1, ... (N/m)
+    int obstacles = 0;       // how many p_wallK columns
+    bool temperature = false;  // kT (J)
 };
 TimeseriesColumns timeseries_columns(const Scene& scene);
 std::string timeseries_header(const TimeseriesColumns& columns = {});
