@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "output_files.hpp"
 
+#include "core/run_loop.hpp"
 #include "core/scene_file.hpp"
 #include "core/simulation.hpp"
 
@@ -33,6 +34,7 @@ struct BenchCase {
     std::string label;
     Scene scene;
     int warmup_steps = 0;
+    bool samples = false;  // take a timeseries sample every output interval, as a run does
 };
 
 // Gas at area fraction 0.1: the gas scene, the box sized for N.
@@ -63,6 +65,16 @@ BenchCase pile_case(long n) {
     return c;
 }
 
+// The gas with [measure] on or off, sampled every output interval as a run
+// is: the cost of measuring is the difference of the pair.
+BenchCase measure_case(long n, bool on) {
+    BenchCase c = gas_case(n);
+    c.label = format("gas-%s N=%ld", on ? "measure" : "sampled", n);
+    c.scene.measure.pressure = c.scene.measure.temperature = on;
+    c.samples = true;
+    return c;
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t m = v.size() / 2;
@@ -76,6 +88,8 @@ int bench_command(const BenchOptions& options) {
     std::vector<BenchCase> cases;
     for (long n : options.sizes) cases.push_back(gas_case(n));
     if (options.pile_size > 0) cases.push_back(pile_case(options.pile_size));
+    if (options.measure_size > 0)
+        for (bool on : {false, true}) cases.push_back(measure_case(options.measure_size, on));
 
     const std::string machine = machine_description();
     std::printf("# particlebox bench on %s\n# median of %d repeats of ~%.2g s each\n", machine.c_str(),
@@ -90,6 +104,10 @@ int bench_command(const BenchOptions& options) {
             sim.set_threads(threads);
             for (int k = 0; k < c.warmup_steps; ++k) sim.step();
             const double n = double(sim.state().size());
+            const long sample_every = std::max(1L, std::lround(c.scene.run.output_interval / c.scene.integrator.dt));
+            TauTracker tracker(c.scene.run.tau_threshold);
+            tracker.start(sim.state().time, mean_speed(sim.state()));
+            sim.reset_interval();
             std::vector<double> rates;
             for (int rep = 0; rep < options.repeats; ++rep) {
                 long steps = 0;
@@ -98,6 +116,11 @@ int bench_command(const BenchOptions& options) {
                 while (elapsed < options.seconds) {
                     sim.step();
                     ++steps;
+                    if (c.samples && sim.state().steps % sample_every == 0) {
+                        volatile double sink = take_sample(sim, tracker).pressure;
+                        (void)sink;
+                        sim.reset_interval();
+                    }
                     if (steps % 8 == 0 || n > 50000)
                         elapsed = std::chrono::duration<double>(Clock::now() - start).count();
                 }

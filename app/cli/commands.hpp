@@ -27,6 +27,7 @@ int scenes_command();
 struct BenchOptions {
     std::vector<long> sizes = {35, 1000, 10000, 100000, 1000000};
     long pile_size = 10000;
+    long measure_size = 0;  // the gas of this N sampled with [measure] pressure and temperature off and on (0: skip)
     std::vector<int> threads = {1, 2};  // each case with each thread count
     int repeats = 5;
     double seconds = 0.4;   // wall time aimed at per repeat

@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
     auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the benchmark scenes");
     bench_cmd->add_option("--sizes", bench.sizes, "gas sizes N (area fraction 0.1)")->delimiter(',');
     bench_cmd->add_option("--pile", bench.pile_size, "particles in the settling pile (0: skip)");
+    bench_cmd->add_option("--measure", bench.measure_size,
+                          "the gas of N particles sampled every output interval with [measure] pressure and "
+                          "temperature off, then on (0: skip)");
     bench_cmd->add_option("--repeats", bench.repeats, "repeats per case (the median is reported)")
         ->check(CLI::Range(1, 1000));
     bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")->check(CLI::Range(0.01, 600.0));
