@@ -51,6 +51,35 @@ double granular_temperature(const State& s) {
     return sum / double(s.size());
 }
 
+std::vector<GroupStatistics> group_statistics(const State& s, int populations) {
+    std::vector<GroupStatistics> out(static_cast<std::size_t>(std::max(populations, 1)));
+    std::vector<Vec2> momentum(out.size(), Vec2::Zero());
+    std::vector<double> mass(out.size(), 0.0);
+    auto group_of = [&](std::size_t i) {
+        const std::int32_t g = i < s.group.size() ? s.group[i] : 0;
+        return g >= 0 && std::size_t(g) < out.size() ? std::size_t(g) : std::size_t(0);
+    };
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        GroupStatistics& g = out[group_of(i)];
+        ++g.count;
+        g.mean_height += s.position[i].y();
+        g.mean_speed += s.velocity[i].norm();
+        momentum[group_of(i)] += s.mass[i] * s.velocity[i];
+        mass[group_of(i)] += s.mass[i];
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const std::size_t k = group_of(i);
+        out[k].kT += 0.5 * s.mass[i] * (s.velocity[i] - momentum[k] / mass[k]).squaredNorm();
+    }
+    for (auto& g : out)
+        if (g.count > 0) {
+            g.mean_height /= double(g.count);
+            g.mean_speed /= double(g.count);
+            g.kT /= double(g.count);
+        }
+    return out;
+}
+
 Vec2 total_momentum(const State& s) {
     Vec2 p = Vec2::Zero();
     for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.velocity[i];

@@ -50,6 +50,15 @@ struct Sample {
 // u the centre-of-mass velocity; 0 for an empty state.
 double granular_temperature(const State& s);
 
+// One population's statistics (physics.md 11.2): its count, mean height
+// (mean y, m), mean speed (m/s) and kT about its own centre-of-mass velocity.
+struct GroupStatistics {
+    std::int64_t count = 0;
+    double mean_height = 0.0, mean_speed = 0.0, kT = 0.0;
+};
+// For populations 0 .. populations - 1 (State::group; all 0 when it is empty).
+std::vector<GroupStatistics> group_statistics(const State& s, int populations);
+
 // Watches Ubar step by step and records the first crossing of the threshold.
 class TauTracker {
 public:

@@ -283,6 +283,7 @@ struct IntegratorParams {
 struct MeasureParams {
     bool pressure = false;     // pressure (virial, N/m) and the pressure on each box side and obstacle
     bool temperature = false;  // kT (J): the fluctuation kinetic energy per particle
+    bool groups = false;       // groups.csv: per population count, mean height, mean speed, kT
     bool any() const { return pressure || temperature; }
 };
 

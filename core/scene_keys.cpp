@@ -419,6 +419,10 @@ const std::vector<KeySpec>& key_table() {
         bool_key("measure.temperature", PB_MEMBER(measure.temperature),
                  "timeseries: kT (J), the kinetic energy of the velocity fluctuations per particle, (1/N) sum 1/2 "
                  "m |v - u|^2 with u the centre-of-mass velocity; summary.json kT_mean over the second half"),
+        bool_key("measure.groups", PB_MEMBER(measure.groups),
+                 "groups.csv at every timeseries row: t, group, count, mean height (m), mean speed (m/s) and kT (J, "
+                 "about the group's own mean velocity) of each population ([particles] and each [[group]]): the "
+                 "segregation of a mixture over time"),
 
         real_key("run.t_max", PB_MEMBER(run.t_max), "s", above("t_max", 0), "simulated time at which a run stops"),
         real_key("run.stop_at_ubar", PB_MEMBER(run.stop_at_ubar), "", between("stop_at_ubar", 0, 1, true),

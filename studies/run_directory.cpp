@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <numeric>
+#include <optional>
+#include <sstream>
 
 namespace pb::studies {
 
@@ -144,9 +147,38 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
                           checkpoint_to_text(s, progress, timeseries.flushed_size()));
     };
 
+    // [measure] groups: groups.csv, a row per population at every timeseries
+    // row (on a resume, the rows up to the checkpoint are kept)
+    std::optional<AtomicFile> groups_file;
+    if (scene.measure.groups) {
+        const fs::path path = out / "groups.csv";
+        std::string kept = "t,group,count,mean_height,mean_speed,kT\n";
+        if (checkpoint) {
+            const fs::path previous = fs::exists(path) ? path : fs::path(path.string() + ".tmp");
+            const auto text = read_text_file(previous.string());
+            std::istringstream lines(text ? *text : std::string());
+            std::string line;
+            std::getline(lines, line);  // the header
+            while (std::getline(lines, line))
+                if (!line.empty() && std::strtod(line.c_str(), nullptr) <= checkpoint->state.time) kept += line + "\n";
+        }
+        groups_file.emplace(path.string());
+        groups_file->write(kept);
+    }
+    auto write_groups = [&](const Sample& s) {
+        const auto stats = group_statistics(sim.state(), scene.population_count());
+        std::string rows;
+        for (int g = 0; g < scene.population_count(); ++g)
+            rows += format("%.9g,%s,%lld,%.9g,%.9g,%.9g\n", s.t, scene.population_name(g).c_str(),
+                           static_cast<long long>(stats[g].count), stats[g].mean_height, stats[g].mean_speed,
+                           stats[g].kT);
+        groups_file->write(rows);
+    };
+
     RunHooks hooks;
     std::vector<std::pair<double, std::pair<double, double>>> measured;  // t, (pressure, kT): the summary's means
     hooks.on_sample = [&](const Sample& s) {
+        if (groups_file) write_groups(s);
         timeseries.write(timeseries_row(s, columns));
         if (columns.pressure || columns.temperature) measured.push_back({s.t, {s.pressure, s.kT}});
         if (options.on_sample) options.on_sample(sim, s);
@@ -166,6 +198,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     // what was written stays; the state is written only if it is valid
     if (result.interrupted) save_checkpoint(sim, result.progress);
     timeseries.commit();
+    if (groups_file) groups_file->commit();
     if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state(), sim.scene().has_groups());
     if (complete) fs::remove(out / kCheckpointFile, ec);
 

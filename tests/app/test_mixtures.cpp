@@ -6,6 +6,10 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <vector>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -86,4 +90,70 @@ TEST_CASE("mixtures app: groups add a group column, [measure] its columns and me
     CHECK(pbtest::read_text(out / "plain" / "final_state.csv").rfind("id,x,y,vx,vy,angle,omega,radius,mass\n", 0) == 0);
     CHECK(pbtest::read_text(out / "plain" / "timeseries.csv").find("pressure") == std::string::npos);
     CHECK(pbtest::read_text(out / "plain" / "summary.json").find("pressure_mean") == std::string::npos);
+}
+
+TEST_CASE("mixtures app: groups.csv's last rows are the statistics of final_state.csv") {
+    // Independent of the run: count, mean height, mean speed and kT (about
+    // the group's own mean velocity) recomputed from the final state's rows;
+    // groups.csv writes 9 significant digits, so they agree to 1e-8.
+    const auto out = pbtest::scratch_dir("groups_out");
+    const pbtest::CommandResult r = pbtest::run_particlebox(
+        "run brazil-nut --tmax 0.2 --threads 1 --set measure.groups=true --out " + (out / "bn").string(), "groups");
+    REQUIRE(r.exit_code == 0);
+    struct Acc {
+        long n = 0;
+        double y = 0, speed = 0, m = 0, px = 0, py = 0;
+        std::vector<std::array<double, 3>> mv;  // m, vx, vy
+    };
+    std::map<int, Acc> acc;
+    std::istringstream rows(pbtest::read_text(out / "bn" / "final_state.csv"));
+    std::string line;
+    std::getline(rows, line);
+    while (std::getline(rows, line)) {
+        std::vector<double> f;
+        std::istringstream cells(line);
+        std::string cell;
+        while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+        REQUIRE(f.size() == 10);
+        Acc& a = acc[static_cast<int>(f[9])];
+        ++a.n;
+        a.y += f[2];
+        a.speed += std::hypot(f[3], f[4]);
+        a.m += f[8];
+        a.px += f[8] * f[3];
+        a.py += f[8] * f[4];
+        a.mv.push_back({f[8], f[3], f[4]});
+    }
+    std::istringstream groups(pbtest::read_text(out / "bn" / "groups.csv"));
+    std::getline(groups, line);
+    CHECK(line == "t,group,count,mean_height,mean_speed,kT");
+    std::vector<std::string> all;
+    while (std::getline(groups, line)) all.push_back(line);
+    REQUIRE(all.size() >= 3);
+    const char* names[] = {"particles", "intruder", "bed"};
+    for (int g = 0; g < 3; ++g) {
+        CAPTURE(g);
+        std::istringstream cells(all[all.size() - 3 + g]);
+        std::string t, name, count, height, speed, kT;
+        std::getline(cells, t, ',');
+        std::getline(cells, name, ',');
+        std::getline(cells, count, ',');
+        std::getline(cells, height, ',');
+        std::getline(cells, speed, ',');
+        std::getline(cells, kT, ',');
+        CHECK(std::stod(t) == doctest::Approx(0.2).epsilon(1e-9));
+        CHECK(name == names[g]);
+        const Acc& a = acc[g];
+        CHECK(std::stol(count) == a.n);
+        if (a.n == 0) continue;
+        double k = 0.0, ke = 0.0;  // ke: the scale a rounding error of kT is measured against
+        for (const auto& mv : a.mv) {
+            ke += 0.5 * mv[0] * (mv[1] * mv[1] + mv[2] * mv[2]) / double(a.n);
+            const double dx = mv[1] - a.px / a.m, dy = mv[2] - a.py / a.m;
+            k += 0.5 * mv[0] * (dx * dx + dy * dy);
+        }
+        CHECK(std::stod(height) == doctest::Approx(a.y / a.n).epsilon(1e-8));
+        CHECK(std::stod(speed) == doctest::Approx(a.speed / a.n).epsilon(1e-8));
+        CHECK(std::stod(kT) == doctest::Approx(k / a.n).epsilon(1e-8).scale(ke));
+    }
 }
