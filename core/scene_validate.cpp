@@ -303,9 +303,11 @@ std::string largest_radius_key(const ParticleParams& pp) {
 // unique names; no groups yet.
 void check_inlets(const Scene& s, const Origins& o) {
     const auto& pp = s.particles;
-    const double r = pp.largest_radius();  // the largest radius an inlet draws
     for (std::size_t i = 0; i < s.inlets.size(); ++i) {
         const InletParams& in = s.inlets[i];
+        // the largest radius this inlet draws: its group's (an unknown group is check_groups')
+        const int population = std::max(0, s.find_population(in.group));
+        const double r = s.population(population).largest_radius();
         const std::string entry = entry_name("inlet", i);
         const std::string region = entry + " region = [" + format_number(in.region_lo.x()) + ", " +
                                    format_number(in.region_lo.y()) + ", " + format_number(in.region_hi.x()) + ", " +
@@ -320,7 +322,8 @@ void check_inlets(const Scene& s, const Origins& o) {
                      "): accepted 0 <= x0 < x1 <= box.width and 0 <= y0 < y1 <= box.height");
         const Vec2 size = in.region_hi - in.region_lo;
         if (size.x() < 2.0 * r || size.y() < 2.0 * r) {
-            const std::string rkey = largest_radius_key(pp);
+            const std::string rkey = population == 0 ? largest_radius_key(pp)
+                                                     : entry_name("group", std::size_t(population - 1)) + " sizes";
             const std::string where = o.override_of(rkey).empty() ? o.entry_at("inlet", i, "region") : o.at(rkey);
             fail(where, region + " is too small for one particle of radius " + format_number(r) + " m (" + rkey +
                             "): accepted x1 - x0 >= 2 r and y1 - y0 >= 2 r");

@@ -343,3 +343,44 @@ TEST_CASE("groups: bad groups and contacts are refused with one line naming the 
                                                            "jam.toml")),
                     pb::SceneError);
 }
+
+TEST_CASE("groups: an inlet of a group inserts that group's sizes, density and id") {
+    const pb::Scene scene = pb::parse_scene(R"(
+[particles]
+count = 5
+[[group]]
+name = "big"
+count = 0
+radius = 0.03
+density = 1000.0
+[[inlet]]
+region = [0.0, 0.5, 0.8, 0.8]
+rate = 100.0
+count = 6
+velocity = [0.0, -0.5]
+group = "big"
+)",
+                                            "inlet.toml");
+    pb::Simulation sim(scene);
+    for (int k = 0; k < 1000; ++k) sim.step();  // 0.1 s: the six are due after 0.06 s
+    const pb::State& s = sim.state();
+    int inserted = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.group[i] == 1) {
+            ++inserted;
+            CHECK(s.radius[i] == 0.03);
+            CHECK(s.mass[i] == doctest::Approx(1000.0 * 4.0 / 3.0 * 3.141592653589793 * 0.03 * 0.03 * 0.03));
+        }
+    CHECK(inserted == 6);
+    CHECK(s.size() == 11);
+    // a region too small for the group's particles is refused, naming the group's sizes
+    try {
+        pb::parse_scene("[particles]\ncount = 5\n[[group]]\nname = \"big\"\ncount = 0\nradius = 0.1\n[[inlet]]\n"
+                        "region = [0.1, 0.1, 0.25, 0.25]\nrate = 10.0\ngroup = \"big\"\n",
+                        "small.toml");
+        FAIL("accepted");
+    } catch (const pb::SceneError& e) {
+        CHECK(std::string(e.what()).find("too small for one particle of radius 0.1 m ([[group]] #1 sizes)") !=
+              std::string::npos);
+    }
+}
