@@ -13,7 +13,8 @@ set(PB_BUILTIN_SCENES
   friction restitution report-original passive-forces particle-count fluid
   haff gas pile bounce
   silo hopper incline vibrated-bed conveyor couette simple-shear sediment
-  taylor-green settling-cells channel shear-flow)
+  taylor-green settling-cells channel shear-flow
+  eos brazil-nut bidisperse)
 set(PB_SCENE_DIR ${CMAKE_SOURCE_DIR}/assets/scenes)
 set(PB_SCENE_FILES "")
 foreach(name IN LISTS PB_BUILTIN_SCENES)

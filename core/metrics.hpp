@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace pb {
 
@@ -42,7 +43,24 @@ struct Sample {
     // a flowing fluid (physics.md 12): the clustering index and the settling
     std::optional<double> strain_fraction;  // fraction of particles where strain dominates (Okubo-Weiss > 0)
     std::optional<double> settling_speed;   // m/s, mean velocity along g
+    // [measure] (physics.md 11.2), over the output interval that ends here
+    double pressure = 0.0;             // N/m: kinetic term plus the pair virial
+    std::vector<double> wall_pressure; // N/m: left, right, floor, ceiling, then each [[wall]]
+    double kT = 0.0;                   // J, fluctuation kinetic energy per particle
 };
+
+// Granular temperature (physics.md 11.2): kT = (1/N) sum 1/2 m |v - u|^2,
+// u the centre-of-mass velocity; 0 for an empty state.
+double granular_temperature(const State& s);
+
+// One population's statistics (physics.md 11.2): its count, mean height
+// (mean y, m), mean speed (m/s) and kT about its own centre-of-mass velocity.
+struct GroupStatistics {
+    std::int64_t count = 0;
+    double mean_height = 0.0, mean_speed = 0.0, kT = 0.0;
+};
+// For populations 0 .. populations - 1 (State::group; all 0 when it is empty).
+std::vector<GroupStatistics> group_statistics(const State& s, int populations);
 
 // Watches Ubar step by step and records the first crossing of the threshold.
 class TauTracker {

@@ -33,6 +33,10 @@ enum class Integrator { Euler, SymplecticEuler, VelocityVerlet, EventDriven };
 // The fluid's prescribed motion (physics.md 12); still: the fluid at rest (physics.md 5).
 enum class FlowKind { Still, Uniform, Shear, TaylorGreen, Poiseuille, File };
 struct FlowGrid;  // a flow read from fluid.flow_file (flow_field.hpp)
+// Radii of a population (physics.md 11.1): one radius, uniform in
+// [radius_min, radius_max], a discrete mixture, or a truncated lognormal.
+enum class SizeDistribution { Single, Uniform, Discrete, Lognormal };
+enum class FractionBy { Number, Mass };  // what a discrete mixture's fractions count
 
 // One [[particle]] entry of a scene file.
 struct ExplicitParticle {
@@ -178,6 +182,60 @@ struct ParticleParams {
     double max_speed = 0.1;    // m/s (uniform: speeds in [0, max]; maxwell: mean speed)
     double max_omega = 0.5;    // rad/s, spins uniform in [-max, max]
     std::uint64_t seed = 1;
+
+    // ---- the size distribution (physics.md 11.1) ----
+    // Empty: uniform when radius_min and radius_max are both > 0, else single
+    // (the rule scene files had before the key existed).
+    std::optional<SizeDistribution> size_distribution;
+    std::vector<double> radii;      // m, discrete: the radii
+    std::vector<double> fractions;  // discrete: the fraction of each radius (sum 1)
+    FractionBy fraction_by = FractionBy::Number;
+    double radius_median = 0.02;    // m, lognormal: median radius
+    double radius_sigma = 0.2;      // lognormal: standard deviation of ln r
+
+    SizeDistribution distribution() const {
+        if (size_distribution) return *size_distribution;
+        return radius_min > 0.0 && radius_max > 0.0 ? SizeDistribution::Uniform : SizeDistribution::Single;
+    }
+    // The interval a lognormal is truncated to: radius_min / radius_max where
+    // given (> 0), else median exp(-/+ 3 sigma).
+    double lognormal_min() const { return radius_min > 0.0 ? radius_min : radius_median * std::exp(-3.0 * radius_sigma); }
+    double lognormal_max() const { return radius_max > 0.0 ? radius_max : radius_median * std::exp(3.0 * radius_sigma); }
+    // Number fractions of a discrete mixture (physics.md 11.1): the fractions
+    // as given, or from mass fractions w_k as n_k proportional to w_k / r_k^3
+    // (one density, and a sphere's and a disk's volume both go as r^3);
+    // normalised to sum 1.
+    std::vector<double> number_fractions() const;
+    // The smallest and largest radius the distribution can give, m.
+    double smallest_radius() const;
+    double largest_radius() const;
+};
+
+// One [[group]]: a named population with its own sizes, density, speeds and
+// layout, placed in a region, and its own material (physics.md 11.1).
+struct GroupParams {
+    std::string name;
+    // every [particles] key: a copy of [particles] with the keys the group
+    // gives (its size keys as a block: a group that gives any of them takes
+    // the defaults for the others, not [particles]')
+    ParticleParams particles;
+    Vec2 region_lo = Vec2::Zero(), region_hi = Vec2::Zero();  // m; all zero: the whole box
+    std::optional<double> restitution;  // e with its own kind and the walls; empty: collision.restitution
+    std::optional<double> friction;     // f likewise; empty: collision.friction
+    bool has_region() const { return region_hi != Vec2::Zero() || region_lo != Vec2::Zero(); }
+};
+
+// One [[contact]]: the pair values between two groups.
+struct ContactParams {
+    std::vector<std::string> groups;    // two names ("particles" is the [particles] population)
+    std::optional<double> restitution;  // empty: the rule for unlisted pairs
+    std::optional<double> friction;
+};
+
+// e and f of one contact.
+struct Material {
+    double restitution = 0.8;
+    double friction = 0.5;
 };
 
 struct CollisionParams {
@@ -233,6 +291,15 @@ struct IntegratorParams {
     int substeps = 1;     // steps of dt/substeps per step
 };
 
+// [measure] (physics.md 11.2): what a run measures beyond the defaults. Off,
+// nothing is accumulated and no column is written.
+struct MeasureParams {
+    bool pressure = false;     // pressure (virial, N/m) and the pressure on each box side and obstacle
+    bool temperature = false;  // kT (J): the fluctuation kinetic energy per particle
+    bool groups = false;       // groups.csv: per population count, mean height, mean speed, kT
+    bool any() const { return pressure || temperature; }
+};
+
 struct RunParams {
     double t_max = 300.0;          // s of simulated time
     double stop_at_ubar = 0.2;     // stop once Ubar reaches this (0: never stop early)
@@ -251,11 +318,14 @@ struct Scene {
     std::vector<WallParams> walls;      // [[wall]] obstacles
     std::vector<OutletParams> outlets;  // [[outlet]]
     std::vector<InletParams> inlets;    // [[inlet]]
+    std::vector<GroupParams> groups;    // [[group]]: populations 1, 2, ... ([particles] is 0)
+    std::vector<ContactParams> contacts;  // [[contact]]
     CollisionParams collision;
     FluidParams fluid;
     ForceParams forces;
     IntegratorParams integrator;
     RunParams run;
+    MeasureParams measure;
 
     // Moment of inertia factor kappa in I = kappa m r^2.
     double inertia_factor() const { return particles.shape == Shape::Disk ? 0.5 : 0.4; }
@@ -267,6 +337,21 @@ struct Scene {
     // The threshold below which normal impacts are perfectly inelastic.
     double resolved_rest_velocity() const;
     bool has_fluid() const { return fluid.density > 0.0; }
+    // ---- groups and materials (physics.md 11.1) ----
+    bool has_groups() const { return !groups.empty(); }
+    // Populations: 0 is [particles], 1 + k the group k.
+    int population_count() const { return 1 + static_cast<int>(groups.size()); }
+    const ParticleParams& population(int g) const { return g == 0 ? particles : groups[g - 1].particles; }
+    std::string population_name(int g) const { return g == 0 ? std::string(kParticlesGroup) : groups[g - 1].name; }
+    // The population of a name ("particles" or "": [particles]); -1: none.
+    int find_population(const std::string& name) const;
+    // A population's own material, with its kind.
+    Material material_of(int g) const;
+    // The pair (a, b): a [[contact]] naming both, else the mean of the two
+    // materials' e and f (the same as each when a == b).
+    Material pair_material(int a, int b) const;
+    static constexpr const char* kParticlesGroup = "particles";
+
     // e_w and f_w of a side or an obstacle: its own, else collision.wall_*.
     double restitution_of(const SideParams& side) const { return side.restitution.value_or(collision.wall_restitution); }
     double friction_of(const SideParams& side) const { return side.friction.value_or(collision.wall_friction); }

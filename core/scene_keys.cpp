@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <deque>
 #include <cmath>
 
 namespace pb::scene_detail {
@@ -82,6 +83,11 @@ std::string show(const Value& v) {
         std::string operator()(const std::vector<Vec2>& points) const {
             std::vector<std::string> items;
             for (const auto& p : points) items.push_back((*this)(p));
+            return "[" + join(items, ", ") + "]";
+        }
+        std::string operator()(const Names& names) const {
+            std::vector<std::string> items;
+            for (const auto& n : names) items.push_back(quoted_string(n));
             return "[" + join(items, ", ") + "]";
         }
         std::string operator()(const Region4& numbers) const {
@@ -274,6 +280,52 @@ std::vector<KeySpec> flow_keys() {
     };
 }
 
+// ---- mixtures (physics.md 11.1): the size distribution of [particles] ----
+
+// particles.size_distribution: unset, it reads as the rule before the key
+// (uniform when radius_min and radius_max are both given, else single).
+KeySpec size_distribution_key() {
+    KeySpec k{"particles.size_distribution", Kind::Choice, "",
+              "single: every radius particles.radius; uniform: radii uniform in [radius_min, radius_max]; "
+              "discrete: the radii with their fractions (counts honoured exactly, physics.md 11.1); lognormal: "
+              "ln r normal (radius_median, radius_sigma) truncated to [radius_min, radius_max]",
+              Range{}, {}, {}, {}, "uniform if radius_min and radius_max are given, else single"};
+    k.choices = [] { return names_of(enum_names<SizeDistribution>()); };
+    k.get = [](const Scene& s) { return Value(std::string(to_string(s.particles.distribution()))); };
+    k.set = [](Scene& s, const Value& v) {
+        const auto e = enum_from_string<SizeDistribution>(std::get<std::string>(v));
+        if (e) s.particles.size_distribution = *e;
+        return e.has_value();
+    };
+    return k;
+}
+
+template <class Ref>
+KeySpec numbers_key(const char* key, Ref ref, const char* unit, const char* meaning) {
+    return stored_key<Region4>(key, Kind::Numbers, ref, unit, Range{}, meaning);
+}
+
+// The block of the key table these keys take, after particles.seed.
+std::vector<KeySpec> size_distribution_keys() {
+    return {
+        size_distribution_key(),
+        numbers_key("particles.radii", [](auto& s) -> auto& { return s.particles.radii; }, "m",
+                    "discrete: the radii (each > 0)"),
+        numbers_key("particles.fractions", [](auto& s) -> auto& { return s.particles.fractions; }, "",
+                    "discrete: the fraction of each radius, one per radius, each >= 0, summing to 1; the counts "
+                    "are count x fraction rounded so that they sum to count (largest remainders)"),
+        enum_key<FractionBy>("particles.fraction_by", [](auto& s) -> auto& { return s.particles.fraction_by; },
+                             "number: fractions of the count; mass: fractions of the mass (n_k proportional to "
+                             "w_k / r_k^3)"),
+        real_key("particles.radius_median", [](auto& s) -> auto& { return s.particles.radius_median; }, "m",
+                 above("radius_median", 0), "lognormal: the median radius"),
+        real_key("particles.radius_sigma", [](auto& s) -> auto& { return s.particles.radius_sigma; }, "",
+                 at_least("radius_sigma", 0),
+                 "lognormal: standard deviation of ln r; truncated to [radius_min, radius_max] (each 0 = median "
+                 "exp(-/+ 3 sigma))"),
+    };
+}
+
 }  // namespace
 
 const std::vector<KeySpec>& key_table() {
@@ -299,11 +351,12 @@ const std::vector<KeySpec>& key_table() {
                          "number of generated particles (ignored when [[particle]] entries are given; 0 only "
                          "with an [[inlet]]: the box fills from it)"),
         real_key("particles.radius", PB_MEMBER(particles.radius), "m", above("r", 0),
-                 "particle radius (unless radius_min and radius_max are both given)"),
+                 "particle radius (size_distribution single)"),
         real_key("particles.radius_min", PB_MEMBER(particles.radius_min), "m", at_least("radius_min", 0),
-                 "with radius_max: radii uniform in [radius_min, radius_max]; 0 = not used (give both or neither)"),
+                 "uniform: the smallest radius (with radius_max and no size_distribution: uniform); lognormal: "
+                 "the truncation below; 0 = not used (uniform: give both or neither)"),
         real_key("particles.radius_max", PB_MEMBER(particles.radius_max), "m", at_least("radius_max", 0),
-                 "see radius_min; radius_min <= radius_max"),
+                 "uniform: the largest radius; lognormal: the truncation above; radius_min <= radius_max"),
         real_key("particles.density", PB_MEMBER(particles.density), "kg/m^3", above("density", 0),
                  "particle material density; mass = density x volume (glass 2500, steel 7800, polystyrene 1050)"),
         enum_key<Shape>("particles.shape", PB_MEMBER(particles.shape),
@@ -383,6 +436,20 @@ const std::vector<KeySpec>& key_table() {
         integer_key<int>("integrator.substeps", PB_MEMBER(integrator.substeps), between("substeps", 1, INT_MAX),
                          "steps of dt/substeps per step"),
 
+        // ---- [measure] (physics.md 11.2) ----
+        bool_key("measure.pressure", PB_MEMBER(measure.pressure),
+                 "timeseries: pressure (N/m, the kinetic term plus the virial of the pair impulses over each output "
+                 "interval, physics.md 11.2) and p_left, p_right, p_floor, p_ceiling, p_wall1, ... (the normal "
+                 "impulse on each box side and [[wall]] over its length and the interval); summary.json "
+                 "pressure_mean over the second half"),
+        bool_key("measure.temperature", PB_MEMBER(measure.temperature),
+                 "timeseries: kT (J), the kinetic energy of the velocity fluctuations per particle, (1/N) sum 1/2 "
+                 "m |v - u|^2 with u the centre-of-mass velocity; summary.json kT_mean over the second half"),
+        bool_key("measure.groups", PB_MEMBER(measure.groups),
+                 "groups.csv at every timeseries row: t, group, count, mean height (m), mean speed (m/s) and kT (J, "
+                 "about the group's own mean velocity) of each population ([particles] and each [[group]]): the "
+                 "segregation of a mixture over time"),
+
         real_key("run.t_max", PB_MEMBER(run.t_max), "s", above("t_max", 0), "simulated time at which a run stops"),
         real_key("run.stop_at_ubar", PB_MEMBER(run.stop_at_ubar), "", between("stop_at_ubar", 0, 1, true),
                  "stop once Ubar = U_avg/U_initial reaches this (0 = never stop early)"),
@@ -391,7 +458,7 @@ const std::vector<KeySpec>& key_table() {
         real_key("run.tau_threshold", PB_MEMBER(run.tau_threshold), "", {"tau_threshold", 0, 1, true, true},
                  "the Ubar level that defines the decay time tau"),
     };
-    // the sides go right after [box]'s own keys
+    // the sides go right after [box]'s own keys, the size distribution after [particles]'
     static const std::vector<KeySpec> with_sides = [] {
         std::vector<KeySpec> out;
         for (const auto& k : table) {
@@ -401,6 +468,8 @@ const std::vector<KeySpec>& key_table() {
                     for (auto& side : side_keys(i)) out.push_back(side);
             if (k.key == "fluid.spin_drag")
                 for (auto& flow : flow_keys()) out.push_back(flow);
+            if (k.key == "particles.seed")
+                for (auto& size : size_distribution_keys()) out.push_back(size);
         }
         return out;
     }();
@@ -611,6 +680,118 @@ const std::vector<EntryKey<InletParams>>& inlet_keys() {
     return keys;
 }
 
+// ---- mixtures: [[group]] and [[contact]] (physics.md 11.1) ----
+
+bool is_size_key(const std::string& name) {
+    static const char* const names[] = {"size_distribution", "radius",    "radius_min",    "radius_max",
+                                        "radii",             "fractions", "fraction_by",   "radius_median",
+                                        "radius_sigma"};
+    for (const char* n : names)
+        if (name == n) return true;
+    return false;
+}
+
+namespace {
+
+// A [particles] key as a key of a [[group]] entry: read and written through a
+// scene whose [particles] is the group's.
+EntryKey<GroupParams> group_population_key(const KeySpec& spec) {
+    using G = GroupParams;
+    static std::deque<std::string> names;  // the entry keys' names live as long as the table (a deque keeps them in place)
+    names.push_back(leaf_of(spec.key));
+    const char* name = names.back().c_str();
+    EntryKey<G> k{name, spec.kind, spec.unit, spec.range, spec.default_text ? spec.default_text : "[particles]'s",
+                  spec.meaning, spec.choices, {}, {}, {}};
+    k.get = [get = spec.get](const Scene& s, const G& g) {
+        Scene scratch;
+        scratch.particles = g.particles;
+        (void)s;
+        return get(scratch);
+    };
+    k.set = [set = spec.set](G& g, const Value& v) {
+        Scene scratch;
+        scratch.particles = g.particles;
+        if (!set(scratch, v)) return false;
+        g.particles = scratch.particles;
+        return true;
+    };
+    return k;
+}
+
+}  // namespace
+
+const std::vector<EntryKey<GroupParams>>& group_keys() {
+    using G = GroupParams;
+    static const std::vector<EntryKey<G>> keys = [] {
+        EntryKey<G> region{"region", Kind::Region, "m", Range{}, "the box",
+                           "[x0, y0, x1, y1]: the group is placed in this rectangle (inside the box, x0 < x1, y0 < "
+                           "y1), after [particles] and the groups before it, never overlapping them",
+                           {}, {}, {}, {}};
+        region.get = [](const Scene& s, const G& g) {
+            const Vec2 lo = g.has_region() ? g.region_lo : Vec2(0.0, 0.0);
+            const Vec2 hi = g.has_region() ? g.region_hi : Vec2(s.box.width, s.box.height);
+            return Value(Region4{lo.x(), lo.y(), hi.x(), hi.y()});
+        };
+        region.set = [](G& g, const Value& v) {
+            const auto& r = std::get<Region4>(v);
+            g.region_lo = Vec2(r[0], r[1]);
+            g.region_hi = Vec2(r[2], r[3]);
+            return true;
+        };
+        std::vector<EntryKey<G>> out = {
+            entry_string<G>("name", PB_FIELD(name), "\"\"",
+                            "the group's name ([[contact]] groups, an [[inlet]]'s group, the legend); unique, not "
+                            "\"particles\" (the [particles] population's)"),
+            region,
+            entry_optional<G>("restitution", PB_FIELD(restitution),
+                              [](const Scene& s) { return s.collision.restitution; }, between("e", 0, 1),
+                              "collision.restitution",
+                              "e of this material with its own kind and with the walls (a wall's own value wins)"),
+            entry_optional<G>("friction", PB_FIELD(friction), [](const Scene& s) { return s.collision.friction; },
+                              at_least("f", 0), "collision.friction",
+                              "f of this material with its own kind and with the walls (a wall's own value wins)"),
+        };
+        for (const auto& spec : key_table())
+            if (section_of(spec.key) == "particles" && spec.key != "particles.shape")
+                out.push_back(group_population_key(spec));
+        return out;
+    }();
+    return keys;
+}
+
+const std::vector<EntryKey<ContactParams>>& contact_keys() {
+    using C = ContactParams;
+    static const std::vector<EntryKey<C>> keys = [] {
+        EntryKey<C> groups{"groups", Kind::Names, "", Range{}, "none",
+                           "the two groups of the pair (names of [[group]] entries, or \"particles\" for the "
+                           "[particles] population)",
+                           {}, {}, {}, {}};
+        groups.get = [](const Scene&, const C& c) { return Value(c.groups); };
+        groups.set = [](C& c, const Value& v) {
+            c.groups = std::get<Names>(v);
+            return true;
+        };
+        EntryKey<C> e = entry_optional<C>("restitution", PB_FIELD(restitution), [](const Scene&) { return 0.0; },
+                                          between("e", 0, 1), "the rule for unlisted pairs",
+                                          "e between the two groups");
+        e.get = [](const Scene& s, const C& c) {
+            const int a = c.groups.size() == 2 ? s.find_population(c.groups[0]) : -1;
+            const int b = c.groups.size() == 2 ? s.find_population(c.groups[1]) : -1;
+            return Value(c.restitution ? *c.restitution
+                                       : (a >= 0 && b >= 0 ? s.pair_material(a, b).restitution : 0.0));
+        };
+        EntryKey<C> f = entry_optional<C>("friction", PB_FIELD(friction), [](const Scene&) { return 0.0; },
+                                          at_least("f", 0), "the rule for unlisted pairs", "f between the two groups");
+        f.get = [](const Scene& s, const C& c) {
+            const int a = c.groups.size() == 2 ? s.find_population(c.groups[0]) : -1;
+            const int b = c.groups.size() == 2 ? s.find_population(c.groups[1]) : -1;
+            return Value(c.friction ? *c.friction : (a >= 0 && b >= 0 ? s.pair_material(a, b).friction : 0.0));
+        };
+        return std::vector<EntryKey<C>>{groups, e, f};
+    }();
+    return keys;
+}
+
 #undef PB_FIELD
 
 std::string entry_name(const char* array, std::size_t i) {
@@ -627,6 +808,8 @@ std::string accepted_text(Kind kind, const Range& range, const std::vector<std::
         case Kind::Vector: return "[x, y], finite";
         case Kind::Points: return "[[x, y], ...], finite";
         case Kind::Region: return "[x0, y0, x1, y1], finite";
+        case Kind::Numbers: return "[a, b, ...], finite";
+        case Kind::Names: return "[\"a\", \"b\"]";
     }
     return "";
 }

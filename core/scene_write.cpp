@@ -69,11 +69,16 @@ std::string entries_json(const Scene& s, const char* array, const std::vector<T>
     return quoted_string(array) + ": [" + (items.empty() ? "" : "\n    " + join(items, ",\n    ") + "\n  ") + "]";
 }
 
+// The README's type column.
+const char* kind_name(Kind kind) {
+    static const char* const names[] = {"float",  "integer", "boolean", "string", "string", "[float, float]",
+                                        "[[float, float], ...]", "[float, float, float, float]", "[float, ...]",
+                                        "[string, ...]"};
+    return names[static_cast<int>(kind)];
+}
+
 template <class T>
 std::string entries_markdown(const char* array, const std::vector<EntryKey<T>>& keys) {
-    static const char* const kind_names[] = {"float",  "integer",        "boolean",
-                                             "string", "string",         "[float, float]",
-                                             "[[float, float], ...]", "[float, float, float, float]"};
     auto cell = [](const std::string& s) {
         std::string out;
         for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
@@ -83,7 +88,7 @@ std::string entries_markdown(const char* array, const std::vector<EntryKey<T>>& 
     out += "| key | type | unit | default | accepted | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
     for (const auto& k : keys) {
         const std::vector<std::string> choices = k.choices ? k.choices() : std::vector<std::string>{};
-        out += std::string("| `") + k.name + "` | " + kind_names[static_cast<int>(k.kind)] + " | " + k.unit + " | `" +
+        out += std::string("| `") + k.name + "` | " + kind_name(k.kind) + " | " + k.unit + " | `" +
                k.default_text + "` | " + cell(accepted_text(k.kind, k.range, choices)) + " | " + cell(k.meaning) +
                " |\n";
     }
@@ -123,6 +128,8 @@ std::string scene_to_toml(const Scene& scene) {
     entries_toml(out, scene, "wall", scene.walls, wall_keys());
     entries_toml(out, scene, "outlet", scene.outlets, outlet_keys());
     entries_toml(out, scene, "inlet", scene.inlets, inlet_keys());
+    entries_toml(out, scene, "group", scene.groups, group_keys());
+    entries_toml(out, scene, "contact", scene.contacts, contact_keys());
     return out;
 }
 
@@ -161,6 +168,9 @@ std::string scene_to_json(const Scene& scene) {
     members.push_back(entries_json(scene, "wall", scene.walls, wall_keys()));
     members.push_back(entries_json(scene, "outlet", scene.outlets, outlet_keys()));
     members.push_back(entries_json(scene, "inlet", scene.inlets, inlet_keys()));
+    // only when there are some, so that summaries of other scenes stay as they were
+    if (!scene.groups.empty()) members.push_back(entries_json(scene, "group", scene.groups, group_keys()));
+    if (!scene.contacts.empty()) members.push_back(entries_json(scene, "contact", scene.contacts, contact_keys()));
     return "{\n  " + join(members, ",\n  ") + "\n}\n";
 }
 
@@ -178,11 +188,10 @@ std::string scene_keys_markdown() {
         out += "| key | type | unit | default | accepted | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
         for (const auto& spec : key_table()) {
             if (section_of(spec.key) != section) continue;
-            static const char* const kind_names[] = {"float", "integer", "boolean", "string", "string", "[float, float]"};
             std::string def = spec.default_text ? std::string(spec.default_text)
                                                 : "`" + value_text(spec.get(defaults)) + "`";
             if (spec.key == "name") def += " (or the file's stem)";
-            out += "| `" + spec.key + "` | " + kind_names[static_cast<int>(spec.kind)] + " | " + spec.unit + " | " +
+            out += "| `" + spec.key + "` | " + kind_name(spec.kind) + " | " + spec.unit + " | " +
                    def + " | " + cell(accepted_text(spec)) + " | " + cell(spec.meaning) + " |\n";
         }
         out += "\n";
@@ -197,6 +206,8 @@ std::string scene_keys_markdown() {
     out += "\n" + entries_markdown("wall", wall_keys());
     out += "\n" + entries_markdown("outlet", outlet_keys());
     out += "\n" + entries_markdown("inlet", inlet_keys());
+    out += "\n" + entries_markdown("group", group_keys());
+    out += "\n" + entries_markdown("contact", contact_keys());
     return out;
 }
 

@@ -193,15 +193,10 @@ py::array PySimulation::ids() {
     return view(v.data(), py::dtype::of<std::int32_t>(), {py::ssize_t(v.size())}, {sizeof(std::int32_t)});
 }
 
-// The particles' group ids. State has none yet (the mixtures work adds a per-particle
-// group id): until then every particle is in group 0. The one place to change to
-// `return view(state.group.data(), int32, ...)` like ids() above.
+// The particles' populations: 0 for [particles], 1 + k for the scene's [[group]] k.
 py::array PySimulation::groups() {
-    py::array_t<std::int32_t> zeros(py::ssize_t(sim_.state().size()));
-    if (zeros.size() > 0) std::memset(zeros.mutable_data(), 0, sizeof(std::int32_t) * std::size_t(zeros.size()));
-    py::array a = zeros;
-    make_read_only(a);
-    return a;
+    const auto& v = sim_.state().group;
+    return view(v.data(), py::dtype::of<std::int32_t>(), {py::ssize_t(v.size())}, {sizeof(std::int32_t)});
 }
 
 // ---- setters

@@ -132,7 +132,7 @@ collisions, wall_hits, max_overlap, wall_work, n, outflow, inflow.
         .def_property_readonly("ids", &PySimulation::ids,
                                "(N,) int32 read-only view: stable particle ids (the rows of final_state.csv).")
         .def_property_readonly("groups", &PySimulation::groups,
-                               "(N,) int32 read-only: each particle's group (all 0 until scenes define groups).")
+                               "(N,) int32 read-only view: each particle's population, 0 for [particles], 1 + k for the scene's [[group]] k.")
         .def_property_readonly(
             "angles",
             [](const PySimulation& s) {

@@ -8,7 +8,7 @@ namespace pb::render {
 DrawOptions RunColorScale::next(const State& state, double t) {
     DrawOptions draw;
     draw.color_mode = mode_;
-    if (mode_ == ColorMode::Flat) return draw;
+    if (mode_ == ColorMode::Flat || mode_ == ColorMode::Group) return draw;
     if (std::isfinite(lo_)) {
         draw.range_lo = lo_;
         draw.range_hi = hi_;
@@ -36,7 +36,18 @@ std::optional<ColorMode> color_mode_named(const std::string& name) {
     if (name == "flat") return ColorMode::Flat;
     if (name == "speed") return ColorMode::Speed;
     if (name == "spin") return ColorMode::Spin;
+    if (name == "group") return ColorMode::Group;
     return std::nullopt;
+}
+
+void add_group_legend(const Scene& scene, const State& state, DrawOptions& draw) {
+    if (draw.color_mode != ColorMode::Group) return;
+    // the legend leaves out an empty [particles] population (a scene of groups only)
+    std::vector<char> present(scene.population_count(), 0);
+    for (std::int32_t g : state.group)
+        if (g >= 0 && g < scene.population_count()) present[g] = 1;
+    for (int g = 0; g < scene.population_count(); ++g)
+        draw.group_names.push_back(g == 0 && !present[0] ? std::string() : scene.population_name(g));
 }
 
 std::optional<OverlayPlace> overlay_place_named(const std::string& name) {

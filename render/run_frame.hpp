@@ -35,7 +35,9 @@ private:
 };
 
 // The names of the command line's --color and --overlay; empty for any other.
-std::optional<ColorMode> color_mode_named(const std::string& name);      // flat | speed | spin
+std::optional<ColorMode> color_mode_named(const std::string& name);      // flat | speed | spin | group
+// Colouring by group: the legend's names, one per population of the scene.
+void add_group_legend(const Scene& scene, const State& state, DrawOptions& draw);
 std::optional<OverlayPlace> overlay_place_named(const std::string& name);  // auto | side | top | bottom | off
 
 // The info panel of a run's frame: scene name, time, N, Ubar, e, f, fluid.

@@ -10,7 +10,10 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <numeric>
+#include <optional>
+#include <sstream>
 
 namespace pb::studies {
 
@@ -27,6 +30,9 @@ TimeseriesColumns timeseries_columns(const Scene& scene) {
     c.fluid_flow = scene.fluid.flow != FlowKind::Still;
     c.settling = c.fluid_flow && scene.forces.gravity.squaredNorm() > 0.0;
     if (c.settling) c.terminal_speed = terminal_speed(scene).value_or(0.0);
+    c.pressure = scene.measure.pressure;
+    c.obstacles = static_cast<int>(scene.walls.size());
+    c.temperature = scene.measure.temperature;
     return c;
 }
 
@@ -40,6 +46,11 @@ std::string timeseries_header(const TimeseriesColumns& c) {
     if (c.fluid_flow) header += ",strain_fraction";
     if (c.settling) header += ",settling_speed";
     if (c.settling && c.terminal_speed > 0.0) header += ",settling_ratio";
+    if (c.pressure) {
+        header += ",pressure,p_left,p_right,p_floor,p_ceiling";
+        for (int k = 0; k < c.obstacles; ++k) header += ",p_wall" + std::to_string(k + 1);
+    }
+    if (c.temperature) header += ",kT";
     return header + "\n";
 }
 
@@ -57,6 +68,12 @@ std::string timeseries_row(const Sample& s, const TimeseriesColumns& c) {
     if (c.settling && c.terminal_speed > 0.0)
         extra += optional_number(s.settling_speed ? std::optional<double>(*s.settling_speed / c.terminal_speed)
                                                   : std::nullopt);
+    if (c.pressure) {
+        extra += format(",%.9g", s.pressure);
+        for (std::size_t k = 0; k < std::size_t(4 + c.obstacles); ++k)
+            extra += format(",%.9g", k < s.wall_pressure.size() ? s.wall_pressure[k] : 0.0);
+    }
+    if (c.temperature) extra += format(",%.9g", s.kT);
     return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g%s\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
                   static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
@@ -73,19 +90,23 @@ std::string read_or_throw(const fs::path& p) {
 
 }  // namespace
 
-std::string final_state_csv(const State& s) {
+std::string final_state_csv(const State& s, bool with_groups) {
     std::vector<std::size_t> order(s.size());
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
-    std::string out = "id,x,y,vx,vy,angle,omega,radius,mass\n";
-    for (std::size_t i : order)
-        out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.id[i], s.position[i].x(),
+    std::string out = with_groups ? "id,x,y,vx,vy,angle,omega,radius,mass,group\n" : "id,x,y,vx,vy,angle,omega,radius,mass\n";
+    for (std::size_t i : order) {
+        out += format("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", s.id[i], s.position[i].x(),
                       s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), angle_at(s, i), s.omega[i],
                       s.radius[i], s.mass[i]);
+        out += with_groups ? format(",%d\n", i < s.group.size() ? s.group[i] : 0) : std::string("\n");
+    }
     return out;
 }
 
-void write_final_state(const std::string& path, const State& s) { write_file_atomic(path, final_state_csv(s)); }
+void write_final_state(const std::string& path, const State& s, bool with_groups) {
+    write_file_atomic(path, final_state_csv(s, with_groups));
+}
 
 fs::path default_run_dir(const Scene& scene) { return fs::path("out") / scene.name; }
 
@@ -156,9 +177,40 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
                           checkpoint_to_text(s, progress, timeseries.flushed_size()));
     };
 
+    // [measure] groups: groups.csv, a row per population at every timeseries
+    // row (on a resume, the rows up to the checkpoint are kept)
+    std::optional<AtomicFile> groups_file;
+    if (scene.measure.groups) {
+        const fs::path path = out / "groups.csv";
+        std::string kept = "t,group,count,mean_height,mean_speed,kT\n";
+        if (checkpoint) {
+            const fs::path previous = fs::exists(path) ? path : fs::path(path.string() + ".tmp");
+            const auto text = read_text_file(previous.string());
+            std::istringstream lines(text ? *text : std::string());
+            std::string line;
+            std::getline(lines, line);  // the header
+            while (std::getline(lines, line))
+                if (!line.empty() && std::strtod(line.c_str(), nullptr) <= checkpoint->state.time) kept += line + "\n";
+        }
+        groups_file.emplace(path.string());
+        groups_file->write(kept);
+    }
+    auto write_groups = [&](const Sample& s) {
+        const auto stats = group_statistics(sim.state(), scene.population_count());
+        std::string rows;
+        for (int g = 0; g < scene.population_count(); ++g)
+            rows += format("%.9g,%s,%lld,%.9g,%.9g,%.9g\n", s.t, scene.population_name(g).c_str(),
+                           static_cast<long long>(stats[g].count), stats[g].mean_height, stats[g].mean_speed,
+                           stats[g].kT);
+        groups_file->write(rows);
+    };
+
     RunHooks hooks;
+    std::vector<std::pair<double, std::pair<double, double>>> measured;  // t, (pressure, kT): the summary's means
     hooks.on_sample = [&](const Sample& s) {
+        if (groups_file) write_groups(s);
         timeseries.write(timeseries_row(s, columns));
+        if (columns.pressure || columns.temperature) measured.push_back({s.t, {s.pressure, s.kT}});
         if (options.on_sample) options.on_sample(sim, s);
     };
     const Cancellation* cancel = options.cancel;
@@ -176,7 +228,8 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     // what was written stays; the state is written only if it is valid
     if (result.interrupted) save_checkpoint(sim, result.progress);
     timeseries.commit();
-    if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state());
+    if (groups_file) groups_file->commit();
+    if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state(), sim.scene().has_groups());
     if (complete) fs::remove(out / kCheckpointFile, ec);
 
     const Counters& counters = sim.counters();
@@ -236,6 +289,22 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
             .add("particle_response_time", particle_response_time(scene))
             .add("flow_time_scale", flow_time_scale(scene))
             .add("terminal_speed", terminal_speed(scene));
+    }
+    if (columns.pressure || columns.temperature) {
+        // [measure]: means over the rows of the second half of the run (of this
+        // invocation's rows, after a resume); the first row is the start
+        double p_sum = 0.0, kT_sum = 0.0;
+        long count = 0;
+        const double t_half = 0.5 * result.t_end;
+        for (std::size_t k = 1; k < measured.size(); ++k)
+            if (measured[k].first > t_half) {
+                p_sum += measured[k].second.first;
+                kT_sum += measured[k].second.second;
+                ++count;
+            }
+        const std::optional<double> none;
+        if (columns.pressure) summary.add("pressure_mean", count > 0 ? std::optional<double>(p_sum / count) : none);
+        if (columns.temperature) summary.add("kT_mean", count > 0 ? std::optional<double>(kT_sum / count) : none);
     }
     summary.raw("parameters", scene_to_json(scene));
     write_file_atomic((out / "summary.json").string(), summary.str() + "\n");

@@ -71,11 +71,11 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
         for (int i = 0; i < 5; ++i)
             if (o == names[i]) overlay_place_ = i;
         if (overlay_place_ < 0) throw SceneError("--overlay " + o + ": accepted auto, side, top, bottom or off");
-        const char* modes[] = {"flat", "speed", "spin"};
-        color_mode_ = -1;
-        for (int i = 0; i < 3; ++i)
-            if (opt_.color == modes[i]) color_mode_ = i;
-        if (color_mode_ < 0) throw SceneError("--color " + opt_.color + ": accepted flat, speed or spin");
+#ifdef PARTICLEBOX_HAVE_RENDER  // (without it nothing is drawn: see above)
+        const auto mode = render::color_mode_named(opt_.color);
+        if (!mode) throw SceneError("--color " + opt_.color + ": accepted flat, speed, spin or group");
+        color_mode_ = static_cast<int>(*mode);
+#endif
         if (opt_.color_range != "auto") {
             static const std::regex re(R"(^\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*:\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*$)");
             std::smatch m;
@@ -214,6 +214,7 @@ void Exporter::render_state(const Simulation& sim, const Sample& s) {
     const State& state = sim.state();
     auto& r = *renderer_;
     render::DrawOptions draw = r.scale.next(state, s.t);
+    render::add_group_legend(scene_, state, draw);
     render::OverlayInfo info =
         render::run_overlay(scene_, state, s.ubar, static_cast<render::OverlayPlace>(overlay_place_));
     if (opt_.video) info.playback = playback_text(opt_.speed);
@@ -267,7 +268,7 @@ void Exporter::take_frame(const Simulation& sim, const Sample& s, bool png, long
     last_framed_ = true;
     if (opt_.vtk) {
         const std::string name = "particles_" + format("%05ld", frame_count_) + ".vtp";
-        write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state));
+        write_file_atomic((out_ / "vtk" / name).string(), vtp_text(state, sim.scene().has_groups()));
         vtk_entries_.emplace_back(s.t, name);
         const std::string walls = "walls_" + format("%05ld", frame_count_) + ".vtp";
         write_file_atomic((out_ / "vtk" / walls).string(), walls_vtp_text(sim.scene(), state.time));

@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--fps", ex.fps, "video frames per second (default 30)");
     run_cmd->add_option("--speed", ex.speed, "video playback speed: simulated seconds per video second (default 1: real time)");
     run_cmd->add_option("--overlay", ex.overlay, "frame info panel: auto (beside the box if room, else above) | side | top | bottom | off");
-    run_cmd->add_option("--color", ex.color, "particle colour on frames and video: speed (default) | spin | flat");
+    run_cmd->add_option("--color", ex.color, "particle colour on frames and video: speed (default) | spin | flat | group (a scene's [[group]] populations, with a legend)");
     run_cmd->add_option("--color-range", ex.color_range, "colour scale: auto (follows the run) | MIN:MAX (m/s or rad/s)");
     run_cmd->add_option("--plot-log", ex.plot_log, "log axes in ubar.png, energy.png: auto (log-log for Haff-type cooling) | none | x | y | xy");
     run_cmd->add_flag("--vtk", ex.vtk, "write vtk/particles_00000.vtp ... and vtk/particles.pvd (ParaView)");
@@ -230,6 +230,9 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--pile", bench.pile_size, "particles in the settling pile (0: skip)");
     bench_cmd->add_option("--flow", bench.flow_size,
                           "particles in the fluid pair: taylor-green cells against the same scene in still water (0: skip)");
+    bench_cmd->add_option("--measure", bench.measure_size,
+                          "the gas of N particles sampled every output interval with [measure] pressure and "
+                          "temperature off, then on (0: skip)");
     bench_cmd->add_option("--repeats", bench.repeats, "repeats per case (the median is reported)")
         ->check(CLI::Range(1, 1000));
     bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")->check(CLI::Range(0.01, 600.0));

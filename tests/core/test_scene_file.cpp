@@ -382,7 +382,8 @@ TEST_CASE("every built-in scene parses, validates and is named after its file") 
                                                "pile",           "bounce",      "silo",            "hopper",
                                                "incline",        "vibrated-bed", "conveyor",       "couette",
                                                "simple-shear",   "sediment",    "taylor-green",   "settling-cells",
-                                               "channel",        "shear-flow"};
+                                               "channel",        "shear-flow",  "eos",            "brazil-nut",
+                                               "bidisperse"};
     REQUIRE(builtin_scenes().size() == expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) {
         const BuiltinScene& b = builtin_scenes()[i];
@@ -1001,7 +1002,7 @@ TEST_CASE("invalid boundaries are rejected with the key and what is accepted") {
         {"[[inlet]]\nname = \"a\"\nregion = [0.1, 0.1, 0.5, 0.5]\n[[inlet]]\nname = \"a\"\nregion = [0.1, 0.5, 0.5, 0.7]\n",
          "test.toml:5: [[inlet]] #2 name = \"a\" is also [[inlet]] #1's: accepted unique names"},
         {"[[inlet]]\nregion = [0.1, 0.1, 0.5, 0.5]\ngroup = \"large\"\n",
-         "test.toml:3: [[inlet]] #1 group = \"large\": named groups come with a later issue; accepted \"\""},
+         "test.toml:3: [[inlet]] #1 group = \"large\" names no [[group]]: accepted \"\" | \"particles\""},
     };
     for (const auto& c : cases) {
         CAPTURE(c.text);

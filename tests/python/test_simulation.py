@@ -194,3 +194,16 @@ def test_docstrings_cover_every_method():
         assert doc and len(doc.strip()) > 10, f"Simulation.{name} has no docstring"
     for f in (pb.load_scene, pb.run, pb.sweep, pb.tradeoff):
         assert f.__doc__ and len(f.__doc__) > 50
+
+
+def test_groups_view_the_populations_of_a_mixture():
+    # brazil-nut: no [particles] of its own, one intruder ([[group]] 1) and 300 bed grains ([[group]] 2)
+    sim = pb.Simulation("brazil-nut")
+    g = sim.groups
+    assert g.dtype == np.int32 and g.shape == (sim.count,)
+    assert (g == 1).sum() == 1 and (g == 2).sum() == 300 and (g == 0).sum() == 0
+    # the intruder is the big one
+    assert sim.radii[g == 1][0] > sim.radii[g == 2].max()
+    # a view, like the other state arrays: it follows the particles as they are reordered
+    sim.step(200)
+    assert (sim.groups == 1).sum() == 1
