@@ -32,6 +32,10 @@ std::string json_string(const std::string& s);
 // "1 particle", "2 particles": a count with its noun (regular plurals).
 std::string count_of(long long n, const std::string& noun);
 
+// Edits (insertions, deletions, substitutions) between two words: how near a
+// mistyped name is to a real one, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
 // Every bit of a double, as C's %a (hexadecimal): for checkpoints.
 std::string hex_double(double v);
 

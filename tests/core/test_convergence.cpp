@@ -47,16 +47,6 @@ void rk4_quadratic_drag(Vec2& x, Vec2& v, const Vec2& g, double k, double T, lon
     }
 }
 
-// Least-squares slope of log(err) against log(dt).
-double fitted_order(const std::vector<double>& dts, const std::vector<double>& errs) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double n = double(dts.size());
-    for (std::size_t i = 0; i < dts.size(); ++i) {
-        const double x = std::log(dts[i]), y = std::log(errs[i]);
-        sx += x, sy += y, sxx += x * x, sxy += x * y;
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 }  // namespace
 
@@ -110,7 +100,7 @@ TEST_CASE("convergence: observed order on a smooth problem (gravity + quadratic 
             ex.push_back((sim.state().position[0] - x_ref).norm());
             ev.push_back((sim.state().velocity[0] - v_ref).norm());
         }
-        const double px = fitted_order(dts, ex), pv = fitted_order(dts, ev);
+        const double px = pbtest::fitted_order(dts, ex), pv = pbtest::fitted_order(dts, ev);
         const double px_last = std::log2(ex[ex.size() - 2] / ex.back());
         const double pv_last = std::log2(ev[ev.size() - 2] / ev.back());
         MESSAGE(std::string(pb::to_string(c.method)) << ": |dx(T)| = " << ex.front() << " ... " << ex.back() << " m, |dv(T)| = "

@@ -44,16 +44,6 @@ void run_steps(pb::Simulation& sim, long n) {
     for (long i = 0; i < n; ++i) sim.step();
 }
 
-// Least-squares slope of log(err) against log(dt).
-double fitted_order(const std::vector<double>& dts, const std::vector<double>& errs) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double n = double(dts.size());
-    for (std::size_t i = 0; i < dts.size(); ++i) {
-        const double x = std::log(dts[i]), y = std::log(errs[i]);
-        sx += x, sy += y, sxx += x * x, sxy += x * y;
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 // Taylor-Green cells with kx = ky = k, written out here independently of core.
 struct Cells {
@@ -387,7 +377,7 @@ TEST_CASE("flow: each integrator keeps its order in smooth Taylor-Green cells wi
             ex.push_back((sim.state().position[0] - x_ref).norm());
             ev.push_back((sim.state().velocity[0] - v_ref).norm());
         }
-        const double px = fitted_order(dts, ex), pv = fitted_order(dts, ev);
+        const double px = pbtest::fitted_order(dts, ex), pv = pbtest::fitted_order(dts, ev);
         MESSAGE(std::string(pb::to_string(c.method)) << ": |dx(T)| " << ex.front() << " ... " << ex.back() << " m, order x " << px
                                         << ", v " << pv);
         INFO(pb::to_string(c.method));

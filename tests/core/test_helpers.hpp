@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 namespace pbtest {
 
@@ -41,6 +42,17 @@ inline bool close(double a, double b, double scale, double tol) {
 }
 inline bool close(const Vec2& a, const Vec2& b, double scale, double tol) {
     return (a - b).norm() <= tol * scale;
+}
+
+// Least-squares slope of log(err) against log(dt): an integrator's observed order.
+inline double fitted_order(const std::vector<double>& dts, const std::vector<double>& errs) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double n = double(dts.size());
+    for (std::size_t i = 0; i < dts.size(); ++i) {
+        const double x = std::log(dts[i]), y = std::log(errs[i]);
+        sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 // One particle for the pure collision functions.
