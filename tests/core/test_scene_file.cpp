@@ -145,8 +145,8 @@ void check_same(const Scene& a, const Scene& b) {
 }
 
 std::filesystem::path source_dir() {
-    // tests/core/test_scene_file.cpp -> the repository
-    return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+    // the repository, from CMake (__FILE__ can be relative to the build folder, e.g. under ccache's base_dir)
+    return std::filesystem::path(PB_SOURCE_DIR);
 }
 
 std::string read_text(const std::filesystem::path& path) {
