@@ -297,8 +297,7 @@ public:
                 v.x() -= rows * shear_velocity_;
             }
         }
-        if (periodic_x_) wrap_coordinate(x.x(), width_);
-        if (periodic_y_) wrap_coordinate(x.y(), height_);
+        wrap(x);
     }
     // Lees-Edwards images: how far the row above is displaced along x now
     // (m, in [0, width)) and how fast it moves (shear_rate * height, m/s).

@@ -170,8 +170,8 @@ void check_sides(const Scene& s, const Origins& o) {
     }
     if (!lees_edwards) return;
     // the images must not jump over a particle in one step
-    const auto& pp = s.particles;
-    const double r_min = pp.radius_min > 0.0 && pp.radius_max > 0.0 ? pp.radius_min : pp.radius;
+    double r_min = s.particles.smallest_radius();
+    for (const GroupParams& g : s.groups) r_min = std::min(r_min, g.particles.smallest_radius());
     const double image_step = std::abs(box.shear_rate) * box.height * s.step_dt();
     if (!(image_step <= r_min))
         fail(o.at_any({"box.shear_rate", "integrator.dt"}),
