@@ -234,6 +234,8 @@ public:
             return;
         }
         const double gap[4] = {x.x() - r, width_ - r - x.x(), x.y() - r, height_ - r - x.y()};
+        // most particles touch no side: one well-predicted branch for them
+        if (std::min(std::min(gap[0], gap[1]), std::min(gap[2], gap[3])) >= 0.0) return;
         for (int side = 0; side < 4; ++side)
             if (gap[side] < 0.0 && side_element_[side] >= 0) penetrating(std::size_t(side_element_[side]), gap[side]);
     }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace pb {
 
@@ -16,9 +17,33 @@ inline bool by_pair(const PairContact& a, const PairContact& b) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
 }
 
+// Which images a separation goes through: none (a walled box: a plain
+// difference), the periodic ones, or the sheared rows.
+enum class Images { None, Periodic, Sheared };
+Images images_of(const BoxParams& box, double shear_offset) {
+    if (shear_offset != 0.0) return Images::Sheared;
+    return box.periodic_x() || box.periodic_y() ? Images::Periodic : Images::None;
+}
+template <Images kImages>
+inline Vec2 separation_through(const Vec2& xi, const Vec2& xj, const BoxParams& box, double shear_offset) {
+    if constexpr (kImages == Images::None) return xj - xi;
+    else if constexpr (kImages == Images::Periodic) return separation(xi, xj, box);
+    else return separation(xi, xj, box, shear_offset);
+}
+// Calls body.template operator()<kImages>() for the box's kind of images.
+template <class Body>
+inline void with_images(const BoxParams& box, double shear_offset, Body&& body) {
+    switch (images_of(box, shear_offset)) {
+        case Images::None: return body(std::integral_constant<Images, Images::None>{});
+        case Images::Periodic: return body(std::integral_constant<Images, Images::Periodic>{});
+        case Images::Sheared: return body(std::integral_constant<Images, Images::Sheared>{});
+    }
+}
+
+template <Images kImages = Images::Sheared>
 inline bool test_pair(const State& s, const BoxParams& box, double shear_offset, std::int32_t i, std::int32_t j,
                       PairContact& c, double margin = 0.0) {
-    const Vec2 d = separation(s.position[i], s.position[j], box, shear_offset);
+    const Vec2 d = separation_through<kImages>(s.position[i], s.position[j], box, shear_offset);
     const double sigma = s.radius[i] + s.radius[j] + margin;
     const double dist2 = d.squaredNorm();
     if (!(dist2 < sigma * sigma)) return false;
@@ -89,72 +114,110 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     // so the particles get half of what the drift has left of the skin.
     const double drift = std::abs(minimum_image(shear_offset_ - built_offset_, box.width));
     rebuild = rebuild || drift >= skin_;
+    ++steps_since_build_;
     if (!rebuild) {
         const double limit2 = 0.25 * (skin_ - drift) * (skin_ - drift);
         per_worker_.resize(std::max(1, threads_));
-        std::vector<char> moved(per_worker_.size(), 0);
-        parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
-            for (std::size_t i = begin; i < end; ++i)
-                if (separation(built_at_[i], s.position[i], box, shear_offset_).squaredNorm() > limit2) {
-                    moved[w] = 1;
-                    break;
-                }
+        std::vector<double> worker_max(per_worker_.size(), 0.0);
+        with_images(box, shear_offset_, [&](auto images) {
+            parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+                double max2 = 0.0;
+                for (std::size_t i = begin; i < end; ++i)
+                    max2 = std::max(max2, separation_through<images.value>(built_at_[i], s.position[i], box,
+                                                                           shear_offset_).squaredNorm());
+                worker_max[w] = max2;
+            });
         });
-        rebuild = std::find(moved.begin(), moved.end(), 1) != moved.end();
+        const double max2 = *std::max_element(worker_max.begin(), worker_max.end());
+        if (max2 > limit2) {
+            rebuild = true;
+            displacement_per_step_ = std::sqrt(max2) / double(steps_since_build_);
+        }
     }
     if (rebuild) {
-        skin_ = kSkinPerRadius * *std::min_element(s.radius.begin(), s.radius.end());
+        const double r_min = *std::min_element(s.radius.begin(), s.radius.end());
+        skin_ = displacement_per_step_ < 0.0 ? kSkinPerRadius * r_min : choose_skin(s, displacement_per_step_);
+        const bool sheared = shear_offset_ != 0.0;
+        std::vector<PairContact> found;
         candidates_.clear();
-        if (!grid(s, box, skin_, candidates_)) {
-            candidates_.clear();
-            const auto m = static_cast<std::int32_t>(n);
-            PairContact c;
-            for (std::int32_t i = 0; i < m; ++i)
-                for (std::int32_t j = i + 1; j < m; ++j)
-                    if (test_pair(s, box, shear_offset_, i, j, c, skin_)) candidates_.push_back(c);
+        if (!sheared && list_candidates(s, box, skin_)) {
+            // in (i, j) order already
+        } else {
+            if (!(sheared && grid(s, box, skin_, found))) {
+                found.clear();
+                const auto m = static_cast<std::int32_t>(n);
+                PairContact c;
+                for (std::int32_t i = 0; i < m; ++i)
+                    for (std::int32_t j = i + 1; j < m; ++j)
+                        if (test_pair(s, box, shear_offset_, i, j, c, skin_)) found.push_back(c);
+            }
+            std::sort(found.begin(), found.end(), by_pair);
+            candidates_.reserve(found.size());
+            for (const PairContact& c : found) candidates_.push_back({c.i, c.j});
         }
-        std::sort(candidates_.begin(), candidates_.end(), by_pair);
         built_at_ = s.position;
         built_offset_ = shear_offset_;
         list_valid_ = true;
+        steps_since_build_ = 0;
         ++list_builds_;
     }
     // the candidates are in (i, j) order, and so are the workers' ranges of them
     per_worker_.resize(std::max(1, threads_));
-    parallel_ranges(candidates_.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
-        auto& found = per_worker_[w];
-        found.clear();
-        PairContact c;
-        for (std::size_t k = begin; k < end; ++k)
-            if (test_pair(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c)) found.push_back(c);
+    with_images(box, shear_offset_, [&](auto images) {
+        parallel_ranges(candidates_.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
+            auto& found = per_worker_[w];
+            found.clear();
+            PairContact c;
+            for (std::size_t k = begin; k < end; ++k)
+                if (test_pair<images.value>(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c))
+                    found.push_back(c);
+        });
     });
     for (const auto& found : per_worker_) out.insert(out.end(), found.begin(), found.end());
     for (auto& found : per_worker_) found.clear();
 }
 
-void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
-    const auto n = static_cast<std::int32_t>(s.size());
-    PairContact c;
-    for (std::int32_t i = 0; i < n; ++i)
-        for (std::int32_t j = i + 1; j < n; ++j)
-            if (test_pair(s, box, shear_offset_, i, j, c)) out.push_back(c);
+double PairFinder::choose_skin(const State& s, double displacement_per_step) const {
+    // Work per particle and step, in units of one pair test: the candidates
+    // c(skin), tested every step, plus a rebuild (about 6 c tests on the grid
+    // and a fixed ~20 for sorting and copying) every (skin/2)/displacement
+    // steps. c grows as (d + skin)^2, d the mean diameter, from the count of
+    // the last list (which knows how densely the particles are packed where
+    // they are: a bed in a mostly empty silo is dense).
+    const std::size_t n = s.size();
+    const double r_min = *std::min_element(s.radius.begin(), s.radius.end());
+    double r_sum = 0.0;
+    for (double r : s.radius) r_sum += r;
+    const double d = 2.0 * r_sum / double(n);
+    const double c_now = std::max(0.5, double(candidates_.size()) / double(n));
+    static const double kSkins[] = {0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0};
+    double best = kSkinPerRadius * r_min, best_cost = HUGE_VAL;
+    for (double k : kSkins) {
+        const double skin = k * r_min;
+        const double grow = (d + skin) / (d + skin_);
+        const double c = c_now * grow * grow;
+        const double interval = std::max(1.0, 0.5 * skin / std::max(displacement_per_step, 1e-300));
+        const double cost = c + (20.0 + 6.0 * c) / interval;
+        if (cost < best_cost) {
+            best_cost = cost;
+            best = skin;
+        }
+    }
+    return best;
 }
 
-bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out) {
+bool PairFinder::sort_into_cells(const State& s, const BoxParams& box, double margin) {
     const auto n = static_cast<std::int32_t>(s.size());
-    if (n == 0) return true;
     const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
     // no pair interacts farther apart than 2 r_max + margin
     const GridDimensions dims = grid_dimensions(box.width, box.height, 2.0 * r_max + margin, s.size());
-    const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
     const long ncx = dims.nx, ncy = dims.ny;
     // a periodic axis needs 3 cells, else a neighbour cell repeats (4 along x
     // under sheared images: the shifted row is met in 4 cells)
-    const bool sheared = shear_offset_ != 0.0;
-    if ((periodic_x && ncx < (sheared ? 4 : 3)) || (periodic_y && ncy < 3)) return false;
+    if ((box.periodic_x() && ncx < (shear_offset_ != 0.0 ? 4 : 3)) || (box.periodic_y() && ncy < 3)) return false;
+    grid_nx_ = ncx;
+    grid_ny_ = ncy;
     const double inv_cw = ncx / box.width, inv_ch = ncy / box.height;
-
-    // counting sort of the particles into cells
     const long cells = ncx * ncy;
     cell_of_.resize(n);
     cell_start_.assign(cells + 1, 0);
@@ -166,11 +229,71 @@ bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::
     }
     for (long c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
     sorted_.resize(n);
-    {
-        std::vector<std::int32_t>& fill = scratch_cells_;
-        fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-        for (std::int32_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
-    }
+    std::vector<std::int32_t>& fill = scratch_cells_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::int32_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
+    return true;
+}
+
+bool PairFinder::list_candidates(const State& s, const BoxParams& box, double margin) {
+    if (s.size() == 0) return true;
+    if (!sort_into_cells(s, box, margin)) return false;
+    const long ncx = grid_nx_, ncy = grid_ny_;
+    const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
+    worker_candidates_.resize(std::max(1, threads_));
+    with_images(box, 0.0, [&](auto images) {
+        parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
+            auto& found = worker_candidates_[w];
+            found.clear();
+            PairContact c;
+            for (std::size_t ii = begin; ii < end; ++ii) {
+                const auto i = static_cast<std::int32_t>(ii);
+                const long cx = cell_of_[i] % ncx, cy = cell_of_[i] / ncx;
+                const std::size_t first = found.size();
+                for (long dy = -1; dy <= 1; ++dy) {
+                    long ny = cy + dy;
+                    if (periodic_y) ny = (ny + ncy) % ncy;
+                    else if (ny < 0 || ny >= ncy) continue;
+                    for (long dx = -1; dx <= 1; ++dx) {
+                        long nx = cx + dx;
+                        if (periodic_x) nx = (nx + ncx) % ncx;
+                        else if (nx < 0 || nx >= ncx) continue;
+                        const long cell = ny * ncx + nx;
+                        for (std::int32_t b = cell_start_[cell], e = cell_start_[cell + 1]; b < e; ++b) {
+                            const std::int32_t j = sorted_[b];
+                            if (j > i && test_pair<images.value>(s, box, 0.0, i, j, c, margin))
+                                found.push_back({i, j});
+                        }
+                    }
+                }
+                // this particle's partners in j order (the cells gave them in cell order)
+                std::sort(found.begin() + first, found.end(),
+                          [](const Candidate& a, const Candidate& b) { return a.j < b.j; });
+            }
+        });
+    });
+    std::size_t total = 0;
+    for (const auto& found : worker_candidates_) total += found.size();
+    candidates_.reserve(total);
+    for (const auto& found : worker_candidates_) candidates_.insert(candidates_.end(), found.begin(), found.end());
+    return true;
+}
+
+void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
+    const auto n = static_cast<std::int32_t>(s.size());
+    PairContact c;
+    for (std::int32_t i = 0; i < n; ++i)
+        for (std::int32_t j = i + 1; j < n; ++j)
+            if (test_pair(s, box, shear_offset_, i, j, c)) out.push_back(c);
+}
+
+bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out) {
+    if (s.size() == 0) return true;
+    if (!sort_into_cells(s, box, margin)) return false;
+    const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
+    const long ncx = grid_nx_, ncy = grid_ny_;
+    const bool sheared = shear_offset_ != 0.0;
+    const double inv_cw = ncx / box.width;
 
     // Half stencil: each particle against the rest of its own cell and the
     // four cells east, north-east, north and north-west, so each pair is met

@@ -1,8 +1,9 @@
 // Finding the overlapping pairs: brute force for a handful of particles; beyond
 // that a neighbour list (every pair closer than r_i + r_j + skin, found on a
 // uniform grid) that is rebuilt only once some particle has moved half the
-// skin since it was built -- in a gas that is every few hundred steps, so a
-// step costs a pass over the list instead of a pass over the grid. A per-step
+// skin since it was built, so a step costs a pass over the list instead of a
+// pass over the grid. The skin follows the particles' speed: thin for a bed
+// at rest (few candidates), thicker for a fast gas (rare rebuilds). A per-step
 // grid is kept as a method of its own for comparison. All give the same pairs
 // in the same (i, j) order, so the contact resolution that follows does not
 // depend on which one ran.
@@ -49,7 +50,21 @@ private:
     // All pairs closer than r_i + r_j + margin, in cell order (not sorted); false
     // if the box is too small for a grid (then brute force serves).
     bool grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out);
+    // The counting sort of the particles into the cells of the grid (cell_of_,
+    // cell_start_, sorted_); false if the box is too small for a grid.
+    bool sort_into_cells(const State& s, const BoxParams& box, double margin);
+    // The neighbour list's candidates (pairs closer than r_i + r_j + margin)
+    // in (i, j) order, found in parallel: each worker takes a range of i and
+    // scans the nine cells around each for j > i, so the workers' lists joined
+    // in worker order are already sorted, whatever their number. False as
+    // sort_into_cells. (Not for sheared images: grid() serves those.)
+    bool list_candidates(const State& s, const BoxParams& box, double margin);
     void neighbor_list(const State& s, const BoxParams& box, std::vector<PairContact>& out);
+    // The skin for the next list: the one of a few that minimises the
+    // estimated work per step (candidates tested every step, plus the
+    // rebuild's share), from the fastest particle's displacement per step
+    // since the last build.
+    double choose_skin(const State& s, double displacement_per_step) const;
 
     PairSearch last_method_ = PairSearch::Auto;
     std::vector<std::int32_t> cell_of_;     // (N) cell index of each particle
@@ -64,7 +79,14 @@ private:
     // the neighbour list
     bool list_valid_ = false;
     double skin_ = 0.0;                       // m
-    std::vector<PairContact> candidates_;     // pairs closer than r_i + r_j + skin at the build, (i, j) order
+    struct Candidate {
+        std::int32_t i, j;
+    };
+    std::vector<Candidate> candidates_;       // pairs closer than r_i + r_j + skin at the build, (i, j) order
+    std::vector<std::vector<Candidate>> worker_candidates_;  // found by each worker at a build
+    long grid_nx_ = 1, grid_ny_ = 1;          // the grid of the last sort_into_cells
+    std::int64_t steps_since_build_ = 0;
+    double displacement_per_step_ = -1.0;     // m, the fastest particle's over the last list (< 0: not yet known)
     std::vector<Vec2> built_at_;              // (N x 2) m, positions at the build
     double built_offset_ = 0.0;               // m, the sheared images' offset at the build
     std::int64_t list_builds_ = 0;

@@ -5,6 +5,7 @@
 #include "parallel.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,6 +19,12 @@ Simulation::Simulation(const Scene& scene, State state) : scene_(scene), state_(
 }
 
 void Simulation::set_threads(int threads) {
+    auto_threads_ = threads == kAutoThreads;
+    policy_ = ThreadPolicy(auto_threads_ ? hardware_threads() : 1);
+    use_threads(auto_threads_ ? policy_.threads() : threads);
+}
+
+void Simulation::use_threads(int threads) {
     threads_ = std::max(1, threads);
     forces_.set_threads(threads_);
     finder_.set_threads(threads_);
@@ -170,7 +177,15 @@ void Simulation::step() {
         ++state_.steps;
         return;
     }
+    // (below kParallelMin particles every loop runs on one thread anyway)
+    if (!auto_threads_ || state_.size() < kParallelMin) {
+        for (int k = 0; k < scene_.integrator.substeps; ++k) substep();
+        return;
+    }
+    if (policy_.threads() != threads_) use_threads(policy_.threads());
+    const auto start = std::chrono::steady_clock::now();
     for (int k = 0; k < scene_.integrator.substeps; ++k) substep();
+    policy_.step_done(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 void Simulation::substep() {

@@ -24,6 +24,7 @@
 #include "pair_search.hpp"
 #include "scene.hpp"
 #include "state.hpp"
+#include "thread_policy.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -126,10 +127,16 @@ public:
 
     void set_pair_search(PairSearch method) { pair_search_ = method; }
     // Threads for the particle loops (default 1); the result is the same bit
-    // for bit with any number.
+    // for bit with any number. kAutoThreads: chosen step by step from what
+    // is free, between one and all cores (thread_policy.hpp).
     void set_threads(int threads);
-    int threads() const { return threads_; }
+    // The threads asked for (all cores under kAutoThreads).
+    int threads() const { return auto_threads_ ? policy_.max_threads() : threads_; }
+    // The threads the last step used.
+    int threads_in_use() const { return threads_; }
     PairSearch last_pair_search() const { return finder_.last_method(); }
+    // Neighbour lists built so far (a diagnostic of the bench).
+    std::int64_t list_builds() const { return finder_.list_builds(); }
 
     // Bytes held for the particles and the work arrays of a step (capacities).
     std::size_t memory_bytes() const;
@@ -139,6 +146,7 @@ public:
 
 private:
     void rebuild();
+    void use_threads(int threads);
     void reorder_by_cell();
     void drift(double h);
     void wrap_periodic();
@@ -169,6 +177,8 @@ private:
     std::vector<WallContact> walls_;
     std::vector<std::vector<WallContact>> worker_walls_;  // wall contacts found by each worker
     int threads_ = 1;
+    bool auto_threads_ = false;
+    ThreadPolicy policy_;
     std::vector<char> pair_impact_, wall_impact_;  // (contacts) got an impact this step
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)

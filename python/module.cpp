@@ -33,7 +33,7 @@ py::dict run_into_directory(const Scene& scene, const std::string& out_text, int
     if (!(checkpoint_every >= 0.0)) throw SceneError("--checkpoint-every: accepted a number of seconds > 0");
     const studies::RunDirectoryResult done = run_interruptibly([&](const studies::Cancellation& cancel) {
         studies::RunDirectoryOptions options;
-        options.threads = threads > 0 ? threads : hardware_threads();
+        options.threads = threads > 0 ? threads : kAutoThreads;
         options.checkpoint_every = checkpoint_every;
         options.cancel = &cancel;
         return studies::write_run_directory(scene, out, options);

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "output_files.hpp"
 
+#include "core/parallel.hpp"
 #include "core/run_loop.hpp"
 #include "core/scene_file.hpp"
 #include "core/simulation.hpp"
@@ -12,7 +13,13 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <thread>
+
+#include <signal.h>
+#include <time.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace pb {
 
@@ -33,19 +40,27 @@ std::string machine_description() {
 struct BenchCase {
     std::string label;
     Scene scene;
-    int warmup_steps = 0;
+    long warmup_steps = 0;
     bool samples = false;  // take a timeseries sample every output interval, as a run does
 };
 
-// Gas at area fraction 0.1: the gas scene, the box sized for N.
-BenchCase gas_case(long n) {
+// Gas at area fraction 0.1: the gas scene, the box sized for N. The scene's
+// defaults (dt = 1e-4 s, speeds up to 0.1 m/s) move a particle 1/2000 of its
+// radius a step; `fast` is the gas a user runs for tau statistics (dt = 1e-3 s,
+// docs/accuracy.md, speeds up to 1 m/s): 1/20 of a radius a step.
+BenchCase gas_case(long n, bool fast = false) {
     Scene base = load_scene("gas");
     const double r = base.particles.radius;
     const double side = std::sqrt(double(n) * M_PI * r * r / 0.1);
     BenchCase c;
-    c.label = format("gas N=%ld", n);
-    c.scene = load_scene("gas", {format("particles.count=%ld", n), format("box.width=%.17g", side),
-                                 format("box.height=%.17g", side), "particles.layout=\"random\""});
+    c.label = format("%s N=%ld", fast ? "gas-dt1e-3" : "gas", n);
+    std::vector<std::string> overrides = {format("particles.count=%ld", n), format("box.width=%.17g", side),
+                                          format("box.height=%.17g", side), "particles.layout=\"random\""};
+    if (fast) {
+        overrides.push_back("integrator.dt=1e-3");
+        overrides.push_back("particles.max_speed=1.0");
+    }
+    c.scene = load_scene("gas", overrides);
     c.warmup_steps = 10;
     return c;
 }
@@ -88,6 +103,43 @@ std::vector<BenchCase> fluid_cases(long n) {
     return out;
 }
 
+// A silo discharging in steady state (the silo scene: 2000 grains fed back in
+// at the top), timed once the flow through the orifice is established.
+BenchCase silo_case() {
+    BenchCase c;
+    c.label = "silo N=2000";
+    c.scene = load_scene("silo");
+    c.warmup_steps = std::lround(1.0 / c.scene.integrator.dt);  // filled at 0.5 s, flowing by 1 s
+    return c;
+}
+
+// The vibrated bed (Gamma = 3) made n grains wide: the box widened in
+// proportion, so the bed keeps its depth; timed after 0.5 s of shaking.
+BenchCase vibrated_case(long n) {
+    Scene base = load_scene("vibrated-bed");
+    const double width = base.box.width * double(n) / double(base.particles.count);
+    BenchCase c;
+    c.label = format("vibrated N=%ld", n);
+    c.scene = load_scene("vibrated-bed", {format("particles.count=%ld", n), format("box.width=%.17g", width)});
+    c.warmup_steps = std::lround(0.5 / c.scene.integrator.dt);
+    return c;
+}
+
+// The elastic, frictionless gas at area fraction 0.1 stepped event-driven:
+// its figure is impacts (pair and wall) per second.
+BenchCase event_driven_case(long n) {
+    const double side = gas_case(n).scene.box.width;
+    BenchCase c;
+    c.label = format("event-driven N=%ld", n);
+    c.scene = load_scene("gas", {format("particles.count=%ld", n), format("box.width=%.17g", side),
+                                 format("box.height=%.17g", side), "particles.layout=\"random\"",
+                                 "particles.max_speed=1.0", "integrator.method=\"event-driven\"",
+                                 "integrator.dt=1e-3", "collision.restitution=1.0", "collision.friction=0.0",
+                                 "collision.wall_restitution=1.0", "collision.wall_friction=0.0"});
+    c.warmup_steps = 10;
+    return c;
+}
+
 // The gas with [measure] on or off, sampled every output interval as a run
 // is: the cost of measuring is the difference of the pair.
 BenchCase measure_case(long n, bool on) {
@@ -104,60 +156,125 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+
+// A competing program that keeps one core busy (a spinning child process)
+// while it is alive: the normal state of a research machine, where a sweep,
+// a build or a second simulation holds a core.
+class BusyCompetitor {
+public:
+    BusyCompetitor() {
+        pid_ = fork();
+        if (pid_ == 0) {
+            volatile unsigned long spin = 0;
+            for (;;) spin = spin + 1;
+        }
+    }
+    ~BusyCompetitor() {
+        if (pid_ <= 0) return;
+        kill(pid_, SIGKILL);
+        waitpid(pid_, nullptr, 0);
+    }
+    BusyCompetitor(const BusyCompetitor&) = delete;
+    BusyCompetitor& operator=(const BusyCompetitor&) = delete;
+
+private:
+    pid_t pid_ = -1;
+};
+
+struct BenchResult {
+    double particle_steps = 0.0, impacts = 0.0;  // per second, medians of the repeats
+    double steps_per_list = 0.0;                 // steps per neighbour-list build over the timed steps
+};
+
+// Seconds of the process's CPU time: with one thread on a busy machine, the
+// cost of the steps whatever the scheduler did (bench --clock cpu).
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+BenchResult time_case(const BenchCase& c, const BenchOptions& options, Simulation& sim) {
+    using Clock = std::chrono::steady_clock;
+    const bool cpu = options.clock == "cpu";
+    const double n = double(sim.state().size());
+    const long sample_every = std::max(1L, std::lround(c.scene.run.output_interval / c.scene.integrator.dt));
+    TauTracker tracker(c.scene.run.tau_threshold);
+    tracker.start(sim.state().time, mean_speed(sim.state()));
+    sim.reset_interval();
+    std::vector<double> rates, impact_rates;
+    const std::int64_t builds_before = sim.list_builds(), steps_before = sim.state().steps;
+    for (int rep = 0; rep < options.repeats; ++rep) {
+        long steps = 0;
+        const std::int64_t impacts_before = sim.counters().collisions + sim.counters().wall_hits;
+        const auto start = Clock::now();
+        const double cpu_start = cpu ? cpu_seconds() : 0.0;
+        double elapsed = 0.0;
+        while (elapsed < options.seconds) {
+            sim.step();
+            ++steps;
+            if (c.samples && sim.state().steps % sample_every == 0) {
+                volatile double sink = take_sample(sim, tracker).pressure;
+                (void)sink;
+                sim.reset_interval();
+            }
+            if (steps % 8 == 0 || n > 50000)
+                elapsed = cpu ? cpu_seconds() - cpu_start : std::chrono::duration<double>(Clock::now() - start).count();
+        }
+        rates.push_back(n * double(steps) / elapsed);
+        impact_rates.push_back(double(sim.counters().collisions + sim.counters().wall_hits - impacts_before) / elapsed);
+    }
+    const double builds = double(sim.list_builds() - builds_before);
+    return {median(rates), median(impact_rates),
+            builds > 0 ? double(sim.state().steps - steps_before) / builds : 0.0};
+}
+
 }  // namespace
 
 int bench_command(const BenchOptions& options) {
-    using Clock = std::chrono::steady_clock;
     std::vector<BenchCase> cases;
     for (long n : options.sizes) cases.push_back(gas_case(n));
+    for (long n : options.fast_sizes) cases.push_back(gas_case(n, true));
     if (options.pile_size > 0) cases.push_back(pile_case(options.pile_size));
+    if (options.silo) cases.push_back(silo_case());
+    if (options.vibrated_size > 0) cases.push_back(vibrated_case(options.vibrated_size));
+    if (options.event_driven_size > 0) cases.push_back(event_driven_case(options.event_driven_size));
     if (options.flow_size > 0)
         for (auto& c : fluid_cases(options.flow_size)) cases.push_back(c);
     if (options.measure_size > 0)
         for (bool on : {false, true}) cases.push_back(measure_case(options.measure_size, on));
 
     const std::string machine = machine_description();
-    std::printf("# particlebox bench on %s\n# median of %d repeats of ~%.2g s each\n", machine.c_str(),
-                options.repeats, options.seconds);
-    std::printf("%-16s %10s %8s %14s %10s %10s %10s\n", "case", "particles", "threads", "p-steps/s", "ns/p-step",
-                "bytes/p", "contacts");
+    std::printf("# particlebox bench on %s\n# median of %d repeats of ~%.2g s each (%s time); threads 0 = the default "
+                "(the thread policy of run)\n",
+                machine.c_str(), options.repeats, options.seconds, options.clock == "cpu" ? "CPU" : "wall");
+    std::printf("%-20s %9s %7s %5s %12s %10s %12s %8s %9s %10s\n", "case", "particles", "threads", "busy",
+                "p-steps/s", "ns/p-step", "impacts/s", "bytes/p", "contacts", "steps/list");
     std::string csv =
-        "case,particles,threads,particle_steps_per_second,ns_per_particle_step,bytes_per_particle,repeats,machine\n";
+        "case,particles,threads,busy_competitor,particle_steps_per_second,ns_per_particle_step,impacts_per_second,"
+        "bytes_per_particle,steps_per_list,repeats,machine\n";
+    std::vector<bool> competitor = {false};
+    if (options.contention) competitor.push_back(true);
     for (auto& c : cases) {
-        for (int threads : options.threads) {
-            Simulation sim(c.scene);
-            sim.set_threads(threads);
-            for (int k = 0; k < c.warmup_steps; ++k) sim.step();
-            const double n = double(sim.state().size());
-            const long sample_every = std::max(1L, std::lround(c.scene.run.output_interval / c.scene.integrator.dt));
-            TauTracker tracker(c.scene.run.tau_threshold);
-            tracker.start(sim.state().time, mean_speed(sim.state()));
-            sim.reset_interval();
-            std::vector<double> rates;
-            for (int rep = 0; rep < options.repeats; ++rep) {
-                long steps = 0;
-                const auto start = Clock::now();
-                double elapsed = 0.0;
-                while (elapsed < options.seconds) {
-                    sim.step();
-                    ++steps;
-                    if (c.samples && sim.state().steps % sample_every == 0) {
-                        volatile double sink = take_sample(sim, tracker).pressure;
-                        (void)sink;
-                        sim.reset_interval();
-                    }
-                    if (steps % 8 == 0 || n > 50000)
-                        elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-                }
-                rates.push_back(n * double(steps) / elapsed);
+        for (bool busy : competitor) {
+            for (int threads : options.threads) {
+                Simulation sim(c.scene);
+                sim.set_threads(threads);  // 0: kAutoThreads
+                for (long k = 0; k < c.warmup_steps; ++k) sim.step();
+                std::optional<BusyCompetitor> other;
+                if (busy) other.emplace();
+                const BenchResult r = time_case(c, options, sim);
+                other.reset();
+                const double n = double(sim.state().size());
+                const double bytes = double(sim.memory_bytes()) / n;
+                std::printf("%-20s %9.0f %7d %5s %12.4g %10.1f %12.4g %8.0f %9zu %10.1f\n", c.label.c_str(), n,
+                            threads, busy ? "yes" : "no", r.particle_steps, 1e9 / r.particle_steps, r.impacts, bytes,
+                            sim.pair_contacts().size(), r.steps_per_list);
+                std::fflush(stdout);
+                csv += format("%s,%.0f,%d,%d,%.6g,%.3f,%.6g,%.0f,%.1f,%d,\"%s\"\n", c.label.c_str(), n, threads,
+                              int(busy), r.particle_steps, 1e9 / r.particle_steps, r.impacts, bytes, r.steps_per_list,
+                              options.repeats, machine.c_str());
             }
-            const double rate = median(rates);
-            const double bytes = double(sim.memory_bytes()) / n;
-            std::printf("%-16s %10.0f %8d %14.4g %10.1f %10.0f %10zu\n", c.label.c_str(), n, threads, rate,
-                        1e9 / rate, bytes, sim.pair_contacts().size());
-            std::fflush(stdout);
-            csv += format("%s,%.0f,%d,%.6g,%.3f,%.0f,%d,\"%s\"\n", c.label.c_str(), n, threads, rate, 1e9 / rate,
-                          bytes, options.repeats, machine.c_str());
         }
     }
     if (!options.csv_path.empty()) write_file_atomic(options.csv_path, csv);

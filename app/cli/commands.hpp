@@ -28,10 +28,16 @@ int scenes_command(const std::string& name = "");
 
 struct BenchOptions {
     std::vector<long> sizes = {35, 1000, 10000, 100000, 1000000};
+    std::vector<long> fast_sizes = {1000, 10000, 100000, 1000000};  // the gas at dt = 1e-3, speeds to 1 m/s
     long pile_size = 10000;
+    bool silo = false;                  // the silo scene discharging (2000 grains)
+    long vibrated_size = 0;             // grains in the vibrated bed, widened to fit (0: skip)
+    long event_driven_size = 0;         // the elastic gas stepped event-driven (0: skip)
+    bool contention = false;            // each case again beside a busy competing process
+    std::string clock = "wall";         // wall | cpu (the process's CPU time: one thread on a busy machine)
     long flow_size = 10000;             // particles in the still / flowing fluid pair (0: skip)
     long measure_size = 0;  // the gas of this N sampled with [measure] pressure and temperature off and on (0: skip)
-    std::vector<int> threads = {1, 2};  // each case with each thread count
+    std::vector<int> threads = {1, 2};  // each case with each thread count (0: the default policy)
     int repeats = 5;
     double seconds = 0.4;   // wall time aimed at per repeat
     std::string csv_path;   // also write the table as CSV

@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
                         "write checkpoint.txt every DT of simulated time (also written on SIGINT/SIGTERM)")
         ->check(CLI::PositiveNumber);
     run_cmd->add_option("--resume", run.resume_dir, "continue the run saved in DIR (its scene.toml and checkpoint.txt)");
-    run_cmd->add_option("--threads", run.threads, "threads for the particle loops (default: all cores)")
+    run_cmd->add_option("--threads", run.threads, "threads for the particle loops (default: chosen as it runs, all cores unless one is busy)")
         ->check(CLI::Range(1, 1024));
     auto& ex = run.exports;
     run_cmd->add_flag("--frames", ex.frames, "write frames/frame_00000.png ... (off-screen rendering)");
@@ -212,7 +212,20 @@ int main(int argc, char** argv) {
     pb::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the benchmark scenes");
     bench_cmd->add_option("--sizes", bench.sizes, "gas sizes N (area fraction 0.1)")->delimiter(',');
+    bench_cmd->add_option("--fast-sizes", bench.fast_sizes,
+                          "sizes N of the gas a user runs: dt = 1e-3 s, speeds to 1 m/s (area fraction 0.1)")
+        ->delimiter(',');
     bench_cmd->add_option("--pile", bench.pile_size, "particles in the settling pile (0: skip)");
+    bench_cmd->add_flag("--silo", bench.silo, "the silo discharging in steady state (2000 grains)");
+    bench_cmd->add_option("--vibrated", bench.vibrated_size, "grains in the vibrated bed, Gamma = 3 (0: skip)");
+    bench_cmd->add_option("--event-driven", bench.event_driven_size,
+                          "particles of the elastic gas stepped event-driven; impacts/s (0: skip)");
+    bench_cmd->add_option("--clock", bench.clock,
+                          "wall: rates per wall-clock second; cpu: per second of the process's CPU time "
+                          "(one thread's cost on a busy machine)")
+        ->check(CLI::IsMember({"wall", "cpu"}));
+    bench_cmd->add_flag("--contention", bench.contention,
+                        "run each case again while a competing process keeps one core busy");
     bench_cmd->add_option("--flow", bench.flow_size,
                           "particles in the fluid pair: taylor-green cells against the same scene in still water (0: skip)");
     bench_cmd->add_option("--measure", bench.measure_size,
@@ -222,9 +235,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1000));
     bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")->check(CLI::Range(0.01, 600.0));
     bench_cmd->add_option("--csv", bench.csv_path, "also write the table as CSV");
-    bench_cmd->add_option("--threads", bench.threads, "thread counts to run each case with")
+    bench_cmd->add_option("--threads", bench.threads, "thread counts to run each case with (0: the default policy)")
         ->delimiter(',')
-        ->check(CLI::Range(1, 1024));
+        ->check(CLI::Range(0, 1024));
 
     pb::TradeoffOptions trade;
     std::string trade_tmax;

@@ -45,7 +45,7 @@ int run_command(const RunOptions& options) {
 
     studies::Cancellation cancel;
     studies::RunDirectoryOptions run;
-    run.threads = options.threads > 0 ? options.threads : hardware_threads();
+    run.threads = options.threads > 0 ? options.threads : kAutoThreads;
     run.checkpoint_every = options.checkpoint_every;
     run.cancel = &cancel;
     if (exporter) {

@@ -128,15 +128,18 @@ TEST_CASE("determinism: 1 and 2 threads give the same run bit for bit") {
                                    "particles.layout=\"random\"", "particles.max_speed=1",
                                    "box.boundary=\"periodic\""}}) {
         const pb::Scene s = pb::load_scene("friction", overrides);
-        pb::Simulation one(s), two(s);
+        pb::Simulation one(s), two(s), chosen(s);
         two.set_threads(2);
+        chosen.set_threads(pb::kAutoThreads);  // switches between 1 and 2 as it measures
         for (int k = 0; k < 150; ++k) {
             one.step();
             two.step();
+            chosen.step();
         }
         CHECK(one.counters().collisions > 50);
         CHECK(one.counters().collisions == two.counters().collisions);
         CHECK(pbtest::identical(one.state(), two.state()));
+        CHECK(pbtest::identical(one.state(), chosen.state()));
         CHECK(pb::mean_speed(one.state(), 1) == pb::mean_speed(one.state(), 2));
     }
 }

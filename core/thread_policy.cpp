@@ -1,0 +1,56 @@
+#include "thread_policy.hpp"
+
+#include <algorithm>
+
+namespace pb {
+
+namespace {
+// A probe window lasts at least this long, so that timer resolution and one
+// scheduler tick do not decide it.
+constexpr double kWindowSeconds = 2e-3;
+// All cores must beat one thread by this margin to be chosen (below it the
+// second thread only adds the risk of waiting for a busy core).
+constexpr double kMargin = 0.95;
+constexpr long kMinRunWindows = 16, kMaxRunWindows = 1024;
+}  // namespace
+
+void ThreadPolicy::choose(int threads) {
+    // the same answer again: probe half as often; a new one: soon again
+    run_windows_ = threads == chosen_ ? std::min(kMaxRunWindows, 2 * run_windows_) : kMinRunWindows;
+    chosen_ = threads;
+    phase_ = Phase::Run;
+    done_ = 0;
+    elapsed_ = 0.0;
+}
+
+void ThreadPolicy::step_done(double seconds) {
+    if (max_threads_ == 1) return;
+    ++done_;
+    elapsed_ += seconds;
+    switch (phase_) {
+        case Phase::ProbeOne:
+            if (done_ < window_) return;
+            one_per_step_ = elapsed_ / double(done_);
+            // windows of about kWindowSeconds (at least 4 steps)
+            window_ = std::clamp(long(kWindowSeconds / std::max(one_per_step_, 1e-9)), 4L, 1L << 20);
+            phase_ = Phase::ProbeAll;
+            done_ = 0;
+            elapsed_ = 0.0;
+            return;
+        case Phase::ProbeAll: {
+            // behind one thread's pace already (a core is busy): cut short
+            const double one_thread_time = one_per_step_ * double(done_);
+            if (elapsed_ > one_thread_time && elapsed_ > 0.5 * kWindowSeconds) return choose(1);
+            if (done_ < window_) return;
+            return choose(elapsed_ < kMargin * one_thread_time ? max_threads_ : 1);
+        }
+        case Phase::Run:
+            if (done_ < run_windows_ * window_) return;
+            phase_ = Phase::ProbeOne;
+            done_ = 0;
+            elapsed_ = 0.0;
+            return;
+    }
+}
+
+}  // namespace pb

@@ -1,0 +1,46 @@
+// How many threads the particle loops use when the caller leaves it to the
+// simulation (Simulation::set_threads(kAutoThreads), the default of `run`).
+//
+// The result is the same bit for bit with any number of threads
+// (parallel.hpp), so the count is free to change from one step to the next;
+// only the speed depends on it. On a quiet machine all cores win. While
+// another program holds a core (a sweep, a build, a second simulation), a
+// step on all cores waits at every barrier for a thread that is not running
+// and can be many times slower than one thread. No static rule knows which
+// case holds, so the policy measures: every so often it times a window of
+// steps on one thread and a window on all, and runs on the faster until the
+// next probe. A probe on all cores that falls behind one thread's pace is cut
+// short, and probes that keep giving the same answer grow rarer, so probing
+// costs a few per cent at first and well under one per cent after.
+#pragma once
+
+#include <cstdint>
+
+namespace pb {
+
+constexpr int kAutoThreads = 0;
+
+class ThreadPolicy {
+public:
+    explicit ThreadPolicy(int max_threads = 1) : max_threads_(max_threads < 1 ? 1 : max_threads) {}
+    int max_threads() const { return max_threads_; }
+    // Threads for the next step.
+    int threads() const { return phase_ == Phase::ProbeOne ? 1 : phase_ == Phase::ProbeAll ? max_threads_ : chosen_; }
+    // The step just taken at threads() took this long (wall-clock seconds).
+    void step_done(double seconds);
+
+private:
+    enum class Phase : std::int8_t { ProbeOne, ProbeAll, Run };
+    void choose(int threads);
+
+    int max_threads_ = 1;
+    int chosen_ = 1;
+    Phase phase_ = Phase::ProbeOne;
+    long window_ = 4;            // steps per probe window (grown until a window lasts about kWindowSeconds)
+    long done_ = 0;              // steps of the current phase so far
+    double elapsed_ = 0.0;       // s, wall time of the current phase so far
+    double one_per_step_ = 0.0;  // s, a step on one thread in the last probe
+    long run_windows_ = 16;      // windows between probes (doubles while the answer holds)
+};
+
+}  // namespace pb

@@ -1,0 +1,62 @@
+// The thread policy (core/thread_policy.hpp) against step times it is fed:
+// it must pick all cores when they are faster, one thread when a busy core
+// makes them slower, and the probing must cost little either way.
+#include "core/thread_policy.hpp"
+
+#include <doctest/doctest.h>
+
+#include <functional>
+
+namespace {
+// Runs the policy over `steps` steps whose time is step_time(threads); returns
+// the total time and the steps taken on all cores.
+struct Outcome {
+    double seconds = 0.0;
+    long steps_on_all = 0;
+};
+Outcome simulate(pb::ThreadPolicy& policy, long steps, const std::function<double(int)>& step_time) {
+    Outcome out;
+    for (long k = 0; k < steps; ++k) {
+        const int threads = policy.threads();
+        const double t = step_time(threads);
+        out.seconds += t;
+        out.steps_on_all += threads == policy.max_threads();
+        policy.step_done(t);
+    }
+    return out;
+}
+}  // namespace
+
+TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy core") {
+    constexpr long kSteps = 200000;
+    constexpr double kOne = 1e-3;  // s per step on one thread
+    SUBCASE("quiet: two threads 1.8x faster") {
+        pb::ThreadPolicy policy(2);
+        const Outcome o = simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; });
+        // nearly every step on both cores; the one-thread probes cost < 2 %
+        CHECK(o.steps_on_all > 0.97 * kSteps);
+        CHECK(o.seconds < 1.02 * kSteps * kOne / 1.8);
+    }
+    SUBCASE("busy: two threads 7x slower (waiting at barriers for a core another program holds)") {
+        pb::ThreadPolicy policy(2);
+        const Outcome o = simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : 7.0 * kOne; });
+        // never below 0.95x one thread: the probes on both cores are cut short
+        CHECK(o.seconds < kSteps * kOne / 0.95);
+        CHECK(o.steps_on_all < 0.01 * kSteps);
+    }
+    SUBCASE("a core frees up: the policy comes back to both") {
+        pb::ThreadPolicy policy(2);
+        simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : 7.0 * kOne; });
+        const Outcome o = simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; });
+        CHECK(o.steps_on_all > 0.9 * kSteps);
+    }
+    SUBCASE("a second core that barely helps is not worth its risk") {
+        pb::ThreadPolicy policy(2);
+        const Outcome o = simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : 0.99 * kOne; });
+        CHECK(o.steps_on_all < 0.05 * kSteps);
+    }
+    SUBCASE("one core: nothing to choose") {
+        pb::ThreadPolicy policy(1);
+        CHECK(simulate(policy, 1000, [](int) { return kOne; }).steps_on_all == 1000);
+    }
+}
