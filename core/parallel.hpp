@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -15,7 +17,7 @@ namespace pb {
 
 // Below this many items a loop runs on one thread: starting threads costs
 // microseconds, more than the work.
-constexpr std::size_t kParallelMin = 16384;
+constexpr std::size_t kParallelMin = 4096;
 
 // Threads available (all cores unless limited).
 inline int hardware_threads() {
@@ -45,6 +47,37 @@ void parallel_ranges(std::size_t n, int threads, Body&& body) {
     }
 #else
     body(std::size_t(0), n, 0);
+#endif
+}
+
+// body(begin, end, worker) over the phases of a colouring: phase c is the
+// range [starts[c], starts[c + 1]), split among the workers, and every worker
+// finishes phase c before any starts c + 1 (one barrier between phases, all
+// in one parallel region). For work whose items within a phase are
+// independent (contacts of one colour share no particle), so the result does
+// not depend on the number of workers. One worker below min_items in all.
+template <class Body>
+void parallel_phases(const std::vector<std::int32_t>& starts, std::size_t min_items, int threads, Body&& body) {
+    const std::size_t phases = starts.empty() ? 0 : starts.size() - 1;
+    const std::size_t items = phases ? std::size_t(starts.back()) : 0;
+    const int workers = items >= min_items ? std::max(1, threads) : 1;
+    if (workers == 1) {
+        for (std::size_t c = 0; c < phases; ++c) body(std::size_t(starts[c]), std::size_t(starts[c + 1]), 0);
+        return;
+    }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(workers)
+    {
+        const int w = omp_get_thread_num();
+        const int count = omp_get_num_threads();
+        for (std::size_t c = 0; c < phases; ++c) {
+            const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
+            body(first + n * w / count, first + n * (w + 1) / count, w);
+#pragma omp barrier
+        }
+    }
+#else
+    for (std::size_t c = 0; c < phases; ++c) body(std::size_t(starts[c]), std::size_t(starts[c + 1]), 0);
 #endif
 }
 

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 #include <stdexcept>
 
 namespace pb {
@@ -325,6 +327,16 @@ void Simulation::find_contacts() {
 
 
 namespace {
+// No work recorded (a wall at rest, or a contact that saw no approach).
+constexpr double kNoWork = std::numeric_limits<double>::quiet_NaN();
+// The work of a wall's impulse on the particle, J . V_w with J = J_n n + J_t t0,
+// J_n = -push (physics.md 10.2); kNoWork if the contact saw no approach.
+inline double wall_work_of(const Vec2& normal, const ContactAccumulator& collision, const Vec2& wall_velocity) {
+    if (std::isnan(collision.target)) return kNoWork;
+    const Vec2 impulse = normal * -collision.push + tangent_of(normal) * collision.tangential;
+    return impulse.dot(wall_velocity);
+}
+
 // Calls resolve() with particle j's velocity that of its image nearest to i:
 // with Lees-Edwards images the rows above and below move at +-shear_velocity,
 // so a contact across the sheared edge sees that velocity (physics.md 10.4).
@@ -369,13 +381,18 @@ void Simulation::resolve_velocities() {
     // the blow on as a sequence of binary collisions would (Newton's cradle).
     // Passes stop when nothing approaches (to 1e-9 of the rest velocity).
     const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
+    colour_contacts(n_pairs, n_walls);
+    auto pass = [&](auto materials, auto measure) {
+        return colours_active_
+                   ? coloured_velocity_pass<materials.value, measure.value>(rest_velocity, velocity_tolerance, n_pairs)
+                   : velocity_pass<materials.value, measure.value>(rest_velocity, velocity_tolerance, n_pairs, n_walls);
+    };
     bool changed = true;
-    for (int pass = 0; pass < std::max(1, c.iterations) && changed; ++pass)
-        changed = measure_impulses_
-                      ? (materials_ ? velocity_pass<true, true>(rest_velocity, velocity_tolerance, n_pairs, n_walls)
-                                    : velocity_pass<false, true>(rest_velocity, velocity_tolerance, n_pairs, n_walls))
-                      : (materials_ ? velocity_pass<true, false>(rest_velocity, velocity_tolerance, n_pairs, n_walls)
-                                    : velocity_pass<false, false>(rest_velocity, velocity_tolerance, n_pairs, n_walls));
+    for (int pass_index = 0; pass_index < std::max(1, c.iterations) && changed; ++pass_index)
+        changed = measure_impulses_ ? (materials_ ? pass(std::true_type{}, std::true_type{})
+                                                  : pass(std::false_type{}, std::true_type{}))
+                                    : (materials_ ? pass(std::true_type{}, std::false_type{})
+                                                  : pass(std::false_type{}, std::false_type{}));
     // (the support pass orders contacts along gravity: none without it)
     if (rest_velocity > 0.0 && changed && scene_.forces.gravity != Vec2::Zero()) propagate_support();
 
@@ -383,54 +400,144 @@ void Simulation::resolve_velocities() {
     for (char impact : wall_impact_) counters_.wall_hits += impact;
 }
 
+template <bool kMaterials>
+bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance,
+                                      double& virial) {
+    auto& s = state_;
+    const auto& c = scene_.collision;
+    const auto& p = pairs_[k];
+    const int i = p.i, j = p.j;
+    double e = c.restitution, f = c.friction;
+    if constexpr (kMaterials) {
+        const Material& m = pair_materials_[std::size_t(s.group[i]) * populations_ + s.group[j]];
+        e = m.restitution;
+        f = m.friction;
+    }
+    ContactAccumulator collision;
+    double d = 0.0;
+    with_image_velocity(s, boundary_, i, j, [&] {
+        d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i], s.radius[j],
+                          s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j], e, f, rest_velocity,
+                          collision);
+    });
+    // r_ij . J_j = |r_ij| push: the centres are r_i + r_j - overlap apart along n
+    virial = (s.radius[i] + s.radius[j] - p.overlap) * collision.push;
+    pair_impact_[k] |= collision.impact;
+    return d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
+}
+
+template <bool kMaterials>
+bool Simulation::collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
+                                      double& work) {
+    auto& s = state_;
+    const auto& w = walls_[k];
+    const auto& elements = boundary_.walls();
+    ContactAccumulator collision;
+    const WallElement& element = elements[w.wall];
+    double e = element.restitution, f = element.friction;
+    if constexpr (kMaterials) {
+        const Material& m = wall_materials_[std::size_t(s.group[w.i]) * elements.size() + w.wall];
+        e = m.restitution;
+        f = m.friction;
+    }
+    const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal, s.radius[w.i], 0.0,
+                                   s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, e, f, rest_velocity, collision,
+                                   element.point_velocity);
+    work = element.moving ? wall_work_of(w.normal, collision, element.point_velocity) : kNoWork;
+    push = collision.push;
+    wall_impact_[k] |= collision.impact;
+    return d * s.inv_mass[w.i] > velocity_tolerance;
+}
+
 template <bool kMaterials, bool kMeasure>
 bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs,
                                std::size_t n_walls) {
-    auto& s = state_;
-    const auto& c = scene_.collision;
-    const auto& elements = boundary_.walls();
     bool changed = false;
     for (std::size_t k = 0; k < n_pairs; ++k) {
-        const auto& p = pairs_[k];
-        const int i = p.i, j = p.j;
-        double e = c.restitution, f = c.friction;
-        if constexpr (kMaterials) {
-            const Material& m = pair_materials_[std::size_t(s.group[i]) * populations_ + s.group[j]];
-            e = m.restitution;
-            f = m.friction;
-        }
-        ContactAccumulator collision;
-        double d = 0.0;
-        with_image_velocity(s, boundary_, i, j, [&] {
-            d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i],
-                              s.radius[j], s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j], e, f,
-                              rest_velocity, collision);
-        });
-        // r_ij . J_j = |r_ij| push: the centres are r_i + r_j - overlap apart along n
-        if constexpr (kMeasure) counters_.interval_impulses.virial += (s.radius[i] + s.radius[j] - p.overlap) * collision.push;
-        pair_impact_[k] |= collision.impact;
-        changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
+        double virial = 0.0;
+        changed |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance, virial);
+        if constexpr (kMeasure) counters_.interval_impulses.virial += virial;
     }
     for (std::size_t k = 0; k < n_walls; ++k) {
-        const auto& w = walls_[k];
-        ContactAccumulator collision;
-        const WallElement& element = elements[w.wall];
-        double e = element.restitution, f = element.friction;
-        if constexpr (kMaterials) {
-            const Material& m = wall_materials_[std::size_t(s.group[w.i]) * elements.size() + w.wall];
-            e = m.restitution;
-            f = m.friction;
-        }
-        const double d = solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal,
-                                       s.radius[w.i], 0.0, s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0,
-                                       e, f, rest_velocity, collision,
-                                       element.point_velocity);
-        if (element.moving) add_wall_work(w.wall, w.normal, collision, element.point_velocity);
-        if constexpr (kMeasure) counters_.interval_impulses.wall[w.wall] += collision.push;
-        wall_impact_[k] |= collision.impact;
-        changed |= d * s.inv_mass[w.i] > velocity_tolerance;
+        double push = 0.0, work = kNoWork;
+        changed |= collide_wall_contact<kMaterials>(k, rest_velocity, velocity_tolerance, push, work);
+        if (!std::isnan(work)) counters_.wall_work[walls_[k].wall] += work;
+        if constexpr (kMeasure) counters_.interval_impulses.wall[walls_[k].wall] += push;
     }
     return changed;
+}
+
+template <bool kMaterials, bool kMeasure>
+bool Simulation::coloured_velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs) {
+    const std::size_t n_walls = walls_.size();
+    std::vector<char> worker_changed(std::max(1, threads_), 0);
+    contact_virial_.resize(n_pairs);
+    contact_push_.resize(n_walls);
+    contact_work_.resize(n_walls);
+    parallel_phases(colour_start_, 0, threads_, [&](std::size_t begin, std::size_t end, int w) {
+        bool changed = false;
+        for (std::size_t q = begin; q < end; ++q) {
+            const auto k = std::size_t(colour_order_[q]);
+            if (k < n_pairs)
+                changed |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance, contact_virial_[k]);
+            else
+                changed |= collide_wall_contact<kMaterials>(k - n_pairs, rest_velocity, velocity_tolerance,
+                                                            contact_push_[k - n_pairs], contact_work_[k - n_pairs]);
+        }
+        worker_changed[w] |= changed;
+    });
+    // the tallies in contact order, as the serial pass adds them
+    if constexpr (kMeasure)
+        for (std::size_t k = 0; k < n_pairs; ++k) counters_.interval_impulses.virial += contact_virial_[k];
+    for (std::size_t k = 0; k < n_walls; ++k) {
+        if (!std::isnan(contact_work_[k])) counters_.wall_work[walls_[k].wall] += contact_work_[k];
+        if constexpr (kMeasure) counters_.interval_impulses.wall[walls_[k].wall] += contact_push_[k];
+    }
+    return std::find(worker_changed.begin(), worker_changed.end(), 1) != worker_changed.end();
+}
+
+void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
+    colours_active_ = false;
+    const std::size_t contacts = n_pairs + n_walls;
+    if (!colouring_ || contacts < colour_min_contacts_ || boundary_.lees_edwards()) return;
+    auto& s = state_;
+    colour_mask_.assign(s.size(), 0);
+    std::vector<std::int8_t>& colour = colour_scratch_;
+    colour.resize(contacts);
+    constexpr int kColours = 64;
+    std::int32_t count[kColours + 1] = {};
+    std::int32_t pair_count[kColours + 1] = {};
+    for (std::size_t k = 0; k < contacts; ++k) {
+        const int i = k < n_pairs ? pairs_[k].i : walls_[k - n_pairs].i;
+        const int j = k < n_pairs ? pairs_[k].j : i;
+        const std::uint64_t used = colour_mask_[i] | colour_mask_[j];
+        if (~used == 0) return;  // a particle in 64 contacts: this step runs in contact order
+        const int c = __builtin_ctzll(~used);
+        colour_mask_[i] |= std::uint64_t(1) << c;
+        colour_mask_[j] |= std::uint64_t(1) << c;
+        colour[k] = std::int8_t(c);
+        ++count[c + 1];
+        if (k < n_pairs) ++pair_count[c + 1];
+    }
+    int colours = 0;
+    for (int c = 0; c < kColours; ++c)
+        if (count[c + 1] > 0) colours = c + 1;
+    colour_start_.assign(colours + 1, 0);
+    pair_colour_start_.assign(colours + 1, 0);
+    for (int c = 0; c < colours; ++c) {
+        colour_start_[c + 1] = colour_start_[c] + count[c + 1];
+        pair_colour_start_[c + 1] = pair_colour_start_[c] + pair_count[c + 1];
+    }
+    // stable counting sort by colour: within a colour, contact order
+    colour_order_.resize(contacts);
+    pair_colour_order_.resize(n_pairs);
+    std::vector<std::int32_t> fill(colour_start_.begin(), colour_start_.end() - 1);
+    std::vector<std::int32_t> pair_fill(pair_colour_start_.begin(), pair_colour_start_.end() - 1);
+    for (std::size_t k = 0; k < contacts; ++k) {
+        colour_order_[fill[colour[k]]++] = std::int32_t(k);
+        if (k < n_pairs) pair_colour_order_[pair_fill[colour[k]]++] = std::int32_t(k);
+    }
+    colours_active_ = true;
 }
 
 void Simulation::propagate_support() {
@@ -508,24 +615,22 @@ void Simulation::remove_overlaps() {
     const bool obstacles = boundary_.has_obstacles();
     if (obstacles) moved_.assign(s.size(), 0);
     if (c.model == CollisionModel::Crowe) {
+        std::vector<char> worker_moved(std::max(1, threads_), 0);
         for (int pass = 0; pass < c.position_iterations; ++pass) {
             bool moved = false;
-            for (const auto& p : pairs_) {
-                const int i = p.i, j = p.j;
-                const Vec2 d = boundary_.min_image(s.position[j] - s.position[i]);
-                Vec2 n;
-                const double dist = normal_of(d, n);
-                const double allowed = c.allowed_overlap * std::min(s.radius[i], s.radius[j]);
-                const double excess = s.radius[i] + s.radius[j] - dist - allowed;
-                if (excess <= 0.0) continue;
-                const double wi = s.inv_mass[i], wj = s.inv_mass[j];
-                const double share = excess / (wi + wj);
-                s.position[i] -= n * (share * wi);
-                s.position[j] += n * (share * wj);
-                clamp_to_walls(i);
-                clamp_to_walls(j);
-                if (obstacles) moved_[i] = moved_[j] = 1;
-                moved = true;
+            if (colours_active_) {
+                // a dense bed: colour by colour, as the velocity passes
+                std::fill(worker_moved.begin(), worker_moved.end(), 0);
+                parallel_phases(pair_colour_start_, 0, threads_,
+                                [&](std::size_t begin, std::size_t end, int w) {
+                                    bool any = false;
+                                    for (std::size_t q = begin; q < end; ++q)
+                                        any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
+                                    worker_moved[w] |= any;
+                                });
+                moved = std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
+            } else {
+                for (std::size_t k = 0; k < pairs_.size(); ++k) moved |= overlap_pass_pair(k, obstacles);
             }
             if (!moved) break;
         }
@@ -538,6 +643,29 @@ void Simulation::remove_overlaps() {
             if (moved_[i]) keep_off_obstacles(i);
     }
     wrap_periodic();
+}
+
+bool Simulation::overlap_pass_pair(std::size_t k, bool obstacles) {
+    // the overlap beyond the allowance goes, the pair moved apart along n
+    // (mass-weighted) and each kept inside the walls
+    auto& s = state_;
+    const auto& c = scene_.collision;
+    const auto& p = pairs_[k];
+    const int i = p.i, j = p.j;
+    const Vec2 d = boundary_.min_image(s.position[j] - s.position[i]);
+    Vec2 n;
+    const double dist = normal_of(d, n);
+    const double allowed = c.allowed_overlap * std::min(s.radius[i], s.radius[j]);
+    const double excess = s.radius[i] + s.radius[j] - dist - allowed;
+    if (excess <= 0.0) return false;
+    const double wi = s.inv_mass[i], wj = s.inv_mass[j];
+    const double share = excess / (wi + wj);
+    s.position[i] -= n * (share * wi);
+    s.position[j] += n * (share * wj);
+    clamp_to_walls(i);
+    clamp_to_walls(j);
+    if (obstacles) moved_[i] = moved_[j] = 1;
+    return true;
 }
 
 Vec2 Simulation::step_start(std::size_t i) const {
@@ -578,10 +706,8 @@ void Simulation::keep_off_obstacles(std::size_t i) {
 
 void Simulation::add_wall_work(std::int32_t wall, const Vec2& normal, const ContactAccumulator& collision,
                                const Vec2& wall_velocity) {
-    // the impulse on the particle, J = J_n n + J_t t0 with J_n = -push
-    if (std::isnan(collision.target)) return;
-    const Vec2 impulse = normal * -collision.push + tangent_of(normal) * collision.tangential;
-    counters_.wall_work[wall] += impulse.dot(wall_velocity);
+    const double work = wall_work_of(normal, collision, wall_velocity);
+    if (!std::isnan(work)) counters_.wall_work[wall] += work;
 }
 
 void Simulation::clamp_to_walls(std::size_t i) {

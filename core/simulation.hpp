@@ -135,6 +135,15 @@ public:
     // The threads the last step used.
     int threads_in_use() const { return threads_; }
     PairSearch last_pair_search() const { return finder_.last_method(); }
+    // Dense beds colour their contacts (kColourMinContacts); off: always in
+    // contact order (for comparison in tests; the result differs, not its physics).
+    // min_contacts: the fewest contacts that are coloured (tests lower it to
+    // colour a small bed).
+    void set_colouring(bool on, std::size_t min_contacts = kColourMinContacts) {
+        colouring_ = on;
+        colour_min_contacts_ = min_contacts;
+    }
+    bool colours_active() const { return colours_active_; }
     // Neighbour lists built so far (a diagnostic of the bench).
     std::int64_t list_builds() const { return finder_.list_builds(); }
 
@@ -157,6 +166,21 @@ private:
     // [[group]]), else collision.* and the wall's. True if any impulse changed.
     template <bool kMaterials, bool kMeasure>
     bool velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs, std::size_t n_walls);
+    // The same pass over the contacts of a dense bed, colour by colour
+    // (colour_contacts), each colour's contacts on all threads.
+    template <bool kMaterials, bool kMeasure>
+    bool coloured_velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs);
+    // One collision of pair contact k / wall contact k (the body of both passes);
+    // true if it changed a velocity by more than the tolerance.
+    template <bool kMaterials>
+    bool collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& virial);
+    template <bool kMaterials>
+    bool collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
+                              double& work);
+    // Greedy colouring of the contacts (pairs, then walls, in order): the
+    // first colour neither particle has yet. Sets colours_active_.
+    void colour_contacts(std::size_t n_pairs, std::size_t n_walls);
+    bool overlap_pass_pair(std::size_t k, bool obstacles);
     void build_materials();
     void propagate_support();
     void resolve_report_original_pairs();
@@ -180,6 +204,22 @@ private:
     bool auto_threads_ = false;
     ThreadPolicy policy_;
     std::vector<char> pair_impact_, wall_impact_;  // (contacts) got an impact this step
+    // Dense beds (at least kColourMinContacts contacts): the contacts in
+    // colours that share no particle, so that each colour's collisions are
+    // independent and run on all threads -- with any number of threads the
+    // same result (the order within a colour does not matter). The colouring
+    // is the pass order (colour by colour), fixed by the contacts alone.
+    static constexpr std::size_t kColourMinContacts = 4096;
+    bool colouring_ = true;
+    std::size_t colour_min_contacts_ = kColourMinContacts;
+    bool colours_active_ = false;
+    std::vector<std::int32_t> colour_order_;   // contact ids (pairs 0.., then walls n_pairs..) by colour
+    std::vector<std::int32_t> colour_start_;   // (colours + 1) offsets into colour_order_
+    std::vector<std::int32_t> pair_colour_start_;  // the same for the pair contacts alone (overlap removal)
+    std::vector<std::int32_t> pair_colour_order_;
+    std::vector<std::uint64_t> colour_mask_;   // (N) scratch: the colours a particle has
+    std::vector<std::int8_t> colour_scratch_;  // (contacts) scratch: each contact's colour
+    std::vector<double> contact_virial_, contact_push_, contact_work_;  // (contacts) tallies, summed in order
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     // with obstacles: the centres at the start of the step, for the swept

@@ -143,3 +143,29 @@ TEST_CASE("determinism: 1 and 2 threads give the same run bit for bit") {
         CHECK(pb::mean_speed(one.state(), 1) == pb::mean_speed(one.state(), 2));
     }
 }
+
+TEST_CASE("determinism: a dense bed's coloured contact passes give the same result on 1 and 2 threads") {
+    // 900 grains on a grid 5 % of r apart fall into a bed: the passes run
+    // colour by colour, each colour split among the threads. Colours share no
+    // particle, so the split cannot change a bit. (Beds of at least
+    // Simulation::kColourMinContacts contacts are coloured; this one is
+    // coloured from 256 on, to keep the test short.)
+    const double r = 0.01, side = 4.0 * r + 2.1 * r * 30;
+    const pb::Scene s = pb::load_scene(
+        "pile", {"particles.count=900", "box.width=" + std::to_string(side), "box.height=" + std::to_string(side),
+                 "particles.layout=\"grid\"", "particles.max_speed=0.0", "particles.max_omega=0.0"});
+    pb::Simulation one(s), two(s);
+    one.set_colouring(true, 256);
+    two.set_colouring(true, 256);
+    two.set_threads(2);
+    long coloured_steps = 0;
+    for (int k = 0; k < 1200; ++k) {
+        one.step();
+        two.step();
+        coloured_steps += one.colours_active();
+    }
+    MESSAGE("coloured steps " << coloured_steps << ", contacts " << one.pair_contacts().size());
+    CHECK(coloured_steps > 300);
+    CHECK(one.counters().collisions == two.counters().collisions);
+    CHECK(pbtest::identical(one.state(), two.state()));
+}
