@@ -96,14 +96,24 @@ double angular_momentum(const State& s) {
     return L;
 }
 
+TauTracker::TauTracker(const RunParams& run)
+    : threshold_(run.tau_threshold), reference_(run.ubar_reference), fixed_speed_(run.ubar_reference_speed) {}
+
 void TauTracker::start(double t0, double u_initial) {
-    u_initial_ = u_initial;
+    u_initial_ = reference_ == RunParams::UbarReference::Value ? fixed_speed_ : u_initial;
     t_prev_ = t0;
     ubar_prev_ = 1.0;
     tau_.reset();
 }
 
 bool TauTracker::update(double t, double u_avg) {
+    if (follows_peak() && u_avg > u_initial_) {
+        // a new peak: Ubar = 1 here, and tau can only come after it
+        u_initial_ = u_avg;
+        t_prev_ = t;
+        ubar_prev_ = 1.0;
+        return false;
+    }
     if (!defined() || tau_) return false;
     const double ubar = u_avg / u_initial_;
     bool crossed = false;

@@ -5,6 +5,7 @@
 // over different particles, and U = 0 in an empty box.
 #pragma once
 
+#include "scene.hpp"
 #include "state.hpp"
 
 #include <cstdint>
@@ -66,14 +67,19 @@ std::vector<GroupStatistics> group_statistics(const State& s, int populations);
 class TauTracker {
 public:
     explicit TauTracker(double threshold = 0.2) : threshold_(threshold) {}
-    // U(0); Ubar is undefined (and tau never reached) when it is zero.
+    // The scene's threshold and reference (run.ubar_reference).
+    explicit TauTracker(const RunParams& run);
+    // U(0) (or the fixed reference speed); Ubar is undefined (and tau never
+    // reached) while the reference is zero.
     void start(double t0, double u_initial);
     // Ubar at the end of a step; returns true on the step that crosses.
     bool update(double t, double u_avg);
     bool defined() const { return u_initial_ > 0.0; }
     bool reached() const { return tau_.has_value(); }
     std::optional<double> tau() const { return tau_; }
-    double u_initial() const { return u_initial_; }
+    double u_initial() const { return u_initial_; }  // the reference speed U_ref (so far, for peak)
+    // peak: U_ref follows the largest U, so U is needed at every step
+    bool follows_peak() const { return reference_ == RunParams::UbarReference::Peak; }
     std::optional<double> ubar(double u_avg) const {
         if (!defined()) return std::nullopt;
         return u_avg / u_initial_;
@@ -96,6 +102,8 @@ public:
 
 private:
     double threshold_;
+    RunParams::UbarReference reference_ = RunParams::UbarReference::Initial;
+    double fixed_speed_ = 0.0;
     double u_initial_ = 0.0;
     double t_prev_ = 0.0, ubar_prev_ = 1.0;
     std::optional<double> tau_;

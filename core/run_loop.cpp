@@ -101,7 +101,7 @@ RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, cons
     const RunParams& run = sim.scene().run;
     const double interval = run.output_interval;
     RunResult result;
-    TauTracker tracker(run.tau_threshold);
+    TauTracker tracker(run);
     RunProgress progress;
     if (resume) {
         progress = *resume;
@@ -128,7 +128,8 @@ RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, cons
 
     const double dt = sim.scene().integrator.dt;
     const double t_stop = run.t_max - 0.5 * dt;  // no extra step for round-off
-    const bool stop_early = run.stop_at_ubar > 0.0 && tracker.defined();
+    // (a peak reference is defined from the first motion on)
+    auto stop_early = [&] { return run.stop_at_ubar > 0.0 && tracker.defined(); };
     // checkpoints fall due on output intervals, counted from t = 0
     const long checkpoint_every =
         hooks.checkpoint_interval > 0.0 && hooks.on_checkpoint
@@ -146,12 +147,13 @@ RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, cons
         }
         sim.step();
         sim.advance_angles();
+        if (hooks.on_step) hooks.on_step(sim);
         const double t = sim.state().time;
         // the mean speed is needed every step only until tau (and the stop) are known
-        if (!tracker.reached() || stop_early) {
+        if (!tracker.reached() || stop_early() || tracker.follows_peak()) {
             const double u = mean_speed(sim.state(), sim.threads());
             tracker.update(t, u);
-            if (stop_early && u / tracker.u_initial() <= run.stop_at_ubar) {
+            if (stop_early() && u / tracker.u_initial() <= run.stop_at_ubar) {
                 result.stopped_at_ubar = true;
                 break;
             }
@@ -181,6 +183,7 @@ RunResult run_simulation_with_hooks(Simulation& sim, const RunHooks& hooks, cons
     progress.tracker = tracker.save();
     result.progress = progress;
     result.tau = tracker.tau();
+    result.u_reference = tracker.u_initial();
     result.t_end = sim.state().time;
     result.steps = sim.state().steps;
     result.stepping_seconds = progress.stepping_seconds;

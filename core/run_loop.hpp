@@ -26,6 +26,7 @@ struct RunProgress {
 struct RunResult {
     std::optional<double> tau;    // s; empty if Ubar never reached the threshold (or is undefined)
     double u_initial = 0.0;       // m/s
+    double u_reference = 0.0;     // m/s, what Ubar divided by at the end (U(0) unless run.ubar_reference says else)
     double t_end = 0.0;           // s
     std::int64_t steps = 0;
     bool stopped_at_ubar = false; // ended early because Ubar reached stop_at_ubar
@@ -38,6 +39,7 @@ struct RunResult {
 struct RunHooks {
     std::function<void(const Sample&)> on_sample;  // t = 0, each output interval, the end
     std::function<bool()> should_stop;             // asked before every step
+    std::function<void(const Simulation&)> on_step;  // after every step (before its sample, if one is due)
     // Called right after the sample at which a checkpoint falls due (every
     // checkpoint_interval of simulated time, rounded up to an output interval).
     double checkpoint_interval = 0.0;  // s; 0: never

@@ -297,6 +297,10 @@ struct MeasureParams {
     bool pressure = false;     // pressure (virial, N/m) and the pressure on each box side and obstacle
     bool temperature = false;  // kT (J): the fluctuation kinetic energy per particle
     bool groups = false;       // groups.csv: per population count, mean height, mean speed, kT
+    // trajectories.csv: t,id,x,y,vx,vy,omega of these particle ids every
+    // trajectory_interval (s; 0: every run.output_interval), while they are in the box
+    std::vector<double> trajectories;
+    double trajectory_interval = 0.0;
     bool any() const { return pressure || temperature; }
 };
 
@@ -305,6 +309,11 @@ struct RunParams {
     double stop_at_ubar = 0.2;     // stop once Ubar reaches this (0: never stop early)
     double output_interval = 0.01; // s between timeseries rows
     double tau_threshold = 0.2;    // Ubar level that defines tau
+    // What Ubar = U/U_ref divides by: U(0) (initial), the largest U so far
+    // (peak: for a scene that starts at rest and falls), or a given speed.
+    enum class UbarReference { Initial, Peak, Value };
+    UbarReference ubar_reference = UbarReference::Initial;
+    double ubar_reference_speed = 0.0;  // m/s, for Value
 };
 
 struct Scene {

@@ -240,6 +240,39 @@ KeySpec preset_key() {
     return k;
 }
 
+// What Ubar divides by: a name, or a speed (a Choice key with a range
+// accepts a number in it as well).
+KeySpec ubar_reference_key() {
+    using Reference = RunParams::UbarReference;
+    KeySpec k{"run.ubar_reference", Kind::Choice, "m/s",
+              "what Ubar = U_avg/U_ref divides by: initial: U(0); peak: the largest U_avg so far (a scene that starts "
+              "at rest and falls, e.g. a pile: Ubar = 1 at the peak, tau after it); a number: that speed (m/s). "
+              "summary.json says which (ubar_reference) and its value (u_reference)",
+              above("U_ref", 0), {}, {}, {}};
+    k.choices = [] { return std::vector<std::string>{"initial", "peak"}; };
+    k.get = [](const Scene& s) {
+        switch (s.run.ubar_reference) {
+            case Reference::Peak: return Value(std::string("peak"));
+            case Reference::Value: return Value(s.run.ubar_reference_speed);
+            case Reference::Initial: break;
+        }
+        return Value(std::string("initial"));
+    };
+    k.set = [](Scene& s, const Value& v) {
+        if (const double* speed = std::get_if<double>(&v)) {
+            s.run.ubar_reference = Reference::Value;
+            s.run.ubar_reference_speed = *speed;
+            return true;
+        }
+        const std::string& name = std::get<std::string>(v);
+        if (name != "initial" && name != "peak") return false;
+        s.run.ubar_reference = name == "peak" ? Reference::Peak : Reference::Initial;
+        s.run.ubar_reference_speed = 0.0;
+        return true;
+    };
+    return k;
+}
+
 // The flowing fluid's keys (physics.md 12), a block of [fluid] after its
 // force keys.
 std::vector<KeySpec> flow_keys() {
@@ -435,6 +468,14 @@ const std::vector<KeySpec>& key_table() {
                  "groups.csv at every timeseries row: t, group, count, mean height (m), mean speed (m/s) and kT (J, "
                  "about the group's own mean velocity) of each population ([particles] and each [[group]]): the "
                  "segregation of a mixture over time"),
+        numbers_key("measure.trajectories", PB_MEMBER(measure.trajectories), "",
+                    "particle ids (whole numbers >= 0) whose t, id, x, y, vx, vy, omega go to trajectories.csv at t = "
+                    "0, every measure.trajectory_interval and at the end, while they are in the box (a particle that "
+                    "leaves stops appearing); [] = none"),
+        real_key("measure.trajectory_interval", PB_MEMBER(measure.trajectory_interval), "s",
+                 at_least("trajectory_interval", 0),
+                 "simulated time between trajectories.csv rows, rounded up to a whole number of steps (0 = "
+                 "run.output_interval)"),
 
         real_key("run.t_max", PB_MEMBER(run.t_max), "s", above("t_max", 0), "simulated time at which a run stops"),
         real_key("run.stop_at_ubar", PB_MEMBER(run.stop_at_ubar), "", between("stop_at_ubar", 0, 1, true),
@@ -443,6 +484,7 @@ const std::vector<KeySpec>& key_table() {
                  "simulated time between timeseries rows"),
         real_key("run.tau_threshold", PB_MEMBER(run.tau_threshold), "", {"tau_threshold", 0, 1, true, true},
                  "the Ubar level that defines the decay time tau"),
+        ubar_reference_key(),
     };
     // the sides go right after [box]'s own keys, the size distribution after [particles]'
     static const std::vector<KeySpec> with_sides = [] {
@@ -790,7 +832,7 @@ std::string accepted_text(Kind kind, const Range& range, const std::vector<std::
         case Kind::Integer: return range.describe();
         case Kind::Boolean: return "true | false";
         case Kind::String: return "any string";
-        case Kind::Choice: return join(choices, " | ");
+        case Kind::Choice: return join(choices, " | ") + (range.symbol ? " | a number, " + range.describe() : "");
         case Kind::Vector: return "[x, y], finite";
         case Kind::Points: return "[[x, y], ...], finite";
         case Kind::Region: return "[x0, y0, x1, y1], finite";

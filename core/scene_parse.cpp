@@ -154,6 +154,9 @@ Value read_value(const std::string& key, Kind kind, const std::string& accepted,
 }
 
 Value read_value(const KeySpec& spec, const toml::node& node, const std::string& where) {
+    // a Choice key with a range takes a number too (run.ubar_reference)
+    if (spec.kind == Kind::Choice && spec.range.symbol && !node.is_string())
+        return read_value(spec.key, Kind::Float, accepted_text(spec), node, where);
     return read_value(spec.key, spec.kind, accepted_text(spec), node, where);
 }
 
@@ -382,7 +385,9 @@ Override parse_override(const std::string& text) {
     // a string key takes the text as it is (--set name=2024)
     const KeySpec* spec = find_key(o.key);
     const bool wants_string = spec && (spec->kind == Kind::String || spec->kind == Kind::Choice);
-    if (!parsed || (wants_string && !o.holder.get("v")->is_string())) {
+    const bool takes_number = spec && spec->kind == Kind::Choice && spec->range.symbol;
+    if (!parsed || (wants_string && !o.holder.get("v")->is_string() &&
+                    !(takes_number && o.holder.get("v")->is_number()))) {
         o.holder = toml::table{};
         o.holder.insert("v", value);
     }
@@ -550,6 +555,11 @@ Scene parse_impl(const std::string& text, const std::string& source, const std::
         if (!e.has_density && !e.has_mass) e.p.density = scene.particles.density;
         scene.explicit_particles.push_back(e.p);
     }
+
+    // rows come at most once a step: a shorter output interval is the step
+    // (resolved here, so that scene.toml and summary.json say what was done)
+    if (scene.integrator.dt > 0.0 && scene.run.output_interval > 0.0 && scene.run.output_interval < scene.integrator.dt)
+        scene.run.output_interval = scene.integrator.dt;
 
     read_flow_file(scene, origins);
     validate_with_origins(scene, origins);

@@ -4,6 +4,7 @@
 
 #include "flow_field.hpp"
 #include "format.hpp"
+#include "generator.hpp"
 #include "scene_keys.hpp"
 
 #include <algorithm>
@@ -51,6 +52,11 @@ void check_each_key(const Scene& s, const Origins& o) {
                     fail(where, spec.key + " = " + show(v) + " is out of range: accepted " + spec.range.describe());
                 break;
             case Kind::Choice: {
+                if (const double* x = std::get_if<double>(&v)) {  // a Choice key with a range
+                    if (!std::isfinite(*x) || !spec.range.contains(*x))
+                        fail(where, spec.key + " = " + show(v) + " is out of range: accepted " + accepted_text(spec));
+                    break;
+                }
                 const auto names = spec.choices();
                 if (std::find(names.begin(), names.end(), std::get<std::string>(v)) == names.end())
                     fail(where, spec.key + " = " + show(v) + " is not accepted: accepted " + join(names, " | "));
@@ -399,6 +405,18 @@ void check_generated_particles(const Scene& s, const Origins& o) {
              "particles.count = " + std::to_string(pp.count) + " particles of radius " + format_number(r_small) +
                  " m cannot fit in the box (" + box_text(box) + "): area fraction " + format_rounded(fraction) +
                  ", accepted at most " + format_number(kMaxAreaFraction) + " (densest packing)");
+    // the grid layout's sites (core/init.cpp places them; one radius: known before any draw)
+    if (pp.layout == Layout::Grid && pp.distribution() == SizeDistribution::Single) {
+        const long capacity = grid_capacity(box, pp.radius);
+        if (pp.count > capacity)
+            fail(o.at_any({"particles.count", "particles.radius", "box.width", "box.height", "particles.layout"}),
+                 "particles.count = " + std::to_string(pp.count) + " does not fit the grid layout: at most " +
+                     std::to_string(capacity) + " particles of radius " + format_number(pp.radius) + " m fit a " +
+                     box_text(box) + " box (centres one diameter from the walls): accepted count <= " +
+                     std::to_string(capacity) + ", or a smaller particles.radius or a larger box.width and box.height" +
+                     // random placement jams near an area fraction of 0.5: offered only below it
+                     (fraction < 0.45 ? std::string(", or particles.layout = \"random\"") : std::string()));
+    }
 }
 
 // Fluid forces need the fluid properties they use; event-driven stepping
@@ -551,8 +569,18 @@ void check_explicit_particles(const Scene& s, const Origins& o) {
 
 }  // namespace
 
+// [measure] trajectories: particle ids
+void check_trajectories(const Scene& s, const Origins& o) {
+    for (const double id : s.measure.trajectories)
+        if (!(id >= 0.0 && id == std::floor(id) && id < 2147483647.0))
+            fail(o.at("measure.trajectories"), "measure.trajectories = " + show(Value(s.measure.trajectories)) +
+                                                   ": " + format_number(id) +
+                                                   " is not a particle id: accepted whole numbers >= 0, e.g. [0, 5, 17]");
+}
+
 void validate_with_origins(const Scene& s, const Origins& o) {
     check_each_key(s, o);
+    check_trajectories(s, o);
     check_generated_particles(s, o);
     check_forces(s, o);
     check_flow(s, o);

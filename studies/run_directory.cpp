@@ -1,5 +1,6 @@
 #include "studies/run_directory.hpp"
 
+#include "studies/json_reader.hpp"
 #include "studies/output_files.hpp"
 #include "studies/run.hpp"
 
@@ -20,6 +21,7 @@ namespace pb::studies {
 namespace fs = std::filesystem;
 
 const char* const kCheckpointFile = "checkpoint.txt";
+const char* const kFinalCheckpointFile = "final_checkpoint.txt";
 const char* const kTimeseriesHeader =
     "t,ubar,u_avg,ke_trans,ke_rot,ke_total,collisions,max_overlap,wall_hits,pe_gravity\n";
 
@@ -116,23 +118,45 @@ void check_run_dir_free(const fs::path& dir, bool overwrite, const std::string& 
     if (has_entries && !overwrite) throw SceneError("--out " + dir.string() + " is not empty: " + remedy);
 }
 
-SavedRun load_saved_run(const fs::path& dir) {
+SavedRun load_saved_run(const fs::path& dir, std::optional<double> t_max) {
     std::error_code ec;
+    const std::string what = "--resume " + dir.string();
     if (!fs::is_directory(dir, ec))
-        throw SceneError("--resume " + dir.string() + ": no such directory (give the --out directory of an "
-                         "interrupted run)");
-    if (!fs::exists(dir / kCheckpointFile)) {
-        const auto summary = read_text_file((dir / "summary.json").string());
-        if (summary && summary->find("\"complete\": true") != std::string::npos)
-            throw SceneError("--resume " + dir.string() + ": that run is complete, and a complete run keeps no " +
-                             kCheckpointFile + ": run the scene again with a larger --tmax (its scene.toml is there)");
-        throw SceneError("--resume " + dir.string() + ": no " + kCheckpointFile +
-                         " there (a run writes one with --checkpoint-every, or when interrupted)");
+        throw SceneError(what + ": no such directory (give the --out directory of an interrupted run)");
+    fs::path file = dir / kCheckpointFile;
+    if (!fs::exists(file)) {
+        const auto summary_text = read_text_file((dir / "summary.json").string());
+        const bool complete = summary_text && summary_text->find("\"complete\": true") != std::string::npos;
+        if (!complete)
+            throw SceneError(what + ": no " + kCheckpointFile +
+                             " there (a run writes one with --checkpoint-every, or when interrupted)");
+        Json summary = parse_json(*summary_text, (dir / "summary.json").string());
+        const Json* end = summary.find("t_end");
+        const std::string t_end = end ? format("%.6g", end->num) : std::string("?");
+        if (!fs::exists(dir / kFinalCheckpointFile))
+            throw SceneError(what + ": that run is complete and keeps no " + kFinalCheckpointFile +
+                             " to go on from (an older run, or a sweep's): run the scene again with a larger --tmax "
+                             "(its scene.toml is there)");
+        if (!t_max)
+            throw SceneError(what + ": that run is complete (t = " + t_end + " s); extend it with --resume " +
+                             dir.string() + " --tmax T, T > " + t_end);
+        const Json* stopped = summary.find("stopped_at_ubar");
+        if (stopped && stopped->b)
+            throw SceneError(what + ": that run stopped when Ubar reached run.stop_at_ubar at t = " + t_end +
+                             " s, so a longer run would stop at once: run the scene again with --set "
+                             "run.stop_at_ubar=0 and the --tmax you want");
+        file = dir / kFinalCheckpointFile;
     }
     SavedRun saved;
     saved.scene = load_scene_file((dir / "scene.toml").string());
-    saved.checkpoint =
-        checkpoint_from_text(read_or_throw(dir / kCheckpointFile), (dir / kCheckpointFile).string());
+    saved.checkpoint = checkpoint_from_text(read_or_throw(file), file.string());
+    if (t_max) {
+        const double t = saved.checkpoint.state.time;
+        if (!(*t_max > t))
+            throw SceneError(what + " --tmax " + format("%.6g", *t_max) + ": the run is already at t = " +
+                             format("%.6g", t) + " s; accepted --tmax T with T > " + format("%.6g", t));
+        saved.scene.run.t_max = *t_max;
+    }
     return saved;
 }
 
@@ -167,8 +191,10 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         resume_progress = &checkpoint->progress;
     } else {
         timeseries.write(timeseries_header(columns));
-        write_file_atomic((out / "scene.toml").string(), scene_to_toml(scene));
     }
+    // (on a resume too: an extended run's t_max is the new one)
+    write_file_atomic((out / "scene.toml").string(), scene_to_toml(scene));
+    fs::remove(out / kFinalCheckpointFile, ec);  // it vouches for a complete run's end only
 
     const double energy_start = checkpoint ? checkpoint->progress.initial_energy : mechanical_energy(sim);
     auto save_checkpoint = [&](const Simulation& s, RunProgress progress) {
@@ -205,7 +231,60 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         groups_file->write(rows);
     };
 
+    // [measure] trajectories: trajectories.csv, the chosen particles at t = 0,
+    // at the first step on or after every trajectory interval, and at the end
+    std::optional<AtomicFile> trajectory_file;
+    std::vector<std::int32_t> trajectory_ids;
+    for (const double id : scene.measure.trajectories) trajectory_ids.push_back(static_cast<std::int32_t>(id));
+    std::sort(trajectory_ids.begin(), trajectory_ids.end());
+    trajectory_ids.erase(std::unique(trajectory_ids.begin(), trajectory_ids.end()), trajectory_ids.end());
+    const double trajectory_interval =
+        scene.measure.trajectory_interval > 0.0 ? scene.measure.trajectory_interval : scene.run.output_interval;
+    double next_trajectory = 0.0, last_trajectory = -1.0;
+    auto write_trajectories = [&](const State& st) {
+        std::vector<std::size_t> index_of(trajectory_ids.size(), st.size());
+        for (std::size_t i = 0; i < st.size(); ++i) {
+            const auto at = std::lower_bound(trajectory_ids.begin(), trajectory_ids.end(), st.id[i]);
+            if (at != trajectory_ids.end() && *at == st.id[i]) index_of[std::size_t(at - trajectory_ids.begin())] = i;
+        }
+        std::string rows;
+        for (std::size_t k = 0; k < trajectory_ids.size(); ++k) {
+            const std::size_t i = index_of[k];
+            if (i == st.size()) continue;  // not (or no longer) in the box
+            rows += format("%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", st.time, st.id[i], st.position[i].x(),
+                           st.position[i].y(), st.velocity[i].x(), st.velocity[i].y(), st.omega[i]);
+        }
+        trajectory_file->write(rows);
+        last_trajectory = st.time;
+        next_trajectory = trajectory_interval * (std::floor(st.time / trajectory_interval + 1e-9) + 1.0);
+    };
+    if (!trajectory_ids.empty()) {
+        const fs::path path = out / "trajectories.csv";
+        std::string kept = "t,id,x,y,vx,vy,omega\n";
+        if (checkpoint) {
+            const fs::path previous = fs::exists(path) ? path : fs::path(path.string() + ".tmp");
+            const auto text = read_text_file(previous.string());
+            std::istringstream lines(text ? *text : std::string());
+            std::string line;
+            std::getline(lines, line);  // the header
+            while (std::getline(lines, line))
+                if (!line.empty() && std::strtod(line.c_str(), nullptr) <= checkpoint->state.time) kept += line + "\n";
+        }
+        trajectory_file.emplace(path.string());
+        trajectory_file->write(kept);
+        if (checkpoint) {
+            last_trajectory = sim.state().time;
+            next_trajectory = trajectory_interval * (std::floor(last_trajectory / trajectory_interval + 1e-9) + 1.0);
+        } else {
+            write_trajectories(sim.state());
+        }
+    }
+
     RunHooks hooks;
+    if (trajectory_file)
+        hooks.on_step = [&](const Simulation& s) {
+            if (s.state().time >= next_trajectory - 1e-9 * trajectory_interval) write_trajectories(s.state());
+        };
     std::vector<std::pair<double, std::pair<double, double>>> measured;  // t, (pressure, kT): the summary's means
     hooks.on_sample = [&](const Sample& s) {
         if (groups_file) write_groups(s);
@@ -227,8 +306,17 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
 
     // what was written stays; the state is written only if it is valid
     if (result.interrupted) save_checkpoint(sim, result.progress);
+    if (trajectory_file && complete && sim.state().time != last_trajectory) write_trajectories(sim.state());
+    // a complete run's end, with every row written: where an extension goes on from
+    if (complete && options.keep_final_checkpoint) {
+        RunProgress progress = result.progress;
+        progress.initial_energy = energy_start;
+        write_file_atomic((out / kFinalCheckpointFile).string(),
+                          checkpoint_to_text(sim, progress, timeseries.flushed_size()));
+    }
     timeseries.commit();
     if (groups_file) groups_file->commit();
+    if (trajectory_file) trajectory_file->commit();
     if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state(), sim.scene().has_groups());
     if (complete) fs::remove(out / kCheckpointFile, ec);
 
@@ -255,6 +343,10 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         .add("threads", sim.threads())
         .add("tau", result.tau)
         .add("u_initial", result.u_initial)
+        .add("ubar_reference", std::string(scene.run.ubar_reference == RunParams::UbarReference::Initial ? "initial"
+                                           : scene.run.ubar_reference == RunParams::UbarReference::Peak ? "peak"
+                                                                                                         : "value"))
+        .add("u_reference", result.u_reference)
         .add("stopped_at_ubar", result.stopped_at_ubar)
         .add("t_end", result.t_end)
         .add("steps", static_cast<long long>(result.steps))

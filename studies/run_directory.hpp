@@ -19,6 +19,9 @@
 namespace pb::studies {
 
 extern const char* const kCheckpointFile;  // "checkpoint.txt"
+// A complete run's state at its end, kept so that it can be extended
+// (particlebox run --resume DIR --tmax T)
+extern const char* const kFinalCheckpointFile;  // "final_checkpoint.txt"
 
 // One row of timeseries.csv, and its header. A scene with open sides, outlets
 // or inlets (OpenBoundaries::in_scene) adds the columns n,outflow,inflow at
@@ -51,6 +54,7 @@ struct RunDirectoryOptions {
     int threads = 1;
     double checkpoint_every = 0.0;         // s of simulated time; 0: only when stopped
     const Cancellation* cancel = nullptr;  // stops the run at a step boundary: checkpointed, resumable
+    bool keep_final_checkpoint = true;     // a complete run leaves final_checkpoint.txt (to extend it)
     // extra outputs driven by the run (the command line's exports); all optional
     std::function<void(const Simulation&)> on_start;                     // before the first step
     std::function<void(const Simulation&, const Sample&)> on_sample;     // each row as it is written
@@ -73,7 +77,10 @@ struct SavedRun {
     Checkpoint checkpoint;
 };
 // Throws SceneError naming the file when either is missing or malformed.
-SavedRun load_saved_run(const std::filesystem::path& dir);
+// With t_max, the run goes on to that time: an unfinished run from its
+// checkpoint, a complete one from its final_checkpoint.txt (t_max beyond its
+// end; refused for a run that stopped at run.stop_at_ubar).
+SavedRun load_saved_run(const std::filesystem::path& dir, std::optional<double> t_max = std::nullopt);
 
 // Where a run goes when no directory is given: out/<scene name>.
 std::filesystem::path default_run_dir(const Scene& scene);

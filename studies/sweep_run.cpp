@@ -69,6 +69,7 @@ namespace {
 SweepRecord run_in_directory(const Scene& scene, const fs::path& run_dir, const Cancellation* cancel,
                              std::string& error) {
     RunDirectoryOptions options;
+    options.keep_final_checkpoint = false;  // a sweep's runs are not extended one by one: no second copy of each state
     options.threads = 1;
     options.cancel = cancel;
     std::optional<RunDirectoryResult> done;

@@ -18,10 +18,21 @@ struct RunOptions {
     bool force = false;                 // --force: write into a non-empty --out
     double checkpoint_every = 0.0;      // --checkpoint-every DT (s of simulated time; 0: only on interruption)
     std::string resume_dir;             // --resume DIR: continue the run saved there
+    std::string resume_tmax;            // with --resume, --tmax T: go on to T (a complete run is extended)
     ExportOptions exports;              // --frames, --plot, --video, --vtk (export.hpp)
 };
 
 int run_command(const RunOptions& options);
+
+// particlebox plot DIR: the figures of a finished run from its files
+// (timeseries.csv, summary.json, scene.toml; final_state.csv for --frames).
+struct PlotOptions {
+    std::string dir;
+    bool frames = false;   // also final_frame.png, the final state drawn as the run's frames are
+    ExportOptions exports; // the figure options: --plot-log, --size, --overlay, --color, --color-range
+    bool quiet = false;
+};
+int plot_command(const PlotOptions& options);
 // No name: every built-in scene with its description; a name: that scene's
 // TOML, to copy as a template (SceneError for an unknown name).
 int scenes_command(const std::string& name = "");

@@ -16,6 +16,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -44,6 +45,63 @@ std::string playback_text(double speed) {
 
 }  // namespace
 
+void RunSeries::add(const Sample& s) {
+    t.push_back(s.t);
+    ubar.push_back(s.ubar ? *s.ubar : NAN);
+    u_avg.push_back(s.u_avg);
+    ke_trans.push_back(s.kinetic.translational);
+    ke_rot.push_back(s.kinetic.rotational);
+    ke_total.push_back(s.kinetic.total());
+    pe.push_back(s.potential);
+}
+
+RunSeries read_timeseries(const std::string& csv_text, const std::string& source) {
+    std::istringstream lines(csv_text);
+    std::string header;
+    std::getline(lines, header);
+    std::vector<std::string> names;
+    {
+        std::istringstream cells(header);
+        for (std::string c; std::getline(cells, c, ',');) names.push_back(c);
+    }
+    auto column = [&](const char* name) {
+        const auto at = std::find(names.begin(), names.end(), name);
+        if (at == names.end())
+            throw SceneError(source + ": no column '" + name + "' in the header (is it a particlebox timeseries.csv?)");
+        return static_cast<std::size_t>(at - names.begin());
+    };
+    const std::size_t t = column("t"), ubar = column("ubar"), u_avg = column("u_avg"), trans = column("ke_trans"),
+                      rot = column("ke_rot"), total = column("ke_total"), pe = column("pe_gravity");
+    RunSeries out;
+    long row = 1;
+    for (std::string line; std::getline(lines, line);) {
+        ++row;
+        if (line.empty()) continue;
+        std::vector<std::string> cells;
+        std::istringstream in(line);
+        for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+        if (!line.empty() && line.back() == ',') cells.emplace_back();
+        auto number = [&](std::size_t k, bool may_be_empty) {
+            if (k >= cells.size()) throw SceneError(source + ": line " + std::to_string(row) + " has too few columns");
+            if (cells[k].empty() && may_be_empty) return double(NAN);
+            char* end = nullptr;
+            const double x = std::strtod(cells[k].c_str(), &end);
+            if (cells[k].empty() || *end)
+                throw SceneError(source + ": line " + std::to_string(row) + ", column " + names[k] + ": '" + cells[k] +
+                                 "' is not a number");
+            return x;
+        };
+        out.t.push_back(number(t, false));
+        out.ubar.push_back(number(ubar, true));
+        out.u_avg.push_back(number(u_avg, false));
+        out.ke_trans.push_back(number(trans, false));
+        out.ke_rot.push_back(number(rot, false));
+        out.ke_total.push_back(number(total, false));
+        out.pe.push_back(number(pe, false));
+    }
+    return out;
+}
+
 #ifdef PARTICLEBOX_HAVE_RENDER
 struct Exporter::RendererHolder {
     render::OffscreenRenderer renderer;
@@ -64,6 +122,16 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
 #endif
     if (!opt_.size.empty()) std::tie(width_, height_) = parse_frame_size(opt_.size);
     stride_ = frame_stride(opt_.frame_every, scene_);
+    if (!opt_.frame_every.empty() && (opt_.frames || opt_.vtk)) {
+        // what was asked against what the rows allow
+        const double interval = scene_.run.output_interval, dt = scene_.integrator.dt;
+        const double asked = double(frame_stride_seconds(opt_.frame_every, scene_)), got = double(stride_) * interval;
+        if (std::fabs(got - asked) > 0.01 * asked)
+            cadence_warning_ = format("--frame-every %s = %.4g s is rounded to %ld output interval(s) = %.4g s "
+                                      "(%.0f steps): frames come with the timeseries rows; set run.output_interval "
+                                      "smaller for finer frames",
+                                      opt_.frame_every.c_str(), asked, stride_, got, std::round(got / dt));
+    }
     {
         const std::string o = opt_.overlay;
         const char* names[] = {"auto", "side", "top", "bottom", "off"};
@@ -128,6 +196,7 @@ Exporter::Exporter(const ExportOptions& options, const Scene& scene, const fs::p
 Exporter::~Exporter() { close_video(false); }
 
 void Exporter::start(const Simulation& sim) {
+    (void)sim;
     const auto t0 = std::chrono::steady_clock::now();
     std::error_code ec;
     // old frames or series must not pass for this run's
@@ -142,25 +211,13 @@ void Exporter::start(const Simulation& sim) {
         fs::create_directories(out_ / "frames", ec);
         if (!fs::is_directory(out_ / "frames"))
             throw std::runtime_error("cannot create " + (out_ / "frames").string());
-        clear(out_ / "frames", "frame_");
+        if (!resumed_) clear(out_ / "frames", "frame_");
     }
     if (opt_.vtk) {
         fs::create_directories(out_ / "vtk", ec);
         if (!fs::is_directory(out_ / "vtk")) throw std::runtime_error("cannot create " + (out_ / "vtk").string());
         clear(out_ / "vtk", "particles");
         clear(out_ / "vtk", "walls_");
-    }
-    if (haff_) {
-        // tau_H = pi sigma / (2 sqrt 2 (1 - e^2) phi g2 U0), physics.md 8.2
-        const State& st = sim.state();
-        double u0 = 0.0;
-        for (const auto& v : st.velocity) u0 += v.norm();
-        const double n = static_cast<double>(st.size());
-        const double r = scene_.particles.radius, e = scene_.collision.restitution;
-        const double phi = n * M_PI * r * r / (scene_.box.width * scene_.box.height);
-        const double g2 = (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi));
-        u0 = n > 0 ? u0 / n : 0.0;
-        if (u0 > 0 && phi > 0) haff_tau_ = M_PI * 2 * r / (2 * std::sqrt(2.0) * (1 - e * e) * phi * g2 * u0);
     }
 #ifdef PARTICLEBOX_HAVE_RENDER
     if (needs_renderer()) renderer_ = std::make_unique<RendererHolder>(
@@ -182,21 +239,14 @@ void Exporter::start(const Simulation& sim) {
 
 void Exporter::on_sample(const Simulation& sim, const Sample& s) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (opt_.plot) {
-        t_.push_back(s.t);
-        ubar_.push_back(s.ubar ? *s.ubar : NAN);
-        ke_trans_.push_back(s.kinetic.translational);
-        ke_rot_.push_back(s.kinetic.rotational);
-        ke_total_.push_back(s.kinetic.total());
-        pe_.push_back(s.potential);
-    }
+    if (opt_.plot) series_.add(s);
     last_sample_ = s;
     last_framed_ = false;
     const bool png = sample_index_ % stride_ == 0;
     // the video frames whose time this sample is nearest to (samples are
     // output_interval apart); frames past t_max are left to finish()
     long copies = 0;
-    if (sample_index_ == 0) video_t0_ = s.t;  // a resumed run's video starts where it resumes
+    if (sample_index_ == 0) video_t0_ = s.t;
     if (pipe_) {
         const double reach = s.t - video_t0_ + 0.5 * scene_.run.output_interval;
         const double cad = video_cadence();
@@ -292,15 +342,62 @@ void Exporter::finish(const Simulation& sim, const RunResult& result) {
 #endif
     }
     if (opt_.vtk) write_file_atomic((out_ / "vtk" / "particles.pvd").string(), pvd_text(vtk_entries_, wall_entries_));
-    if (opt_.plot) write_plots(result);
+    if (opt_.plot) write_plots(result.tau);
     close_video(true);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void Exporter::write_plots(const RunResult& result) {
+void Exporter::resume_after(const RunSeries& earlier, long frames_so_far) {
+    resumed_ = true;
+    if (opt_.plot) series_ = earlier;
+    sample_index_ = static_cast<long>(earlier.t.size());  // the PNG cadence counts rows from t = 0
+    frame_count_ = frames_so_far;
+}
+
+void Exporter::plot_finished(const RunSeries& series, std::optional<double> tau) {
+    const auto t0 = std::chrono::steady_clock::now();
+    series_ = series;
+#ifdef PARTICLEBOX_HAVE_RENDER
+    if (!renderer_) renderer_ = std::make_unique<RendererHolder>(
+            width_, height_, render::RunColorScale(static_cast<render::ColorMode>(color_mode_), range_lo_, range_hi_));
+#endif
+    write_plots(tau);
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Exporter::frame_of_final_state(const Simulation& sim, const fs::path& png) {
+#ifdef PARTICLEBOX_HAVE_RENDER
+    if (!renderer_) renderer_ = std::make_unique<RendererHolder>(
+            width_, height_, render::RunColorScale(static_cast<render::ColorMode>(color_mode_), range_lo_, range_hi_));
+    Sample s = take_sample(sim, TauTracker(scene_.run));
+    if (!series_.ubar.empty()) s.ubar = std::isfinite(series_.ubar.back()) ? std::optional<double>(series_.ubar.back())
+                                                                            : std::nullopt;
+    render_state(sim, s);
+    render::write_png(png.string(), width_, height_, renderer_->rgba);
+#else
+    (void)sim;
+    (void)png;
+#endif
+}
+
+void Exporter::write_plots(std::optional<double> tau) {
 #ifdef PARTICLEBOX_HAVE_RENDER
     const int pw = 1200, ph = 800;
-    const std::string tau_label = result.tau ? "\xCF\x84 = " + format("%.4g", *result.tau) + " s" : "";
+    const std::vector<double>& t_ = series_.t;
+    const std::vector<double>& ubar_ = series_.ubar;
+    const std::vector<double>& ke_trans_ = series_.ke_trans;
+    const std::vector<double>& ke_rot_ = series_.ke_rot;
+    const std::vector<double>& ke_total_ = series_.ke_total;
+    const std::vector<double>& pe_ = series_.pe;
+    if (haff_ && !series_.u_avg.empty() && t_.front() == 0.0) {
+        // tau_H = pi sigma / (2 sqrt 2 (1 - e^2) phi g2 U0), physics.md 8.2, U0 from the row at t = 0
+        const double n = static_cast<double>(scene_.particles.count), u0 = series_.u_avg.front();
+        const double r = scene_.particles.radius, e = scene_.collision.restitution;
+        const double phi = n * M_PI * r * r / (scene_.box.width * scene_.box.height);
+        const double g2 = (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi));
+        if (u0 > 0 && phi > 0) haff_tau_ = M_PI * 2 * r / (2 * std::sqrt(2.0) * (1 - e * e) * phi * g2 * u0);
+    }
+    const std::string tau_label = tau ? "\xCF\x84 = " + format("%.4g", *tau) + " s" : "";
     const std::string haff_name = "Haff's law, \xCF\x84_H = " + format("%.3g", haff_tau_) + " s";
     const bool haff_curve = haff_ && std::isfinite(haff_tau_);
     // a Haff curve on log axes: from the first sample after t = 0
@@ -317,7 +414,13 @@ void Exporter::write_plots(const RunResult& result) {
         notes_.push_back("plots: ubar.png not written: Ubar is undefined (U(0) = 0: the run starts at rest)");
     } else {
         render::PlotSpec spec;
-        spec.title = scene_.name + ": mean-speed ratio \xC5\xAA = U/U(0)";
+        using Reference = RunParams::UbarReference;
+        const Reference reference = scene_.run.ubar_reference;
+        spec.title = scene_.name + ": mean-speed ratio \xC5\xAA = " +
+                     (reference == Reference::Peak    ? "U/U_peak (the largest U so far)"
+                      : reference == Reference::Value ? "U/" + render::format_number(scene_.run.ubar_reference_speed) +
+                                                            " m/s"
+                                                      : std::string("U/U(0)"));
         spec.x.label = "t (s)";
         spec.y.label = "\xC5\xAA";
         spec.x.log = log_x_;
@@ -339,7 +442,7 @@ void Exporter::write_plots(const RunResult& result) {
         }
         const double thr = scene_.run.tau_threshold;
         spec.ref_lines.push_back({thr, "\xC5\xAA = " + render::format_number(thr), 0});
-        if (result.tau) spec.markers.push_back({*result.tau, tau_label, 0});
+        if (tau) spec.markers.push_back({*tau, tau_label, 0});
         spec.legend = spec.curves.size() > 1;
         renderer_->renderer.render_plot_png(spec, pw, ph, (out_ / "ubar.png").string());
     }
@@ -380,12 +483,12 @@ void Exporter::write_plots(const RunResult& result) {
             h.color = IM_COL32(90, 90, 90, 255);
             spec.curves.push_back(std::move(h));
         }
-        if (result.tau) spec.markers.push_back({*result.tau, tau_label, 0});
+        if (tau) spec.markers.push_back({*tau, tau_label, 0});
         spec.legend = true;
         renderer_->renderer.render_plot_png(spec, pw, ph, (out_ / "energy.png").string());
     }
 #else
-    (void)result;
+    (void)tau;
 #endif
 }
 
@@ -418,7 +521,8 @@ std::vector<std::string> Exporter::written() const {
         lines.push_back(format("frames: %s/frames/frame_00000.png .. frame_%05ld.png (%ld, %dx%d, %s)",
                                out_.string().c_str(), frame_count_ - 1, frame_count_, width_, height_,
                                cadence.c_str()));
-    const bool ubar_png = opt_.plot && std::any_of(ubar_.begin(), ubar_.end(), [](double u) { return std::isfinite(u); });
+    const bool ubar_png =
+        opt_.plot && std::any_of(series_.ubar.begin(), series_.ubar.end(), [](double u) { return std::isfinite(u); });
     if (opt_.plot)
         lines.push_back("plots: " + (ubar_png ? (out_ / "ubar.png").string() + ", " : std::string()) +
                         (out_ / "energy.png").string() +

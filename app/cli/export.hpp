@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,11 +54,22 @@ struct ExportOptions {
     bool any() const { return frames || plot || video || vtk; }
 };
 
+// The curves of the run's plots, one entry per timeseries row.
+struct RunSeries {
+    std::vector<double> t, ubar, u_avg, ke_trans, ke_rot, ke_total, pe;
+    void add(const Sample& s);
+};
+// The series of a timeseries.csv (its text; `source` names it in messages);
+// throws SceneError when a column is missing or a row is malformed.
+RunSeries read_timeseries(const std::string& csv_text, const std::string& source);
+
 // Parses "WxH" with 16 <= W, H <= 8192; throws SceneError otherwise.
 std::pair<int, int> parse_frame_size(const std::string& text);
 
 // The frame interval in output intervals (>= 1); throws SceneError on bad text.
 long frame_stride(const std::string& frame_every, const Scene& scene);
+// The interval asked for, in simulated seconds (K steps: K dt).
+double frame_stride_seconds(const std::string& frame_every, const Scene& scene);
 
 // The absolute path of an executable found on PATH, or "" if none.
 std::string find_on_path(const std::string& name);
@@ -80,10 +92,22 @@ public:
     // the video closed and renamed into place.
     void finish(const Simulation& sim, const RunResult& result);
 
+    // A resumed run: the rows written before the checkpoint (for the plots
+    // and the frame cadence) and the frames already in frames/ (numbering
+    // goes on after them; nothing is cleared).
+    void resume_after(const RunSeries& earlier, long frames_so_far);
+    // particlebox plot: the plots of a finished run from its files, and with
+    // --frames the frame of its final state (the simulation holds it).
+    void plot_finished(const RunSeries& series, std::optional<double> tau);
+    void frame_of_final_state(const Simulation& sim, const std::filesystem::path& png);
+
     // Lines describing the written outputs, for the run's report.
     std::vector<std::string> written() const;
 
     double seconds() const { return seconds_; }  // wall time spent exporting
+    // Non-empty when --frame-every had to be rounded to a whole number of
+    // output intervals far from what was asked (e.g. 1 step -> 100 steps).
+    const std::string& cadence_warning() const { return cadence_warning_; }
 
 private:
     ExportOptions opt_;
@@ -113,8 +137,10 @@ private:
     long frame_count_ = 0;
     std::vector<std::pair<double, std::string>> vtk_entries_;
     std::vector<std::pair<double, std::string>> wall_entries_;  // vtk/walls_NNNNN.vtp
-    std::vector<double> t_, ubar_, ke_trans_, ke_rot_, ke_total_, pe_;
+    RunSeries series_;
+    bool resumed_ = false;
     std::vector<std::string> notes_;  // e.g. why ubar.png was not written
+    std::string cadence_warning_;
     double seconds_ = 0.0;
 
     struct RendererHolder;
@@ -126,7 +152,7 @@ private:
     void write_video_frames(const std::vector<std::uint8_t>& rgba, long copies);
     void flush_video_pending();
     double video_cadence() const { return opt_.speed / opt_.fps; }
-    void write_plots(const RunResult& result);
+    void write_plots(std::optional<double> tau);
     void close_video(bool keep);
 };
 

@@ -23,7 +23,10 @@ std::pair<int, int> parse_frame_size(const std::string& text) {
 }
 
 long frame_stride(const std::string& frame_every, const Scene& scene) {
-    const double interval = scene.run.output_interval;
+    return std::max(1L, std::lround(frame_stride_seconds(frame_every, scene) / scene.run.output_interval));
+}
+
+double frame_stride_seconds(const std::string& frame_every, const Scene& scene) {
     double seconds = 1.0 / 30.0;
     if (!frame_every.empty()) {
         static const std::regex steps_re(R"(^\s*(\d{1,12})\s*$)");
@@ -45,7 +48,7 @@ long frame_stride(const std::string& frame_every, const Scene& scene) {
             throw bad();
         }
     }
-    return std::max(1L, std::lround(seconds / interval));
+    return seconds;
 }
 
 std::string find_on_path(const std::string& name) {

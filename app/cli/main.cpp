@@ -12,6 +12,8 @@
 #include <sstream>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <unistd.h>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -155,18 +157,28 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--color-range", ex.color_range, "colour scale: auto (follows the run) | MIN:MAX (m/s or rad/s)");
     run_cmd->add_option("--plot-log", ex.plot_log, "log axes in ubar.png, energy.png: auto (log-log for Haff-type cooling) | none | x | y | xy");
     run_cmd->add_flag("--vtk", ex.vtk, "write vtk/particles_00000.vtp ... and vtk/particles.pvd (ParaView)");
+    std::string trajectories, trajectory_every;
+    run_cmd->add_option("--trajectories", trajectories,
+                        "particle ids, e.g. 0,5,17: trajectories.csv (t,id,x,y,vx,vy,omega) while they are in the box "
+                        "(measure.trajectories)");
+    run_cmd->add_option("--trajectory-every", trajectory_every,
+                        "simulated seconds between trajectories.csv rows, e.g. 0.01 (measure.trajectory_interval; "
+                        "default run.output_interval)");
 
     std::string scene_name;
     auto* scenes_cmd = app.add_subcommand("scenes", "list the built-in scenes; with a NAME, print its TOML (a template)");
     scenes_cmd->add_option("name", scene_name, "a built-in scene: its TOML goes to stdout");
     std::string help_on;
     auto* help_cmd = app.add_subcommand("help", "this help, or a command's: particlebox help run");
-    help_cmd->add_option("command", help_on, "run | scenes | sweep | gui | bench | tradeoff");
+    help_cmd->add_option("command", help_on, "run | plot | scenes | sweep | gui | bench | tradeoff");
 
     pb::SweepOptions sweep;  // app/cli/sweep_command.cpp, README.md "Sweeps"
     auto* sweep_cmd = app.add_subcommand("sweep", "many headless runs: a grid of --vary values x K seeds, in parallel");
     sweep_cmd->add_option("scene", sweep.scene, "a .toml scene file or a built-in scene name");
-    sweep_cmd->add_option("--vary", sweep.vary, "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable")
+    sweep_cmd->add_option("--vary", sweep.vary,
+                          "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); K1+K2=V1,V2 sets linked keys to each "
+                          "value; commas inside brackets belong to a value: 'forces.gravity=[0,0],[0,-9.81]'; "
+                          "repeatable (the grid is the product)")
         ->take_all()
         ->allow_extra_args(false);
     sweep_cmd->add_option("--seeds", sweep.seeds, "seeds 1..K per combination (particles.seed; default 1)")
@@ -182,6 +194,21 @@ int main(int argc, char** argv) {
     sweep_cmd->add_option("--emit-jobs", sweep.emit_jobs,
                           "write one 'particlebox run ...' command per run to FILE (and --out/sweep.json) instead of running");
     sweep_cmd->add_option("--collect", sweep.collect, "build the tables and figures of the sweep in DIR from its run directories");
+
+    pb::PlotOptions plot;  // app/cli/plot_command.cpp
+    auto* plot_cmd = app.add_subcommand("plot", "the figures of a finished run from its directory: ubar.png, energy.png");
+    plot_cmd->add_option("dir", plot.dir, "a run directory (the --out of particlebox run)")->required();
+    plot_cmd->add_flag("--frames", plot.frames, "also final_frame.png: the final state (final_state.csv) as a frame");
+    plot_cmd->add_option("--plot-log", plot.exports.plot_log, "log axes: auto (log-log for Haff-type cooling) | none | x | y | xy")
+        ->capture_default_str();
+    plot_cmd->add_option("--size", plot.exports.size, "frame size WxH (default 1280x720)");
+    plot_cmd->add_option("--overlay", plot.exports.overlay, "frame info panel: auto | side | top | bottom | off")
+        ->capture_default_str();
+    plot_cmd->add_option("--color", plot.exports.color, "particle colour of the frame: speed | spin | flat | group")
+        ->capture_default_str();
+    plot_cmd->add_option("--color-range", plot.exports.color_range, "colour scale of the frame: auto | MIN:MAX")
+        ->capture_default_str();
+    plot_cmd->add_flag("--quiet,-q", plot.quiet, "print nothing on success");
 
     pb::GuiOptions gui;
     std::string gui_seed;
@@ -211,20 +238,33 @@ int main(int argc, char** argv) {
 
     pb::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the benchmark scenes");
-    bench_cmd->add_option("--sizes", bench.sizes, "gas sizes N (area fraction 0.1)")->delimiter(',');
-    bench_cmd->add_option("--pile", bench.pile_size, "particles in the settling pile (0: skip)");
+    bench_cmd->add_option("--sizes", bench.sizes, "gas sizes N (area fraction 0.1), each >= 1")
+        ->delimiter(',')
+        ->check(CLI::Range(1L, 100000000L))
+        ->capture_default_str();
+    bench_cmd->add_option("--pile", bench.pile_size, "particles in the settling pile (0: skip)")
+        ->check(CLI::Range(0L, 100000000L))
+        ->capture_default_str();
     bench_cmd->add_option("--flow", bench.flow_size,
-                          "particles in the fluid pair: taylor-green cells against the same scene in still water (0: skip)");
+                          "particles in the fluid pair: taylor-green cells against the same scene in still water (0: skip)")
+        ->check(CLI::Range(0L, 100000000L))
+        ->capture_default_str();
     bench_cmd->add_option("--measure", bench.measure_size,
                           "the gas of N particles sampled every output interval with [measure] pressure and "
-                          "temperature off, then on (0: skip)");
+                          "temperature off, then on (0: skip)")
+        ->check(CLI::Range(0L, 100000000L))
+        ->capture_default_str();
     bench_cmd->add_option("--repeats", bench.repeats, "repeats per case (the median is reported)")
-        ->check(CLI::Range(1, 1000));
-    bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")->check(CLI::Range(0.01, 600.0));
-    bench_cmd->add_option("--csv", bench.csv_path, "also write the table as CSV");
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")
+        ->check(CLI::Range(0.01, 600.0))
+        ->capture_default_str();
+    bench_cmd->add_option("--csv", bench.csv_path, "also write the table as CSV (its directory must exist)");
     bench_cmd->add_option("--threads", bench.threads, "thread counts to run each case with")
         ->delimiter(',')
-        ->check(CLI::Range(1, 1024));
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
 
     pb::TradeoffOptions trade;
     std::string trade_tmax;
@@ -275,7 +315,7 @@ int main(int argc, char** argv) {
                 std::fputs(sub->help().c_str(), stdout);
                 return 0;
             }
-        std::fprintf(stderr, "particlebox: help %s: no such command: accepted run | scenes | sweep | gui | bench | "
+        std::fprintf(stderr, "particlebox: help %s: no such command: accepted run | plot | scenes | sweep | gui | bench | "
                      "tradeoff\n", help_on.c_str());
         return 2;
     }
@@ -290,11 +330,23 @@ int main(int argc, char** argv) {
             if (!run.resume_dir.empty() && !run.out_dir.empty())
                 throw pb::SceneError("run: --resume DIR writes into DIR; --out is not accepted with it");
             if (!seed.empty()) run.overrides.push_back("particles.seed=" + seed);
-            if (!tmax.empty()) run.overrides.push_back("run.t_max=" + tmax);
+            if (!tmax.empty() && !run.resume_dir.empty()) run.resume_tmax = tmax;  // extends the saved run
+            else if (!tmax.empty()) run.overrides.push_back("run.t_max=" + tmax);
+            if (!trajectories.empty()) run.overrides.push_back("measure.trajectories=[" + trajectories + "]");
+            if (!trajectory_every.empty()) {
+                std::string t = trajectory_every;
+                if (t.size() > 1 && t.back() == 's') t.pop_back();  // 0.01s as --frame-every takes it
+                run.overrides.push_back("measure.trajectory_interval=" + t);
+            }
+            if (!run.exports.frame_every.empty() && !run.exports.frames && !run.exports.vtk)
+                throw pb::SceneError("run: --frame-every " + run.exports.frame_every +
+                                     " sets the cadence of --frames and --vtk; add one of them (the video follows "
+                                     "--fps and --speed)");
             if (!run.exports.video_file.empty()) run.exports.video = true;
             return pb::run_command(run);
         }
         if (*scenes_cmd) return pb::scenes_command(scene_name);
+        if (*plot_cmd) return pb::plot_command(plot);
         if (*sweep_cmd) return pb::sweep_command(sweep);
         if (*gui_cmd) {
             if (!gui_seed.empty()) gui.overrides.push_back("particles.seed=" + gui_seed);
@@ -327,7 +379,21 @@ int main(int argc, char** argv) {
             return 2;
 #endif
         }
-        if (*bench_cmd) return pb::bench_command(bench);
+        if (*bench_cmd) {
+            if (!bench.csv_path.empty()) {
+                // before minutes of timing, not after
+                namespace fs = std::filesystem;
+                const fs::path parent = fs::absolute(fs::path(bench.csv_path)).parent_path();
+                std::error_code ec;
+                if (!fs::is_directory(parent, ec))
+                    throw pb::SceneError("bench --csv " + bench.csv_path + ": the directory " + parent.string() +
+                                         " does not exist: accepted a file in an existing directory");
+                if (::access(parent.c_str(), W_OK) != 0)
+                    throw pb::SceneError("bench --csv " + bench.csv_path + ": the directory " + parent.string() +
+                                         " is not writable");
+            }
+            return pb::bench_command(bench);
+        }
         if (*trade_cmd) {
             if (!trade_tmax.empty()) trade.overrides.push_back("run.t_max=" + trade_tmax);
             return pb::tradeoff_command(trade);

@@ -5,12 +5,16 @@
 #include "export.hpp"
 #include "signals.hpp"
 
+#include "studies/output_files.hpp"
 #include "studies/run_directory.hpp"
 
 #include "core/parallel.hpp"
 #include "core/scene_file.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -26,15 +30,46 @@ int run_command(const RunOptions& options) {
     std::optional<studies::SavedRun> saved;
     Scene scene;
     fs::path out;
+    RunSeries earlier;    // a resumed run's rows before the checkpoint (its plots)
+    long frames_so_far = 0;
     if (resuming) {
-        if (options.exports.any())
-            throw SceneError("--resume: --frames, --plot, --video and --vtk cannot be resumed; run again without them");
+        if (options.exports.video)
+            throw SceneError("--resume --video: an MP4 cannot be continued; use --frames (numbered on from the "
+                             "frames there) and join them with ffmpeg, or run the scene again with --video");
+        if (options.exports.vtk)
+            throw SceneError("--resume --vtk: the .vtp series and particles.pvd are not continued; run the scene "
+                             "again with --vtk, or use --frames");
         if (!options.overrides.empty())
             throw SceneError("--resume: the scene is the one saved in " + options.resume_dir +
-                             "/scene.toml; --set, --seed and --tmax are not accepted");
+                             "/scene.toml; --set and --seed are not accepted (--tmax T extends the run to T)");
+        std::optional<double> t_max;
+        if (!options.resume_tmax.empty()) {
+            char* end = nullptr;
+            const double t = std::strtod(options.resume_tmax.c_str(), &end);
+            if (options.resume_tmax.empty() || *end || !std::isfinite(t) || t <= 0)
+                throw SceneError("--tmax " + options.resume_tmax + ": accepted a time in seconds > 0, e.g. 100");
+            t_max = t;
+        }
         out = options.resume_dir;
-        saved = studies::load_saved_run(out);
+        saved = studies::load_saved_run(out, t_max);
         scene = saved->scene;
+        if (options.exports.plot) {
+            // the plots are of the whole run: the rows up to the checkpoint come from the file
+            const fs::path ts = fs::exists(out / "timeseries.csv") ? out / "timeseries.csv" : out / "timeseries.csv.tmp";
+            const auto text = read_text_file(ts.string());
+            if (!text) throw SceneError(ts.string() + ": cannot read it");
+            earlier = read_timeseries(text->substr(0, std::size_t(saved->checkpoint.timeseries_bytes)), ts.string());
+        }
+        std::error_code ec;
+        if (options.exports.frames && fs::is_directory(out / "frames", ec))
+            for (const auto& e : fs::directory_iterator(out / "frames", ec))
+                frames_so_far += e.path().filename().string().rfind("frame_", 0) == 0;
+        if (!options.exports.plot) {
+            // the PNG cadence counts rows from t = 0
+            const auto text = read_text_file((out / "timeseries.csv").string());
+            if (text) earlier.t.resize(std::size_t(std::max<long>(0, std::count(text->begin(), text->begin() +
+                                                   std::min<std::size_t>(text->size(), saved->checkpoint.timeseries_bytes), '\n') - 1)));
+        }
     } else {
         scene = load_scene(options.scene, options.overrides);
         out = options.out_dir.empty() ? studies::default_run_dir(scene) : fs::path(options.out_dir);
@@ -42,6 +77,9 @@ int run_command(const RunOptions& options) {
     }
     std::unique_ptr<Exporter> exporter;  // validates --size, --frame-every, ffmpeg before anything is written
     if (options.exports.any()) exporter = std::make_unique<Exporter>(options.exports, scene, out);
+    if (exporter && resuming) exporter->resume_after(earlier, frames_so_far);
+    if (exporter && !exporter->cadence_warning().empty())
+        std::fprintf(stderr, "particlebox: warning: %s\n", exporter->cadence_warning().c_str());
 
     studies::Cancellation cancel;
     studies::RunDirectoryOptions run;
@@ -80,11 +118,11 @@ int run_command(const RunOptions& options) {
     if (!options.quiet) {
         if (result.tau)
             std::printf("tau = %.6g s (Ubar first reached %.2g)\n", *result.tau, scene.run.tau_threshold);
-        else if (result.u_initial > 0.0)
+        else if (result.u_reference > 0.0)
             std::printf("tau not reached: Ubar stayed above %.2g until t = %.6g s\n", scene.run.tau_threshold,
                         result.t_end);
         else
-            std::printf("tau undefined: the scene starts at rest (U(0) = 0)\n");
+            std::printf("tau undefined: the scene starts at rest (U(0) = 0; run.ubar_reference = \"peak\" measures Ubar from the peak speed)\n");
         std::printf("%s, %s to t = %.6g s, %.3g s wall, %.3g particle-steps/s\n",
                     count_of(static_cast<long long>(done.particles), "particle").c_str(),
                     count_of(result.steps, "step").c_str(), result.t_end, wall_seconds,

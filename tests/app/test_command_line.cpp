@@ -27,8 +27,8 @@ void check_one_line(const CommandResult& r, const std::string& expected) {
 TEST_CASE("command line: usage errors are one line with a suggestion and exit 2") {
     check_one_line(run_particlebox("run --threds 2 friction"),
                    "unknown option --threds for run (did you mean --threads?); see particlebox run --help");
-    check_one_line(run_particlebox("rn friction"), "unknown command rn: accepted run | scenes | help | sweep | gui | "
-                                                   "bench | tradeoff (did you mean run?)");
+    check_one_line(run_particlebox("rn friction"), "unknown command rn: accepted run | scenes | help | sweep | plot | "
+                                                   "gui | bench | tradeoff (did you mean run?)");
     check_one_line(run_particlebox("--unknown-flag"), "unknown option --unknown-flag; see particlebox --help");
     check_one_line(run_particlebox("run friction --threads 0"), "--threads: Value 0 not in range 1 to 1024");
     check_one_line(run_particlebox("help nothing"), "help nothing: no such command");
@@ -68,8 +68,26 @@ TEST_CASE("command line: --resume says what is wrong with the directory") {
     check_one_line(run_particlebox("run --resume " + (dir / "missing").string()), "no such directory");
     REQUIRE(run_particlebox("run bounce --tmax 0.2 -q --out " + (dir / "done").string()).exit_code == 0);
     check_one_line(run_particlebox("run --resume " + (dir / "done").string()),
-                   "that run is complete, and a complete run keeps no checkpoint.txt: run the scene again with a "
-                   "larger --tmax");
+                   "that run is complete (t = 0.2 s); extend it with --resume " + (dir / "done").string() +
+                       " --tmax T, T > 0.2");
+    check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 0.1"),
+                   "the run is already at t = 0.2 s; accepted --tmax T with T > 0.2");
+    check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 1 --set collision.restitution=0.5"),
+                   "--set and --seed are not accepted (--tmax T extends the run to T)");
+    // the exports that cannot go on say why
+    check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 1 --video"),
+                   "--resume --video: an MP4 cannot be continued");
+    check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 1 --vtk"),
+                   "--resume --vtk: the .vtp series and particles.pvd are not continued");
+    // a run without its final checkpoint (older, or a sweep's) cannot be extended
+    fs::remove(dir / "done" / "final_checkpoint.txt");
+    check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 1"),
+                   "that run is complete and keeps no final_checkpoint.txt to go on from");
+    // a run that stopped at Ubar = stop_at_ubar would stop again at once
+    REQUIRE(run_particlebox("run friction --tmax 100 -q --set run.stop_at_ubar=0.9 --out " + (dir / "stopped").string())
+                .exit_code == 0);
+    check_one_line(run_particlebox("run --resume " + (dir / "stopped").string() + " --tmax 200"),
+                   "that run stopped when Ubar reached run.stop_at_ubar");
     fs::remove_all(dir);
 }
 
