@@ -31,7 +31,7 @@ Summary summarize(const std::vector<double>& values) {
     return s;
 }
 
-MeanCurve mean_curve(const std::vector<Series>& series) {
+MeanCurve mean_curve(const std::vector<Series>& series, bool hold_last) {
     MeanCurve c;
     std::vector<const Series*> present;
     for (const auto& s : series)
@@ -45,8 +45,10 @@ MeanCurve mean_curve(const std::vector<Series>& series) {
     for (std::size_t i = 0; i < grid.size(); ++i) {
         const double tol = 1e-6 * (1.0 + std::abs(grid[i]));
         std::vector<double> v;
-        for (const Series* s : present)
+        for (const Series* s : present) {
             if (i < s->t.size() && std::abs(s->t[i] - grid[i]) <= tol) v.push_back(s->y[i]);
+            else if (hold_last && i >= s->t.size() && s->t.back() < grid[i]) v.push_back(s->y.back());
+        }
         if (v.size() < need) break;
         const Summary st = summarize(v);
         const double sd = v.size() >= 2 ? st.sd : 0.0;

@@ -29,7 +29,11 @@ struct Series {
 struct MeanCurve {
     std::vector<double> t, mean, lo, hi;
 };
-MeanCurve mean_curve(const std::vector<Series>& series);
+// With hold_last, a series that has ended counts at its last value from then
+// on, to the end of the longest: runs that stopped at run.stop_at_ubar stay at
+// the threshold they stopped at, so the mean does not jump where one stops
+// (after the first stop it is an upper bound of the true mean).
+MeanCurve mean_curve(const std::vector<Series>& series, bool hold_last = false);
 
 // Linear interpolation in a sampled series; NaN outside it.
 double interpolate(const std::vector<double>& t, const std::vector<double>& y, double at);

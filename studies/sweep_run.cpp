@@ -185,6 +185,7 @@ SweepTables sweep_tables(const Sweep& sweep, const std::vector<SweepRecord>& rec
             if (specs[i].combo != c || !records[i].complete) continue;
             ++s.runs;
             if (records[i].tau) s.taus.push_back(*records[i].tau);
+            else if (std::isfinite(records[i].t_end)) s.not_reached_t_end.push_back(records[i].t_end);
         }
         s.tau = summarize(s.taus);
         const int n = int(s.tau.n);
@@ -210,7 +211,7 @@ std::vector<MeanCurve> ubar_curves(const Sweep& sweep, const std::vector<SweepRe
             if (!records[i].ubar.t.empty() || dir.empty()) series.push_back(records[i].ubar);
             else series.push_back(read_ubar_series(dir / "runs" / specs[i].id / "timeseries.csv"));
         }
-        out[c] = mean_curve(series);
+        out[c] = mean_curve(series, true);  // a run stopped at the threshold stays there
     }
     return out;
 }

@@ -62,6 +62,8 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepExecution& execution, std:
 struct ComboStats {
     int runs = 0;
     std::vector<double> taus;
+    // the runs that did not reach the threshold: each ran to its t_end, so tau > t_end
+    std::vector<double> not_reached_t_end;
     Summary tau;
 };
 

@@ -136,7 +136,10 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
                         "write checkpoint.txt every DT of simulated time (also written on SIGINT/SIGTERM)")
         ->check(CLI::PositiveNumber);
-    run_cmd->add_option("--resume", run.resume_dir, "continue the run saved in DIR (its scene.toml and checkpoint.txt)");
+    run_cmd->add_option("--resume", run.resume_dir,
+                        "continue the run saved in DIR (its scene.toml and checkpoint.txt); with --tmax T go on to T, "
+                        "a finished run too (from its final_checkpoint.txt); --plot and --frames go on, --video and "
+                        "--vtk are refused");
     run_cmd->add_option("--threads", run.threads, "threads for the particle loops (default: all cores)")
         ->check(CLI::Range(1, 1024));
     auto& ex = run.exports;

@@ -99,17 +99,18 @@ std::vector<std::string> write_sweep_figures(const studies::Sweep& sw, const stu
         } else {
             spec.x.min = xmin - 0.04 * (xmax - xmin), spec.x.max = xmax + 0.04 * (xmax - xmin);
         }
-        {  // means spanning a factor of 100 or more: a log axis
+        {  // taus spanning a decade or more: a log axis
             double lo = kNaN, hi = kNaN;
             for (const auto& x : tables.combos)
                 if (x.tau.n > 0 && x.tau.mean > 0)
                     lo = std::isfinite(lo) ? std::min(lo, x.tau.min) : x.tau.min,
                     hi = std::isfinite(hi) ? std::max(hi, x.tau.max) : x.tau.max;
-            if (std::isfinite(lo) && lo > 0 && hi / lo >= 100.0) spec.y.log = true, spec.y.min = NAN;
+            if (std::isfinite(lo) && lo > 0 && hi / lo >= 10.0) spec.y.log = true, spec.y.min = NAN;
         }
         const std::size_t per_x = xs.size();
         const std::size_t groups = sw.combos() / std::max<std::size_t>(1, per_x);
         int not_reached_combos = 0;
+        bool beyond_named = false;
         for (std::size_t g = 0; g < groups; ++g) {
             // a small sideways offset per group keeps the bars apart
             const double off = groups > 1 ? (double(g) - 0.5 * double(groups - 1)) * 0.1 / double(groups) : 0.0;
@@ -118,7 +119,7 @@ std::vector<std::string> write_sweep_figures(const studies::Sweep& sw, const stu
                 if (logx) return x * std::pow(xmax / xmin, off * 0.15);
                 return x + off * 0.3 * (xs.size() > 1 ? (xmax - xmin) / double(xs.size() - 1) : 1.0);
             };
-            render::PlotCurve mean, dots;
+            render::PlotCurve mean, dots, beyond;
             mean.color = kColors[g % 10];
             dots.color = (mean.color & ~IM_COL32_A_MASK) | (IM_COL32(0, 0, 0, 110) & IM_COL32_A_MASK);
             mean.point_radius = 6.0f;
@@ -127,14 +128,20 @@ std::vector<std::string> write_sweep_figures(const studies::Sweep& sw, const stu
             dots.line = false;
             if (sw.axes.size() > 1) mean.name = sw.combo_label(sw.combo_values(g), 1);
             else mean.name = "mean +- 1 sd";
+            // runs that never reached the threshold: a hollow-looking grey dot at their end, tau > t_end
+            beyond.point_radius = 5.0f;
+            beyond.line = false;
+            beyond.color = IM_COL32(120, 120, 120, 200);
+
             for (std::size_t i = 0; i < per_x; ++i) {
                 const std::size_t c = i * groups + g;  // first axis outermost
                 const studies::ComboStats& s = tables.combos[c];
+                const double x = shifted(xv[i]);
+                for (double t : s.not_reached_t_end) beyond.x.push_back(x), beyond.y.push_back(t);
                 if (s.tau.n == 0) {
                     ++not_reached_combos;
                     continue;
                 }
-                const double x = shifted(xv[i]);
                 mean.x.push_back(x);
                 mean.y.push_back(s.tau.mean);
                 mean.err_low.push_back(s.tau.n >= 2 ? s.tau.mean - s.tau.sd : kNaN);
@@ -143,6 +150,11 @@ std::vector<std::string> write_sweep_figures(const studies::Sweep& sw, const stu
             }
             spec.curves.push_back(std::move(dots));
             spec.curves.push_back(std::move(mean));
+            if (!beyond.x.empty()) {
+                if (!beyond_named) beyond.name = "not reached: tau > t_end (drawn at t_end)";
+                beyond_named = true;
+                spec.curves.push_back(std::move(beyond));
+            }
         }
         if (not_reached_combos > 0)
             spec.title += format(" [%d combination%s without tau]", not_reached_combos, not_reached_combos > 1 ? "s" : "");

@@ -56,6 +56,11 @@ TEST_CASE("mean_curve: on the longest series' times, while at least half the ser
     const MeanCurve shifted = mean_curve({a, Series{{0, 1.5}, {1.0, 0.0}}});
     CHECK(shifted.mean[1] == 0.8);
     CHECK(mean_curve({}).t.empty());
+    // held at their last values, the ended runs count to the end of the longest: no jump where one ends
+    const MeanCurve held = mean_curve({c, a, b}, true);
+    REQUIRE(held.t.size() == 5);
+    CHECK(held.mean[2] == doctest::Approx((0.4 + 0.6 + 0.2) / 3));  // c held at 0.4
+    CHECK(held.mean[4] == doctest::Approx((0.4 + 0.2 + 0.2) / 3));  // c at 0.4, b at 0.2
 }
 
 TEST_CASE("interpolate: linear inside, NaN outside") {

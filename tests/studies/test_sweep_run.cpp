@@ -151,3 +151,20 @@ TEST_CASE("run_sweep: a run that cannot be made is reported as failed, the other
     CHECK(out.records[0].complete);
     CHECK(!out.records[2].complete);
 }
+
+TEST_CASE("sweep_tables: a run that did not reach the threshold keeps its t_end (tau.png draws it as tau > t_end)") {
+    const Sweep sw = small_sweep();  // 2 values x 2 seeds
+    std::vector<SweepRecord> records(4);
+    for (auto& r : records) r.complete = true, r.t_end = 40.0;
+    records[0].tau = 12.0;
+    records[1].t_end = 37.5;  // stopped without tau (e.g. run.t_max = 37.5 for it)
+    records[2].tau = 20.0;
+    records[3].tau = 22.0;
+    const SweepTables t = sweep_tables(sw, records);
+    REQUIRE(t.combos.size() == 2);
+    CHECK(t.combos[0].taus == std::vector<double>{12.0});
+    CHECK(t.combos[0].not_reached_t_end == std::vector<double>{37.5});
+    CHECK(t.combos[1].not_reached_t_end.empty());
+    records[1].complete = false;  // an unfinished run is neither
+    CHECK(sweep_tables(sw, records).combos[0].not_reached_t_end.empty());
+}
