@@ -47,7 +47,8 @@ MeanCurve mean_curve(const std::vector<Series>& series, bool hold_last) {
         std::vector<double> v;
         for (const Series* s : present) {
             if (i < s->t.size() && std::abs(s->t[i] - grid[i]) <= tol) v.push_back(s->y[i]);
-            else if (hold_last && i >= s->t.size() && s->t.back() < grid[i]) v.push_back(s->y.back());
+            // (a run's last row may fall between grid times: where it stopped)
+            else if (hold_last && i + 1 >= s->t.size() && s->t.back() < grid[i]) v.push_back(s->y.back());
         }
         if (v.size() < need) break;
         const Summary st = summarize(v);

@@ -61,6 +61,11 @@ TEST_CASE("mean_curve: on the longest series' times, while at least half the ser
     REQUIRE(held.t.size() == 5);
     CHECK(held.mean[2] == doctest::Approx((0.4 + 0.6 + 0.2) / 3));  // c held at 0.4
     CHECK(held.mean[4] == doctest::Approx((0.4 + 0.2 + 0.2) / 3));  // c at 0.4, b at 0.2
+    // a last row between the grid's times (where a run stopped) is held from the next grid time
+    const Series stopped{{0, 1, 1.4}, {1.0, 0.5, 0.2}};
+    const MeanCurve off_grid = mean_curve({a, stopped}, true);
+    REQUIRE(off_grid.t.size() == 5);
+    CHECK(off_grid.mean[2] == doctest::Approx((0.6 + 0.2) / 2));
 }
 
 TEST_CASE("interpolate: linear inside, NaN outside") {
