@@ -138,8 +138,8 @@ SavedRun load_saved_run(const fs::path& dir, std::optional<double> t_max) {
                              " to go on from (an older run, or a sweep's): run the scene again with a larger --tmax "
                              "(its scene.toml is there)");
         if (!t_max)
-            throw SceneError(what + ": that run is complete (t = " + t_end + " s); extend it with --resume " +
-                             dir.string() + " --tmax T, T > " + t_end);
+            throw SceneError(what + ": that run is complete (t = " + t_end + " s); extend it from its " +
+                             kFinalCheckpointFile + " with --resume " + dir.string() + " --tmax T, T > " + t_end);
         const Json* stopped = summary.find("stopped_at_ubar");
         if (stopped && stopped->b)
             throw SceneError(what + ": that run stopped when Ubar reached run.stop_at_ubar at t = " + t_end +

@@ -68,8 +68,8 @@ TEST_CASE("command line: --resume says what is wrong with the directory") {
     check_one_line(run_particlebox("run --resume " + (dir / "missing").string()), "no such directory");
     REQUIRE(run_particlebox("run bounce --tmax 0.2 -q --out " + (dir / "done").string()).exit_code == 0);
     check_one_line(run_particlebox("run --resume " + (dir / "done").string()),
-                   "that run is complete (t = 0.2 s); extend it with --resume " + (dir / "done").string() +
-                       " --tmax T, T > 0.2");
+                   "that run is complete (t = 0.2 s); extend it from its final_checkpoint.txt with --resume " +
+                       (dir / "done").string() + " --tmax T, T > 0.2");
     check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 0.1"),
                    "the run is already at t = 0.2 s; accepted --tmax T with T > 0.2");
     check_one_line(run_particlebox("run --resume " + (dir / "done").string() + " --tmax 1 --set collision.restitution=0.5"),
