@@ -69,6 +69,7 @@ namespace {
 SweepRecord run_in_directory(const Scene& scene, const fs::path& run_dir, const Cancellation* cancel,
                              std::string& error) {
     RunDirectoryOptions options;
+    options.keep_final_checkpoint = false;  // a sweep's runs are not extended one by one: no second copy of each state
     options.threads = 1;
     options.cancel = cancel;
     std::optional<RunDirectoryResult> done;
@@ -184,6 +185,7 @@ SweepTables sweep_tables(const Sweep& sweep, const std::vector<SweepRecord>& rec
             if (specs[i].combo != c || !records[i].complete) continue;
             ++s.runs;
             if (records[i].tau) s.taus.push_back(*records[i].tau);
+            else if (std::isfinite(records[i].t_end)) s.not_reached_t_end.push_back(records[i].t_end);
         }
         s.tau = summarize(s.taus);
         const int n = int(s.tau.n);
@@ -209,7 +211,7 @@ std::vector<MeanCurve> ubar_curves(const Sweep& sweep, const std::vector<SweepRe
             if (!records[i].ubar.t.empty() || dir.empty()) series.push_back(records[i].ubar);
             else series.push_back(read_ubar_series(dir / "runs" / specs[i].id / "timeseries.csv"));
         }
-        out[c] = mean_curve(series);
+        out[c] = mean_curve(series, true);  // a run stopped at the threshold stays there
     }
     return out;
 }
