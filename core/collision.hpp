@@ -24,12 +24,42 @@ struct Impulse {
 // pair virial sum |r_ij| |J_n| (N s m) and the normal impulse on each wall
 // element (N s, indexed like BoundaryModel::walls()). Filled only while a
 // [measure] asks for pressure.
+// With [measure] fields, also the virial tensor r_ij (x) J_j of the pairs
+// per cell of the contact point (xx, xy symmetrised, yy; nx x ny cells,
+// row-major).
 struct ImpulseTally {
     double virial = 0.0;
     std::vector<double> wall;
+    std::vector<double> cells;
+    int nx = 0, ny = 0;
+    double cell_width = 0.0, cell_height = 0.0;
     void clear() {
         virial = 0.0;
         std::fill(wall.begin(), wall.end(), 0.0);
+        std::fill(cells.begin(), cells.end(), 0.0);
+    }
+    void configure_cells(int cells_x, int cells_y, double width, double height) {
+        nx = cells_x;
+        ny = cells_y;
+        cell_width = nx > 0 ? width / nx : 0.0;
+        cell_height = ny > 0 ? height / ny : 0.0;
+        cells.assign(3 * std::size_t(std::max(nx, 0)) * std::size_t(std::max(ny, 0)), 0.0);
+    }
+    // A pair impulse: on j, push n - tangential t0 (t0 = z x n), with the
+    // centres dist apart along n; xi the centre of i.
+    void add_pair(const Vec2& xi, const Vec2& n, double dist, double push, double tangential) {
+        virial += dist * push;
+        if (cells.empty()) return;
+        const Vec2 at = xi + n * (0.5 * dist);  // (a periodic image of the box wraps back)
+        auto index = [](double q, double size, int count) {
+            long c = static_cast<long>(std::floor(q / size)) % count;
+            return c < 0 ? c + count : c;
+        };
+        const std::size_t c = 3 * std::size_t(index(at.y(), cell_height, ny) * nx + index(at.x(), cell_width, nx));
+        const double half_cross = 0.5 * (n.x() * n.x() - n.y() * n.y());
+        cells[c] += dist * (push * n.x() * n.x() + tangential * n.x() * n.y());
+        cells[c + 1] += dist * (push * n.x() * n.y() - tangential * half_cross);
+        cells[c + 2] += dist * (push * n.y() * n.y() - tangential * n.x() * n.y());
     }
 };
 

@@ -639,7 +639,7 @@ void EventDrivenStepper::process_pair(State& s, std::size_t i, std::size_t j) {
                                              s.inv_inertia[j], e, f, 0.0);
         applied = impulse.applied;
         // exactly at contact: r_ij . J_j = dist |J_n|
-        if (tally_) tally_->virial += dist * -impulse.normal;
+        if (tally_) tally_->add_pair(s.position[i], n, dist, -impulse.normal, impulse.tangential);
     }
     if (applied) {
         ++st_.stats.collisions;

@@ -32,6 +32,12 @@ public:
     bool has_lift() const { return has_lift_; }
     bool has_spin_drag() const { return has_spin_drag_; }
     bool changes_spin() const { return has_spin_drag_; }
+    // Gravity, and the mass it pulls on particle i (m, less the displaced fluid's with buoyancy), as
+    // in potential_energy (for the energy budget).
+    const Vec2& gravity() const { return gravity_; }
+    double gravity_mass(const State& s, std::size_t i) const {
+        return gravity_mass_.empty() ? s.mass[i] : gravity_mass_[i];
+    }
 
     // Velocity update over h with the drag rate frozen at the start (first order).
     // A flowing fluid is taken at the positions and the time t (default: s.time)

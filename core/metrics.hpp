@@ -5,6 +5,7 @@
 // over different particles, and U = 0 in an empty box.
 #pragma once
 
+#include "energy_budget.hpp"
 #include "state.hpp"
 
 #include <cstdint>
@@ -47,6 +48,7 @@ struct Sample {
     double pressure = 0.0;             // N/m: kinetic term plus the pair virial
     std::vector<double> wall_pressure; // N/m: left, right, floor, ceiling, then each [[wall]]
     double kT = 0.0;                   // J, fluctuation kinetic energy per particle
+    std::optional<EnergyBudgetTerms> energy_budget;  // [measure] energy_budget (physics.md 11.3)
 };
 
 // Granular temperature (physics.md 11.2): kT = (1/N) sum 1/2 m |v - u|^2,

@@ -63,6 +63,7 @@ Sample take_sample(const Simulation& sim, const TauTracker& tracker) {
         out.settling_speed = mean_settling_speed(s, sim.scene().forces.gravity);
     }
     if (sim.scene().measure.any()) measure(sim, out);
+    if (const EnergyBudget* budget = sim.energy_budget()) out.energy_budget = budget->terms(s, sim.forces());
     return out;
 }
 

@@ -297,7 +297,12 @@ struct MeasureParams {
     bool pressure = false;     // pressure (virial, N/m) and the pressure on each box side and obstacle
     bool temperature = false;  // kT (J): the fluctuation kinetic energy per particle
     bool groups = false;       // groups.csv: per population count, mean height, mean speed, kT
+    bool energy_budget = false;  // timeseries: the energy budget's terms (physics.md 11.3)
+    Vec2 fields = Vec2::Zero();  // coarse-grained fields on [nx, ny] cells ([0, 0]: off), physics.md 11.2
+    double field_interval = 0.1; // s: the fields are averaged over each interval
+    bool speed_histogram = false;  // speed_histogram.csv against the 2D Maxwell-Boltzmann curve
     bool any() const { return pressure || temperature; }
+    bool has_fields() const { return fields.x() > 0.0 || fields.y() > 0.0; }
 };
 
 struct RunParams {

@@ -435,6 +435,22 @@ const std::vector<KeySpec>& key_table() {
                  "groups.csv at every timeseries row: t, group, count, mean height (m), mean speed (m/s) and kT (J, "
                  "about the group's own mean velocity) of each population ([particles] and each [[group]]): the "
                  "segregation of a mixture over time"),
+        bool_key("measure.energy_budget", PB_MEMBER(measure.energy_budget),
+                 "timeseries: the energy budget since the start (J, physics.md 11.3): w_walls (moving walls, belts, "
+                 "Lees-Edwards images), w_fluid (the flow's work), d_fluid (loss to the fluid), d_impacts (lost in "
+                 "impacts), e_numerical (added by the time stepping), e_boundary (carried through open sides and "
+                 "periodic wraps) and budget_residual = dKE + dPE - w_walls - w_fluid + d_impacts + d_fluid - "
+                 "e_numerical - e_boundary (zero to rounding)"),
+        vector_key("measure.fields", PB_MEMBER(measure.fields), "",
+                   "coarse-grained fields on [nx, ny] cells, whole numbers >= 1 ([0, 0] = off), averaged over each "
+                   "field_interval: number density, area fraction, mean velocity, kT and the virial stress per cell, "
+                   "in fields/fields_NNNNN.vti (ParaView, with fields/fields.pvd) and fields/fields.csv"),
+        real_key("measure.field_interval", PB_MEMBER(measure.field_interval), "s", above("field_interval", 0),
+                 "simulated time over which each frame of the fields is averaged (sampled every output interval)"),
+        bool_key("measure.speed_histogram", PB_MEMBER(measure.speed_histogram),
+                 "speed_histogram.csv: the speeds of the second half of the run (sampled every output interval) in "
+                 "bins, with the 2D Maxwell-Boltzmann density (m v/kT) exp(-m v^2/(2 kT)) at the measured kT; "
+                 "speed.png with --plot"),
 
         real_key("run.t_max", PB_MEMBER(run.t_max), "s", above("t_max", 0), "simulated time at which a run stops"),
         real_key("run.stop_at_ubar", PB_MEMBER(run.stop_at_ubar), "", between("stop_at_ubar", 0, 1, true),

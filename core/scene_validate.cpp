@@ -438,6 +438,17 @@ void check_forces(const Scene& s, const Origins& o) {
 // The flowing fluid (physics.md 12): it moves a fluid, Taylor-Green cells fit
 // the box whole, a file's grid covers the box, and the event-driven stepper
 // (free flight between events) cannot follow it.
+// [measure] fields: whole numbers of cells on both axes, or [0, 0] for none.
+void check_measure(const Scene& s, const Origins& o) {
+    const Vec2& c = s.measure.fields;
+    if (!s.measure.has_fields()) return;
+    auto whole = [](double x) { return x >= 1.0 && x <= 4096.0 && x == std::floor(x); };
+    if (!whole(c.x()) || !whole(c.y()))
+        fail(o.at("measure.fields"), "measure.fields = [" + format_number(c.x()) + ", " + format_number(c.y()) +
+                                         "] is not accepted: accepted [nx, ny] whole numbers of cells from 1 to "
+                                         "4096 on both axes, or [0, 0] for no fields");
+}
+
 void check_flow(const Scene& s, const Origins& o) {
     const auto& fl = s.fluid;
     if (fl.flow == FlowKind::Still) return;
@@ -556,6 +567,7 @@ void validate_with_origins(const Scene& s, const Origins& o) {
     check_generated_particles(s, o);
     check_forces(s, o);
     check_flow(s, o);
+    check_measure(s, o);
     check_entry_keys(s, o, "wall", s.walls, wall_keys());
     check_entry_keys(s, o, "outlet", s.outlets, outlet_keys());
     check_entry_keys(s, o, "inlet", s.inlets, inlet_keys());

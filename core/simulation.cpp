@@ -28,6 +28,7 @@ void Simulation::set_scene(const Scene& scene) {
     advance_angles();
     scene_ = scene;
     rebuild();
+    start_budget();
 }
 
 State& Simulation::edit_state() {
@@ -39,6 +40,7 @@ void Simulation::state_changed() {
     state_.angle_time = state_.time;
     previous_pairs_.clear();
     rebuild();
+    start_budget();
 }
 
 void Simulation::restore(State state, const Counters& counters, std::vector<std::uint64_t> report_contacts,
@@ -54,6 +56,9 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
     // a checkpoint is taken where an output interval begins
     counters_.interval_impulses.wall.assign(boundary_.wall_count(), 0.0);
     counters_.interval_impulses.virial = 0.0;
+    if (scene_.measure.has_fields())
+        counters_.interval_impulses.configure_cells(int(scene_.measure.fields.x()), int(scene_.measure.fields.y()),
+                                                    scene_.box.width, scene_.box.height);
     counters_.interval_start = state_.time;
     previous_pairs_ = std::move(report_contacts);
     if (open_boundaries) open_.restore(*open_boundaries, inlet_rng);
@@ -65,6 +70,7 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
             throw std::runtime_error("restore: an event-driven scene needs the event-driven stepper's state");
         event_driven_->restore(*event_driven);
     }
+    start_budget();
 }
 
 void Simulation::rebuild() {
@@ -83,8 +89,13 @@ void Simulation::rebuild() {
     for (const WallElement& w : boundary_.walls()) wall_friction |= w.friction > 0.0;
     state_.group.resize(state_.size(), 0);  // a state assembled in code may have none
     build_materials();
-    measure_impulses_ = scene_.measure.pressure;
+    measure_impulses_ = scene_.measure.pressure || scene_.measure.has_fields();
     counters_.interval_impulses.wall.resize(boundary_.wall_count(), 0.0);
+    {  // [measure] fields: the cells' virial (kept across the rebuilds of open boundaries)
+        const int nx = int(scene_.measure.fields.x()), ny = int(scene_.measure.fields.y());
+        ImpulseTally& tally = counters_.interval_impulses;
+        if (tally.nx != nx || tally.ny != ny) tally.configure_cells(nx, ny, scene_.box.width, scene_.box.height);
+    }
     bool pair_friction = c.friction > 0.0;
     for (const Material& m : pair_materials_) pair_friction |= m.friction > 0.0;
     for (const Material& m : wall_materials_) wall_friction |= m.friction > 0.0;
@@ -99,6 +110,23 @@ void Simulation::rebuild() {
         event_driven_ = std::make_unique<EventDrivenStepper>(scene_, state_);
         if (measure_impulses_) event_driven_->set_impulse_tally(&counters_.interval_impulses);
     }
+    if (!scene_.measure.energy_budget) budget_.reset();
+    else if (!budget_) {
+        budget_ = std::make_unique<EnergyBudget>();
+        budget_->start(state_, forces_);
+    }
+    shear_work_ = budget_ && boundary_.lees_edwards() ? budget_->shear_work() : nullptr;
+}
+
+void Simulation::start_budget() {
+    if (budget_) budget_->start(state_, forces_);
+}
+
+void Simulation::kick_with_budget(double h, double t, bool midpoint) {
+    if (budget_) budget_->before_kick(state_);
+    if (midpoint) forces_.kick_midpoint(state_, h, t);
+    else forces_.kick(state_, h, t);
+    if (budget_) budget_->after_kick(state_, forces_, t, h, scene_.has_fluid());
 }
 
 void Simulation::build_materials() {
@@ -163,7 +191,10 @@ void Simulation::step() {
         // exact free flight and collisions up to the end of the step (event_driven.hpp);
         // it keeps the angles itself
         const std::int64_t collisions = event_driven_->collisions(), wall_hits = event_driven_->wall_hits();
+        // (free flight is exact: the energy changes only at impacts and rests)
+        if (budget_) budget_->before_exchange(state_, forces_);
         event_driven_->advance_to(state_, state_.time + scene_.integrator.dt);
+        if (budget_) budget_->after_exchange(state_, forces_, true);
         counters_.collisions += event_driven_->collisions() - collisions;
         counters_.wall_hits += event_driven_->wall_hits() - wall_hits;
         state_.angle_time = state_.time;
@@ -178,37 +209,53 @@ void Simulation::substep() {
     if (state_.size() >= kReorderMinParticles && state_.steps % kReorderInterval == 0) reorder_by_cell();
     if (boundary_.has_obstacles()) step_start_ = state_.position;  // for the swept obstacle test
     if (open_.active()) open_.begin_step(state_);
+    if (budget_) budget_->begin_motion(state_);
     switch (scene_.integrator.method) {
         // a flowing fluid is taken where the particles are and at the time they are
         // there: after a drift, at t + h (the time moves with the drift)
         case Integrator::Euler:  // forward Euler: move with the old velocity, then kick
             drift(h);
-            forces_.kick(state_, h, state_.time + h);
+            kick_with_budget(h, state_.time + h, false);
             break;
         case Integrator::VelocityVerlet:  // kick, drift, kick
-            forces_.kick_midpoint(state_, 0.5 * h, state_.time);
+            kick_with_budget(0.5 * h, state_.time, true);
             drift(h);
-            forces_.kick_midpoint(state_, 0.5 * h, state_.time + h);
+            kick_with_budget(0.5 * h, state_.time + h, true);
             break;
         case Integrator::SymplecticEuler:
         case Integrator::EventDriven:  // step() hands whole steps to the event-driven stepper
         default:
-            forces_.kick(state_, h, state_.time);
+            kick_with_budget(h, state_.time, false);
             drift(h);
             break;
     }
+    if (budget_ && forces_.has_spin_drag()) budget_->before_kick(state_);
     forces_.spin_decay(state_, h);
+    if (budget_ && forces_.has_spin_drag()) budget_->after_kick(state_, forces_, state_.time, 0.0, true);
     boundary_.move_to(state_.time + h);  // moving walls and sheared images (nothing without)
+    // (with the budget and Lees-Edwards images, a wrap's velocity jumps are the images' work)
+    const bool budget_wraps = shear_work_ != nullptr;
+    if (budget_wraps) budget_->before_wrap(state_);
     wrap_periodic();
+    if (budget_wraps) budget_->after_wrap(state_);
     find_contacts();
+    if (budget_) budget_->before_contacts(state_, counters_.total_wall_work());
     if (scene_.collision.model == CollisionModel::ReportOriginal) resolve_report_original_pairs();
     resolve_velocities();
+    if (budget_) budget_->after_contacts(state_, counters_.total_wall_work());
+    if (budget_wraps) budget_->before_wrap(state_);
     remove_overlaps();
+    if (budget_wraps) budget_->after_wrap(state_);
+    if (budget_) budget_->end_motion(state_, forces_, boundary_);
     state_.time += h;
     if (rotation_active_) state_.angle_time = state_.time;  // drift turned the angles
     ++state_.steps;
     // particles leave and enter between steps; what was derived from them is rebuilt
-    if (open_.active() && open_.end_step(state_, boundary_)) rebuild();
+    if (open_.active()) {
+        if (budget_) budget_->before_exchange(state_, forces_);
+        if (open_.end_step(state_, boundary_)) rebuild();
+        if (budget_) budget_->after_exchange(state_, forces_);
+    }
 }
 
 void Simulation::reorder_by_cell() {
@@ -314,14 +361,19 @@ namespace {
 // with Lees-Edwards images the rows above and below move at +-shear_velocity,
 // so a contact across the sheared edge sees that velocity (physics.md 10.4).
 // Nothing changes without them.
+// With the energy budget, shear_work adds the images' work, -shift m_j Δv_jx
+// (physics.md 11.3).
 template <class Resolve>
-inline void with_image_velocity(State& s, const BoundaryModel& boundary, int i, int j, Resolve&& resolve) {
+inline void with_image_velocity(State& s, const BoundaryModel& boundary, int i, int j, double* shear_work,
+                                Resolve&& resolve) {
     const double shift = boundary.lees_edwards() ? sheared_image_velocity(s.position[j].y() - s.position[i].y(),
                                                                           boundary.height(), boundary.shear_velocity())
                                                  : 0.0;
     if (shift == 0.0) return resolve();
     s.velocity[j].x() += shift;
+    const double before = s.velocity[j].x();
     resolve();
+    if (shear_work) *shear_work -= shift * s.mass[j] * (s.velocity[j].x() - before);
     s.velocity[j].x() -= shift;
 }
 }  // namespace
@@ -386,13 +438,15 @@ bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, 
         }
         ContactAccumulator collision;
         double d = 0.0;
-        with_image_velocity(s, boundary_, i, j, [&] {
+        with_image_velocity(s, boundary_, i, j, shear_work_, [&] {
             d = solve_contact(s.velocity[i], s.omega[i], &s.velocity[j], &s.omega[j], p.normal, s.radius[i],
                               s.radius[j], s.inv_mass[i], s.inv_mass[j], s.inv_inertia[i], s.inv_inertia[j], e, f,
                               rest_velocity, collision);
         });
         // r_ij . J_j = |r_ij| push: the centres are r_i + r_j - overlap apart along n
-        if constexpr (kMeasure) counters_.interval_impulses.virial += (s.radius[i] + s.radius[j] - p.overlap) * collision.push;
+        if constexpr (kMeasure)
+            counters_.interval_impulses.add_pair(s.position[i], p.normal, s.radius[i] + s.radius[j] - p.overlap,
+                                                 collision.push, collision.tangential);
         pair_impact_[k] |= collision.impact;
         changed |= d * std::max(s.inv_mass[i], s.inv_mass[j]) > velocity_tolerance;
     }
@@ -463,7 +517,9 @@ void Simulation::propagate_support() {
                       inv_m_i, inv_m_j, s.inv_inertia[i], s.inv_inertia[j], 0.0, 0.0, 0.0, acc);
         // (with the lower one held, the impulse on the pair is not equal and
         // opposite: its virial counts the push on the upper particle)
-        if (measure_impulses_) counters_.interval_impulses.virial += (s.radius[i] + s.radius[j] - p.overlap) * acc.push;
+        if (measure_impulses_)
+            counters_.interval_impulses.add_pair(s.position[i], p.normal, s.radius[i] + s.radius[j] - p.overlap,
+                                                 acc.push, acc.tangential);
     }
 }
 

@@ -18,6 +18,7 @@
 
 #include "boundary.hpp"
 #include "collision.hpp"
+#include "energy_budget.hpp"
 #include "event_driven.hpp"
 #include "forces.hpp"
 #include "open_boundaries.hpp"
@@ -136,6 +137,9 @@ public:
 
     // Potential energy of gravity, J.
     double potential_energy() const { return forces_.potential_energy(state_); }
+    // [measure] energy_budget (physics.md 11.3): the terms since the run (or
+    // the last edit of the state or scene) started; nullptr when off.
+    const EnergyBudget* energy_budget() const { return budget_.get(); }
 
 private:
     void rebuild();
@@ -181,6 +185,13 @@ private:
     OpenBoundaries open_;  // particles leaving and entering at step ends
     // integrator.method = "event-driven": the stepper (created by rebuild())
     std::unique_ptr<EventDrivenStepper> event_driven_;
+    // [measure] energy_budget: the hooks around the stages of a step run only
+    // when it is on (it survives rebuild(); set_scene, state_changed and
+    // restore start it again)
+    std::unique_ptr<EnergyBudget> budget_;
+    double* shear_work_ = nullptr;  // the budget's tally of the Lees-Edwards images' work, or null
+    void kick_with_budget(double h, double t, bool midpoint);
+    void start_budget();
 
     // derived from scene and state by rebuild()
     // Particles are re-sorted by grid cell every so often, so that neighbours

@@ -1,5 +1,6 @@
 #include "studies/run_directory.hpp"
 
+#include "studies/measure_files.hpp"
 #include "studies/output_files.hpp"
 #include "studies/run.hpp"
 
@@ -33,6 +34,7 @@ TimeseriesColumns timeseries_columns(const Scene& scene) {
     c.pressure = scene.measure.pressure;
     c.obstacles = static_cast<int>(scene.walls.size());
     c.temperature = scene.measure.temperature;
+    c.energy_budget = scene.measure.energy_budget;
     return c;
 }
 
@@ -51,6 +53,7 @@ std::string timeseries_header(const TimeseriesColumns& c) {
         for (int k = 0; k < c.obstacles; ++k) header += ",p_wall" + std::to_string(k + 1);
     }
     if (c.temperature) header += ",kT";
+    if (c.energy_budget) header += ",w_walls,w_fluid,d_fluid,d_impacts,e_numerical,e_boundary,budget_residual";
     return header + "\n";
 }
 
@@ -74,6 +77,11 @@ std::string timeseries_row(const Sample& s, const TimeseriesColumns& c) {
             extra += format(",%.9g", k < s.wall_pressure.size() ? s.wall_pressure[k] : 0.0);
     }
     if (c.temperature) extra += format(",%.9g", s.kT);
+    if (c.energy_budget) {
+        const EnergyBudgetTerms b = s.energy_budget.value_or(EnergyBudgetTerms{});
+        extra += format(",%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.6g", b.w_walls, b.w_fluid, b.d_fluid, b.d_impacts,
+                        b.e_numerical, b.e_boundary, b.residual);
+    }
     return format("%.9g,%s,%.9g,%.9g,%.9g,%.9g,%lld,%.6g,%lld,%.9g%s\n", s.t, ubar.c_str(), s.u_avg,
                   s.kinetic.translational, s.kinetic.rotational, s.kinetic.total(),
                   static_cast<long long>(s.collisions), s.max_overlap, static_cast<long long>(s.wall_hits),
@@ -205,10 +213,29 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         groups_file->write(rows);
     };
 
+    // [measure] fields and speed_histogram (studies/measure_files.hpp); the
+    // speeds are those of the rows in the second half of run.t_max (at most
+    // kMaxSpeeds of them)
+    std::optional<FieldWriter> field_writer;
+    if (scene.measure.has_fields()) field_writer.emplace(scene, out);
+    constexpr std::size_t kMaxSpeeds = 20000000;
+    std::vector<double> speeds;
+    double speed_kT_sum = 0.0;
+    long speed_rows = 0;
+    auto add_speeds = [&](const Sample& s) {
+        if (s.t <= 0.5 * scene.run.t_max || speeds.size() + sim.state().size() > kMaxSpeeds) return;
+        append_peculiar_speeds(sim.state(), speeds);
+        speed_kT_sum += granular_temperature(sim.state());
+        ++speed_rows;
+    };
+
     RunHooks hooks;
     std::vector<std::pair<double, std::pair<double, double>>> measured;  // t, (pressure, kT): the summary's means
     hooks.on_sample = [&](const Sample& s) {
         if (groups_file) write_groups(s);
+        if (field_writer)
+            field_writer->add(sim.state(), sim.counters().interval_impulses, s.t - sim.counters().interval_start);
+        if (scene.measure.speed_histogram) add_speeds(s);
         timeseries.write(timeseries_row(s, columns));
         if (columns.pressure || columns.temperature) measured.push_back({s.t, {s.pressure, s.kT}});
         if (options.on_sample) options.on_sample(sim, s);
@@ -229,6 +256,14 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     if (result.interrupted) save_checkpoint(sim, result.progress);
     timeseries.commit();
     if (groups_file) groups_file->commit();
+    if (field_writer) field_writer->finish(sim.state().time);
+    if (scene.measure.speed_histogram) {
+        double mass = 0.0;
+        for (double m : sim.state().mass) mass += m;
+        mass = sim.state().size() ? mass / double(sim.state().size()) : 0.0;
+        write_file_atomic((out / "speed_histogram.csv").string(),
+                          speed_histogram_csv(speed_histogram(speeds, speed_rows ? speed_kT_sum / speed_rows : 0.0, mass)));
+    }
     if (result.failure.empty()) write_final_state((out / "final_state.csv").string(), sim.state(), sim.scene().has_groups());
     if (complete) fs::remove(out / kCheckpointFile, ec);
 

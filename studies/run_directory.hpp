@@ -38,6 +38,7 @@ struct TimeseriesColumns {
     bool pressure = false;   // pressure, p_left, p_right, p_floor, p_ceiling, p_wall1, ... (N/m)
     int obstacles = 0;       // how many p_wallK columns
     bool temperature = false;  // kT (J)
+    bool energy_budget = false;  // the energy budget's terms (physics.md 11.3)
 };
 TimeseriesColumns timeseries_columns(const Scene& scene);
 std::string timeseries_header(const TimeseriesColumns& columns = {});

@@ -3,6 +3,7 @@
 // run-directory writer; here: the options, the exports and the messages.
 #include "commands.hpp"
 #include "export.hpp"
+#include "measure_figures.hpp"
 #include "signals.hpp"
 
 #include "studies/run_directory.hpp"
@@ -77,6 +78,9 @@ int run_command(const RunOptions& options) {
                      "particlebox: warning: in %lld steps a particle moved more than the smallest radius "
                      "(collisions may be missed); use a smaller integrator.dt\n",
                      static_cast<long long>(counters.fast_steps));
+    // [measure]'s figures, from the files just written
+    const std::vector<std::string> measure_figures =
+        options.exports.plot ? write_measure_figures(scene, out) : std::vector<std::string>();
     if (!options.quiet) {
         if (result.tau)
             std::printf("tau = %.6g s (Ubar first reached %.2g)\n", *result.tau, scene.run.tau_threshold);
@@ -91,6 +95,7 @@ int run_command(const RunOptions& options) {
                     result.stepping_seconds > 0.0 ? n * double(result.steps) / result.stepping_seconds : 0.0);
         std::printf("outputs in %s/ (timeseries.csv, final_state.csv, summary.json, scene.toml)\n",
                     out.string().c_str());
+        for (const auto& path : measure_figures) std::printf("plots: %s\n", path.c_str());
         if (exporter) {
             for (const auto& line : exporter->written()) std::printf("%s\n", line.c_str());
             std::printf("export: %.3g s wall\n", exporter->seconds());
