@@ -57,6 +57,8 @@ public:
     const TauTracker& tracker() const { return tracker_; }
     std::optional<double> ubar() const;
     Sample sample() const { return take_sample(sim_, tracker_); }
+    // [measure]: a new window for the pressure's impulses (Simulation::reset_interval).
+    void reset_measurements() { sim_.reset_interval(); }
 
     // The views (see the file comment).
     py::array positions();

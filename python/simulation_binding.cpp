@@ -3,6 +3,7 @@
 // repeats the signatures for type checkers.
 #include "simulation.hpp"
 
+#include "core/measure_fields.hpp"
 #include "core/scene_file.hpp"
 
 #include <pybind11/stl.h>
@@ -27,6 +28,46 @@ py::dict sample_dict(const Sample& s) {
     d["n"] = s.n;
     d["outflow"] = s.outflow;
     d["inflow"] = s.inflow;
+    return d;
+}
+
+// A vector as a new NumPy array, reshaped to (rows, cols) when rows > 0.
+py::array_t<double> array_of(const std::vector<double>& v, py::ssize_t rows = 0, py::ssize_t cols = 0) {
+    py::array_t<double> a(py::ssize_t(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    if (rows > 0) a.resize({rows, cols});
+    return a;
+}
+
+// [measure] fields of the current state (physics.md 11.2): one sample, with the
+// collisional stress of the impulses tallied since the window began (only when
+// the scene's measure.fields has these cells: the passes tally them then).
+py::dict fields_dict(const PySimulation& py_sim, std::optional<std::pair<int, int>> cells) {
+    const Simulation& sim = py_sim.sim();
+    const Scene& scene = sim.scene();
+    const int nx = cells ? cells->first : int(scene.measure.fields.x());
+    const int ny = cells ? cells->second : int(scene.measure.fields.y());
+    if (nx < 1 || ny < 1 || nx > 4096 || ny > 4096)
+        throw py::value_error("fields(nx, ny): accepted whole numbers of cells from 1 to 4096 (the scene's "
+                              "measure.fields when not given), got " + std::to_string(nx) + " x " + std::to_string(ny));
+    FieldAccumulator acc(nx, ny, scene.box.width, scene.box.height);
+    const ImpulseTally& tally = sim.counters().interval_impulses;
+    const bool tallied = tally.nx == nx && tally.ny == ny;
+    acc.add(sim.state(), tallied ? tally : ImpulseTally{}, sim.state().time - sim.counters().interval_start);
+    const FieldFrame f = acc.take_frame(sim.state().time);
+    py::dict d;
+    const py::ssize_t rows = ny, cols = nx;
+    d["number_density"] = array_of(f.number_density, rows, cols);
+    d["area_fraction"] = array_of(f.area_fraction, rows, cols);
+    d["vx"] = array_of(f.vx, rows, cols);
+    d["vy"] = array_of(f.vy, rows, cols);
+    d["kT"] = array_of(f.kT, rows, cols);
+    d["p_xx"] = array_of(f.p_xx, rows, cols);
+    d["p_xy"] = array_of(f.p_xy, rows, cols);
+    d["p_yy"] = array_of(f.p_yy, rows, cols);
+    d["cell_width"] = f.cell_width;
+    d["cell_height"] = f.cell_height;
+    d["collisional"] = tallied;
     return d;
 }
 
@@ -117,6 +158,89 @@ KeyboardInterrupt at a step boundary.
 The measurements of the current state, as a row of
 timeseries.csv: t, ubar, u_avg, ke_translational, ke_rotational, ke_total, pe,
 collisions, wall_hits, max_overlap, wall_work, n, outflow, inflow.
+)doc")
+        .def_property_readonly("kT", [](const PySimulation& s) { return granular_temperature(s.sim().state()); },
+                               "Granular temperature kT (J): the fluctuation kinetic energy per particle, (1/N) sum "
+                               "1/2 m |v - u|^2 about the centre-of-mass velocity u (physics.md 11.2).")
+        .def_property_readonly(
+            "pressure",
+            [](const PySimulation& s) -> py::object {
+                if (!s.sim().scene().measure.pressure) return py::none();
+                return py::float_(s.sample().pressure);
+            },
+            "The virial pressure (N/m, physics.md 11.2): the kinetic term now plus the pair impulses since the "
+            "window began (the start, or reset_measurements()); None unless the scene has measure.pressure = true.")
+        .def_property_readonly(
+            "wall_pressure",
+            [](const PySimulation& s) -> py::object {
+                if (!s.sim().scene().measure.pressure) return py::none();
+                return array_of(s.sample().wall_pressure);
+            },
+            "The pressure on each side (left, right, floor, ceiling) and each [[wall]] since the window began (N/m), "
+            "a float64 array; None unless measure.pressure = true.")
+        .def("reset_measurements", [](PySimulation& s) { s.reset_measurements(); },
+             "Starts a new window for pressure, wall_pressure and the fields' collisional stress.")
+        .def_property_readonly(
+            "energy_budget",
+            [](const PySimulation& s) -> py::object {
+                const EnergyBudget* budget = s.sim().energy_budget();
+                if (!budget) return py::none();
+                const EnergyBudgetTerms t = budget->terms(s.sim().state(), s.sim().forces());
+                py::dict d;
+                d["w_walls"] = t.w_walls;
+                d["w_fluid"] = t.w_fluid;
+                d["d_fluid"] = t.d_fluid;
+                d["d_impacts"] = t.d_impacts;
+                d["e_numerical"] = t.e_numerical;
+                d["e_boundary"] = t.e_boundary;
+                d["residual"] = t.residual;
+                return d;
+            },
+            "The energy budget since the start (J, physics.md 11.3) as a dict: w_walls, w_fluid, d_fluid, d_impacts, "
+            "e_numerical, e_boundary and the residual (zero to rounding); None unless measure.energy_budget = true.")
+        .def(
+            "fields",
+            [](const PySimulation& s, std::optional<int> nx, std::optional<int> ny) {
+                if (nx.has_value() != ny.has_value()) throw py::value_error("fields(nx, ny): give both or neither");
+                return fields_dict(s, nx ? std::optional<std::pair<int, int>>({*nx, *ny}) : std::nullopt);
+            },
+            py::arg("nx") = py::none(), py::arg("ny") = py::none(), R"doc(
+The coarse-grained fields of the current state on nx x ny cells (default: the
+scene's measure.fields), physics.md 11.2: a dict of (ny, nx) float64 arrays,
+row 0 at the floor -- number_density (1/m^2), area_fraction, vx, vy (m/s),
+kT (J), p_xx, p_xy, p_yy (N/m) -- and cell_width, cell_height (m). The
+stress's collisional part (the impulses since the window began) is there only
+when the scene's measure.fields has these cells ("collisional": True).
+)doc")
+        .def(
+            "speed_histogram",
+            [](const PySimulation& s, int bins) {
+                if (bins < 1 || bins > 100000) throw py::value_error("speed_histogram(bins): accepted 1 to 100000");
+                const State& st = s.sim().state();
+                std::vector<double> speeds;
+                append_peculiar_speeds(st, speeds);
+                double mass = 0.0;
+                for (double m : st.mass) mass += m;
+                mass = st.size() ? mass / double(st.size()) : 0.0;
+                const SpeedHistogram h = speed_histogram(speeds, granular_temperature(st), mass, bins);
+                py::dict d;
+                d["lower"] = array_of(h.lower);
+                d["upper"] = array_of(h.upper);
+                d["v"] = array_of(h.centre);
+                std::vector<double> counts(h.count.begin(), h.count.end());
+                d["count"] = array_of(counts);
+                d["density"] = array_of(h.density);
+                d["maxwell_boltzmann"] = array_of(h.maxwell_boltzmann);
+                d["kT"] = h.kT;
+                d["mass"] = h.mass;
+                return d;
+            },
+            py::arg("bins") = 40, R"doc(
+The speeds |v - u| of the current state about the centre-of-mass velocity in
+bins of equal width from 0 to the largest (physics.md 11.2): a dict of arrays
+lower, upper, v (centres), count, density (integrates to 1) and
+maxwell_boltzmann, the 2D density (m v/kT) exp(-m v^2/(2 kT)) at this kT and
+the mean mass; and kT, mass.
 )doc")
         .def_property_readonly("scene", [](const PySimulation& s) { return s.sim().scene(); },
                                "The scene (a copy), every default filled in.")

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "output_files.hpp"
 
+#include "core/measure_fields.hpp"
 #include "core/run_loop.hpp"
 #include "core/scene_file.hpp"
 #include "core/simulation.hpp"
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 namespace pb {
@@ -94,6 +96,7 @@ BenchCase measure_case(long n, bool on) {
     BenchCase c = gas_case(n);
     c.label = format("gas-%s N=%ld", on ? "measure" : "sampled", n);
     c.scene.measure.pressure = c.scene.measure.temperature = on;
+    if (on) c.scene.measure.fields = Vec2(32.0, 32.0);  // 32 x 32 cells, added up at every sample
     c.samples = true;
     return c;
 }
@@ -133,6 +136,10 @@ int bench_command(const BenchOptions& options) {
             TauTracker tracker(c.scene.run.tau_threshold);
             tracker.start(sim.state().time, mean_speed(sim.state()));
             sim.reset_interval();
+            std::optional<FieldAccumulator> fields;
+            if (c.scene.measure.has_fields())
+                fields.emplace(int(c.scene.measure.fields.x()), int(c.scene.measure.fields.y()), c.scene.box.width,
+                               c.scene.box.height);
             std::vector<double> rates;
             for (int rep = 0; rep < options.repeats; ++rep) {
                 long steps = 0;
@@ -144,6 +151,9 @@ int bench_command(const BenchOptions& options) {
                     if (c.samples && sim.state().steps % sample_every == 0) {
                         volatile double sink = take_sample(sim, tracker).pressure;
                         (void)sink;
+                        if (fields)
+                            fields->add(sim.state(), sim.counters().interval_impulses,
+                                        sim.state().time - sim.counters().interval_start);
                         sim.reset_interval();
                     }
                     if (steps % 8 == 0 || n > 50000)

@@ -216,8 +216,8 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--flow", bench.flow_size,
                           "particles in the fluid pair: taylor-green cells against the same scene in still water (0: skip)");
     bench_cmd->add_option("--measure", bench.measure_size,
-                          "the gas of N particles sampled every output interval with [measure] pressure and "
-                          "temperature off, then on (0: skip)");
+                          "the gas of N particles sampled every output interval with [measure] pressure, temperature and "
+                          "32 x 32 fields off, then on (0: skip)");
     bench_cmd->add_option("--repeats", bench.repeats, "repeats per case (the median is reported)")
         ->check(CLI::Range(1, 1000));
     bench_cmd->add_option("--seconds", bench.seconds, "wall time per repeat")->check(CLI::Range(0.01, 600.0));
