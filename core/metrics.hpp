@@ -6,6 +6,7 @@
 #pragma once
 
 #include "scene.hpp"
+#include "energy_budget.hpp"
 #include "state.hpp"
 
 #include <cstdint>
@@ -48,6 +49,7 @@ struct Sample {
     double pressure = 0.0;             // N/m: kinetic term plus the pair virial
     std::vector<double> wall_pressure; // N/m: left, right, floor, ceiling, then each [[wall]]
     double kT = 0.0;                   // J, fluctuation kinetic energy per particle
+    std::optional<EnergyBudgetTerms> energy_budget;  // [measure] energy_budget (physics.md 11.3)
 };
 
 // Granular temperature (physics.md 11.2): kT = (1/N) sum 1/2 m |v - u|^2,

@@ -301,7 +301,12 @@ struct MeasureParams {
     // trajectory_interval (s; 0: every run.output_interval), while they are in the box
     std::vector<double> trajectories;
     double trajectory_interval = 0.0;
+    bool energy_budget = false;  // timeseries: the energy budget's terms (physics.md 11.3)
+    Vec2 fields = Vec2::Zero();  // coarse-grained fields on [nx, ny] cells ([0, 0]: off), physics.md 11.2
+    double field_interval = 0.1; // s: the fields are averaged over each interval
+    bool speed_histogram = false;  // speed_histogram.csv against the 2D Maxwell-Boltzmann curve
     bool any() const { return pressure || temperature; }
+    bool has_fields() const { return fields.x() > 0.0 || fields.y() > 0.0; }
 };
 
 struct RunParams {

@@ -18,6 +18,7 @@
 
 #include "boundary.hpp"
 #include "collision.hpp"
+#include "energy_budget.hpp"
 #include "event_driven.hpp"
 #include "forces.hpp"
 #include "open_boundaries.hpp"
@@ -152,6 +153,9 @@ public:
 
     // Potential energy of gravity, J.
     double potential_energy() const { return forces_.potential_energy(state_); }
+    // [measure] energy_budget (physics.md 11.3): the terms since the run (or
+    // the last edit of the state or scene) started; nullptr when off.
+    const EnergyBudget* energy_budget() const { return budget_.get(); }
 
 private:
     void rebuild();
@@ -173,7 +177,10 @@ private:
     // One collision of pair contact k / wall contact k (the body of both passes);
     // true if it changed a velocity by more than the tolerance.
     template <bool kMaterials>
-    bool collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& virial);
+    bool collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
+                              double& tangential);
+    // [measure]: pair contact k's impulse into the virial (and the cells' stress)
+    void tally_pair(std::size_t k, double push, double tangential);
     template <bool kMaterials>
     bool collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
                               double& work);
@@ -219,7 +226,8 @@ private:
     std::vector<std::int32_t> pair_colour_order_;
     std::vector<std::uint64_t> colour_mask_;   // (N) scratch: the colours a particle has
     std::vector<std::int8_t> colour_scratch_;  // (contacts) scratch: each contact's colour
-    std::vector<double> contact_virial_, contact_push_, contact_work_;  // (contacts) tallies, summed in order
+    // (contacts) the impulses of a coloured pass, tallied afterwards in contact order
+    std::vector<double> contact_pair_push_, contact_pair_tangential_, contact_push_, contact_work_;
     std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     // with obstacles: the centres at the start of the step, for the swept
@@ -231,6 +239,13 @@ private:
     OpenBoundaries open_;  // particles leaving and entering at step ends
     // integrator.method = "event-driven": the stepper (created by rebuild())
     std::unique_ptr<EventDrivenStepper> event_driven_;
+    // [measure] energy_budget: the hooks around the stages of a step run only
+    // when it is on (it survives rebuild(); set_scene, state_changed and
+    // restore start it again)
+    std::unique_ptr<EnergyBudget> budget_;
+    double* shear_work_ = nullptr;  // the budget's tally of the Lees-Edwards images' work, or null
+    void kick_with_budget(double h, double t, bool midpoint);
+    void start_budget();
 
     // derived from scene and state by rebuild()
     // Particles are re-sorted by grid cell every so often, so that neighbours

@@ -4,6 +4,7 @@
 #include "output_files.hpp"
 
 #include "core/parallel.hpp"
+#include "core/measure_fields.hpp"
 #include "core/run_loop.hpp"
 #include "core/scene_file.hpp"
 #include "core/simulation.hpp"
@@ -146,6 +147,7 @@ BenchCase measure_case(long n, bool on) {
     BenchCase c = gas_case(n);
     c.label = format("gas-%s N=%ld", on ? "measure" : "sampled", n);
     c.scene.measure.pressure = c.scene.measure.temperature = on;
+    if (on) c.scene.measure.fields = Vec2(32.0, 32.0);  // 32 x 32 cells, added up at every sample
     c.samples = true;
     return c;
 }
@@ -202,6 +204,10 @@ BenchResult time_case(const BenchCase& c, const BenchOptions& options, Simulatio
     TauTracker tracker(c.scene.run.tau_threshold);
     tracker.start(sim.state().time, mean_speed(sim.state()));
     sim.reset_interval();
+    std::optional<FieldAccumulator> fields;  // [measure] fields: added up at every sample, as a run does
+    if (c.scene.measure.has_fields())
+        fields.emplace(int(c.scene.measure.fields.x()), int(c.scene.measure.fields.y()), c.scene.box.width,
+                       c.scene.box.height);
     std::vector<double> rates, impact_rates;
     const std::int64_t builds_before = sim.list_builds(), steps_before = sim.state().steps;
     for (int rep = 0; rep < options.repeats; ++rep) {
@@ -216,6 +222,9 @@ BenchResult time_case(const BenchCase& c, const BenchOptions& options, Simulatio
             if (c.samples && sim.state().steps % sample_every == 0) {
                 volatile double sink = take_sample(sim, tracker).pressure;
                 (void)sink;
+                if (fields)
+                    fields->add(sim.state(), sim.counters().interval_impulses,
+                                sim.state().time - sim.counters().interval_start);
                 sim.reset_interval();
             }
             if (steps % 8 == 0 || n > 50000)

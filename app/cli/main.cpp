@@ -271,8 +271,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0L, 100000000L))
         ->capture_default_str();
     bench_cmd->add_option("--measure", bench.measure_size,
-                          "the gas of N particles sampled every output interval with [measure] pressure and "
-                          "temperature off, then on (0: skip)")
+                          "the gas of N particles sampled every output interval with [measure] pressure, temperature and "
+                          "32 x 32 fields off, then on (0: skip)")
         ->check(CLI::Range(0L, 100000000L))
         ->capture_default_str();
     bench_cmd->add_option("--repeats", bench.repeats, "repeats per case (the median is reported)")
