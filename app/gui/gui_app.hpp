@@ -13,8 +13,10 @@
 #include "core/scene.hpp"
 #include "core/simulation.hpp"
 #include "render/gl_loader.hpp"
+#include "render/plot.hpp"
 #include "render/draw_data_renderer.hpp"
 #include "render/particle_renderer.hpp"
+#include "render/run_frame.hpp"
 
 #include <chrono>
 #include <deque>
@@ -24,6 +26,7 @@
 #include <vector>
 
 struct SDL_Window;
+struct ImDrawList;
 union SDL_Event;
 
 namespace pb::gui {
@@ -77,13 +80,22 @@ private:
     void take_screenshot(const std::string& path);
     void save_on_exit();
     Layout compute_layout(float width, float height) const;
-    render::DrawOptions draw_options() const;
+    const render::DrawOptions& draw_options() const;  // this frame's (update_draw_options)
+    void update_draw_options();  // once a frame: the colour scale follows the state
 
     // ---- gui_panel.cpp ----
     void build_ui();
     void build_panel();
     void build_boundaries();         // floor vibration, outlets, obstacles
+    std::string real_time_text() const;  // "running at 0.40x real time"
     void log_widget(const char* key);  // records the last item's rect for the layout log
+    // ---- gui_measure.cpp ----
+    void build_measurements();        // the panel's Measurements section
+    void update_measurements();       // once a frame after the physics: kT, pressure, the field
+    void draw_speed_histogram(ImDrawList* dl, const render::PixelRect& rect, float font_px);
+    void build_field_overlay(ImDrawList* dl);   // the field's cells over the box
+    void build_velocity_arrows(ImDrawList* dl);
+    render::ColorRange field_color_range() const;  // of the last drawn field
     // ---- gui_plots.cpp ----
     void build_plots();
     void build_status();
@@ -99,6 +111,15 @@ private:
     void build_flow();
     void scene_slider(const char* label, double* value, double lo, double hi, const char* format, bool log_scale,
                       const char* key, const char* mark, const char* mark_format);
+    // A slider over a value that needs a new initial state (radius, box
+    // size): edits edit_ while dragged, restarts from it on release.
+    void restart_slider(const char* label, double* value, double lo, double hi, const char* format,
+                        bool log_scale, const char* key);
+    // Restarts from edit_ (a new initial state) after an edit of `key`; on
+    // failure shows why and edit_ goes back to the running scene.
+    bool restart_with(const std::string& key, const std::string& value_json);
+    void set_density(double density);   // particles.density live: the masses follow
+    void set_radius(double radius);     // the [particles] sizes scaled to this largest radius (edit_)
     // A plot mark at the current time; edits in quick succession share one.
     void mark_change(const std::string& label);
     void set_count(long n, const char* source);
@@ -106,7 +127,7 @@ private:
     // the scene given to set_scene.
     void set_outlet_open(std::size_t i, bool open);
     void reset_outlets(const Scene& loaded);
-    void reset(const char* why);
+    bool reset(const char* why);
     bool load_new_scene(const std::string& name_or_path);
     void set_paused(bool paused);
     void single_step();
@@ -136,7 +157,10 @@ private:
     History history_;
     Rng count_rng_{1};
     double gravity_g_ = 9.81;       // |g| used when gravity is switched on, m/s^2
-    double speed_max_ = 0.0, omega_max_ = 0.0;  // fixed colour scales, from the state at reset
+    // the colour scale of the frames of `particlebox run` (follows the run);
+    // draw_ is this frame's options from it
+    render::RunColorScale color_scale_;
+    render::DrawOptions draw_;
 
     // running
     long frame_ = 0;
@@ -150,6 +174,23 @@ private:
     Clock::time_point behind_until_{};
     long resyncs_ = 0;
     Clock::time_point last_change_{};  // of a parameter: a new plot mark after a pause in edits
+
+    // live measurements (gui_measure.cpp)
+    double kT_ = 0.0;                   // J, granular_temperature of the current state
+    double pressure_ = NAN;             // N/m, the virial pressure over the last interval (NaN: none yet)
+    std::vector<double> wall_pressure_; // N/m, box sides then obstacles
+    Clock::time_point last_pressure_{};
+    bool show_histogram_ = true;
+    int field_kind_ = 0;                // FieldKind
+    int field_cells_ = 16;              // across the longer side
+    FieldGrid field_;
+    double field_t_ = -1.0;             // simulated time of the last accumulation
+    double field_top_ = 1.0;            // top of the field's colour scale (last drawn)
+    double hist_vmax_ = 0.0;            // m/s, the histogram's axis (kept steady)
+    bool hist_drawn_ = false;           // the histogram was drawn (a frame, for the log)
+    bool show_arrows_ = false;
+    Clock::time_point last_rate_log_{};
+    double physics_budget_ = 0.025;     // s of physics per frame, adapted to what drawing leaves
 
     // measurements (rolling, for the status line)
     FrameTimes times_, times_avg_;

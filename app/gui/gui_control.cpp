@@ -35,6 +35,60 @@ void GuiApp::scene_slider(const char* label, double* value, double lo, double hi
     log_widget(key);
 }
 
+void GuiApp::restart_slider(const char* label, double* value, double lo, double hi, const char* format,
+                            bool log_scale, const char* key) {
+    slider_double(label, value, lo, hi, format, log_scale);
+    if (ImGui::IsItemDeactivatedAfterEdit()) restart_with(key, json_short(*value));
+    log_widget(key);
+}
+
+bool GuiApp::restart_with(const std::string& key, const std::string& value_json) {
+    if (!reset(key.c_str())) {
+        edit_ = sim_->scene();
+        return false;
+    }
+    log_.event("set", "\"key\":" + json_string(key) + ",\"value\":" + value_json + ",\"restarted\":true");
+    return true;
+}
+
+void GuiApp::set_density(double density) {
+    const double old = sim_->scene().particles.density;
+    Scene edited = edit_;
+    edited.particles.density = density;
+    try {
+        validate_scene(edited);
+    } catch (const SceneError& e) {
+        error_ = e.what();
+        return;
+    }
+    // the [particles] population (group 0): mass and moment of inertia go as the density
+    const double k = density / old;
+    State& s = sim_->edit_state();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (i < s.group.size() && s.group[i] != 0) continue;
+        s.mass[i] *= k;
+        s.inv_mass[i] = 1.0 / s.mass[i];
+        s.inertia[i] *= k;
+        s.inv_inertia[i] = 1.0 / s.inertia[i];
+    }
+    sim_->state_changed();
+    edit_.particles.density = density;
+    apply_scene(edit_, "particles.density", json_short(density), "rho_p = " + num(density, "%.3g"));
+}
+
+void GuiApp::set_radius(double radius) {
+    auto& p = edit_.particles;
+    const double largest = p.largest_radius();
+    if (!(radius > 0) || !(largest > 0)) return;
+    // every size key of the distribution by the same factor: its shape is kept
+    const double k = radius / largest;
+    p.radius *= k;
+    p.radius_min *= k;
+    p.radius_max *= k;
+    p.radius_median *= k;
+    for (double& r : p.radii) r *= k;
+}
+
 void GuiApp::mark_change(const std::string& label) {
     // one plot mark per burst of edits (a slider drag makes many)
     const auto now = Clock::now();
@@ -89,7 +143,7 @@ void GuiApp::set_outlet_open(std::size_t i, bool open) {
     }
 }
 
-void GuiApp::reset(const char* why) {
+bool GuiApp::reset(const char* why) {
     // the initial state of the panel's scene (its current values and seed)
     Scene scene = edit_;
     try {
@@ -99,19 +153,21 @@ void GuiApp::reset(const char* why) {
         sim_->set_threads(hardware_threads());
     } catch (const SceneError& e) {
         error_ = std::string("reset: ") + e.what();
-        return;
+        return false;
     }
     error_.clear();
     count_rng_ = count_rng_for(scene);
     restart_tracking();
     log_.set_clock(frame_, sim_->state().time);
     log_.event("reset", "\"why\":" + json_string(why) + ",\"particles\":" + std::to_string(sim_->state().size()));
+    return true;
 }
 
 bool GuiApp::load_new_scene(const std::string& name_or_path) {
     Scene scene;
     try {
         scene = load_scene(name_or_path);
+        scene.measure.pressure = true;  // as open() does
         sim_ = std::make_unique<Simulation>(scene);
         sim_->set_threads(hardware_threads());
     } catch (const SceneError& e) {

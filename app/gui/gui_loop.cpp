@@ -18,9 +18,14 @@ namespace pb::gui {
 
 namespace {
 
-// Physics wall time allowed per frame: beyond it the loop drops what it owes
-// and says "slower than real time" instead of spiralling.
-constexpr double kPhysicsBudget = 0.025;  // s
+// Physics wall time allowed per frame: what is left of kTargetFrame after the
+// rest of the frame (panel, drawing, swap: their running averages), between
+// kMinBudget and kMaxBudget. Beyond it the loop drops what it owes and the
+// panel says how far behind real time it runs, instead of spiralling: the
+// frame rate holds and the simulation slows.
+constexpr double kTargetFrame = 1.0 / 36.0;  // s: 30 fps with some room
+constexpr double kMinBudget = 0.004;          // s: the physics never stops
+constexpr double kMaxBudget = 0.025;          // s
 // Most real time a frame may owe (a stalled frame, e.g. a window drag, is not
 // caught up).
 constexpr double kMaxFrameDebt = 0.1;     // s
@@ -45,12 +50,12 @@ void GuiApp::advance_simulation(double real_dt) {
             apply_drag(std::max(dt, sim_per_real_ * real_dt));
             do {
                 one_step();
-            } while (std::chrono::duration<double>(Clock::now() - start).count() < kPhysicsBudget);
+            } while (std::chrono::duration<double>(Clock::now() - start).count() < physics_budget_);
         } else {
             sim_debt_ += std::min(real_dt, kMaxFrameDebt) * speed_;
             apply_drag(sim_debt_);
             while (sim_debt_ >= dt) {
-                if (std::chrono::duration<double>(Clock::now() - start).count() >= kPhysicsBudget) {
+                if (std::chrono::duration<double>(Clock::now() - start).count() >= physics_budget_) {
                     // cannot keep up: drop what is owed (re-sync) and say so
                     sim_debt_ = 0;
                     ++resyncs_;
@@ -69,7 +74,8 @@ void GuiApp::advance_simulation(double real_dt) {
     const State& s = sim_->state();
     if (s.time > history_.t.back()) {
         const Energies ke = kinetic_energy(s);
-        history_.add(s.time, tracker_.ubar(mean_speed(s)).value_or(NAN), ke.translational, ke.rotational);
+        history_.add(s.time, tracker_.ubar(mean_speed(s)).value_or(NAN), ke.translational, ke.rotational,
+                     sim_->potential_energy());
     }
     const auto now = Clock::now();
     rate_samples_.push_back({now, s.steps, sim_->counters().collisions, s.time, s.size()});
@@ -107,13 +113,15 @@ int GuiApp::run() {
         SDL_GL_GetDrawableSize(window_, &dw, &dh);
         fb_scale_ = ww > 0 ? static_cast<float>(dw) / ww : 1.0f;
         layout_ = compute_layout(static_cast<float>(ww), static_cast<float>(wh));
-        view_ = render::fit_box(sim_->scene().box, std::max(1, static_cast<int>(std::round(layout_.box.w() * fb_scale_))),
-                                std::max(1, static_cast<int>(std::round(layout_.box.h() * fb_scale_))), draw_options());
 
         const auto t0 = Clock::now();
         advance_simulation(real_dt);
         log_.set_clock(frame_, sim_->state().time);
         const auto t1 = Clock::now();
+        update_draw_options();
+        update_measurements();
+        view_ = render::fit_box(sim_->scene().box, std::max(1, static_cast<int>(std::round(layout_.box.w() * fb_scale_))),
+                                std::max(1, static_cast<int>(std::round(layout_.box.h() * fb_scale_))), draw_options());
         ImGui_ImplSDL2_NewFrame();
         {
             // ImGui 1.86's SDL backend reads the pointer from
@@ -151,6 +159,8 @@ int GuiApp::run() {
         times_avg_.draw += k * (times_.draw - times_avg_.draw);
         times_avg_.swap += k * (times_.swap - times_avg_.swap);
         if (frame_ > 0) times_avg_.total += (frame_ == 1 ? 1.0 : k) * (real_dt - times_avg_.total);
+        physics_budget_ = std::clamp(kTargetFrame - (times_avg_.ui + times_avg_.draw + times_avg_.swap), kMinBudget,
+                                     kMaxBudget);
 
         ++frame_;
         if (opt_.exit_after_frames >= 0 && frame_ >= opt_.exit_after_frames) quit_ = true;
@@ -168,7 +178,8 @@ int GuiApp::run() {
                            json_short(times_avg_.sim * 1e3) + ",\"ui\":" + json_short(times_avg_.ui * 1e3) +
                            ",\"draw\":" + json_short(times_avg_.draw * 1e3) + ",\"swap\":" +
                            json_short(times_avg_.swap * 1e3) + "}" + ",\"steps_per_s\":" +
-                           json_short(steps_per_s_) + ",\"sim_per_real\":" + json_short(sim_per_real_));
+                           json_short(steps_per_s_) + ",\"sim_per_real\":" + json_short(sim_per_real_) +
+                           ",\"budget_ms\":" + json_short(physics_budget_ * 1e3));
     save_on_exit();
     return 0;
 }

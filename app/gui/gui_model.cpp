@@ -5,6 +5,7 @@
 
 #include "core/generator.hpp"
 #include "core/init.hpp"
+#include "core/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -154,16 +155,18 @@ void History::clear() {
     ubar.clear();
     ke_trans.clear();
     ke_rot.clear();
+    pe.clear();
     marks.clear();
     min_spacing = 0.0;
 }
 
-void History::add(double t_s, double ubar_value, double ke_t, double ke_r, std::size_t max_points) {
+void History::add(double t_s, double ubar_value, double ke_t, double ke_r, double pe_j, std::size_t max_points) {
     if (!t.empty() && t_s - t.back() < min_spacing) return;
     t.push_back(t_s);
     ubar.push_back(ubar_value);
     ke_trans.push_back(ke_t);
     ke_rot.push_back(ke_r);
+    pe.push_back(pe_j);
     if (t.size() < std::max<std::size_t>(max_points, 4)) return;
     // thin to every other point and keep that spacing from now on
     auto halve = [](std::vector<double>& a) {
@@ -172,22 +175,133 @@ void History::add(double t_s, double ubar_value, double ke_t, double ke_r, std::
         a.resize(k);
     };
     const bool keep_last = (t.size() % 2) == 0;  // the newest point survives either way
-    const double last[4] = {t.back(), ubar.back(), ke_trans.back(), ke_rot.back()};
+    const double last[5] = {t.back(), ubar.back(), ke_trans.back(), ke_rot.back(), pe.back()};
     halve(t);
     halve(ubar);
     halve(ke_trans);
     halve(ke_rot);
+    halve(pe);
     if (keep_last) {
         t.push_back(last[0]);
         ubar.push_back(last[1]);
         ke_trans.push_back(last[2]);
         ke_rot.push_back(last[3]);
+        pe.push_back(last[4]);
     }
     min_spacing = t.size() > 1 ? (t.back() - t.front()) / (t.size() - 1) : 0.0;
 }
 
 std::size_t History::first_at(double t_from) const {
     return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t_from) - t.begin());
+}
+
+// ---- live measurements ------------------------------------------------------------
+
+SpeedHistogram speed_histogram(const State& s, int bins, double v_max) {
+    SpeedHistogram h;
+    bins = std::max(bins, 1);
+    if (!(v_max > 0)) v_max = 1.0;
+    h.n = s.size();
+    h.kT = granular_temperature(s);
+    h.edges.resize(bins + 1);
+    for (int k = 0; k <= bins; ++k) h.edges[k] = v_max * k / bins;
+    h.density.assign(bins, 0.0);
+    if (s.size() == 0) return h;
+    // the centre-of-mass velocity, as granular_temperature takes it
+    Vec2 p = Vec2::Zero();
+    double m = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        p += s.mass[i] * s.velocity[i];
+        m += s.mass[i];
+    }
+    const Vec2 u = m > 0 ? Vec2(p / m) : Vec2::Zero();
+    const double per_bin = bins / v_max;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const double v = (s.velocity[i] - u).norm();
+        const long k = static_cast<long>(v * per_bin);
+        if (k >= 0 && k < bins) h.density[k] += 1.0;
+    }
+    const double norm = per_bin / static_cast<double>(s.size());  // count -> 1/(N dv)
+    for (double& d : h.density) d *= norm;
+    return h;
+}
+
+double MaxwellCurve::operator()(double v) const {
+    if (!(kT > 0) || v < 0) return 0.0;
+    double p = 0.0;
+    for (std::size_t k = 0; k < mass.size(); ++k)
+        p += weight[k] * (mass[k] * v / kT) * std::exp(-mass[k] * v * v / (2.0 * kT));
+    return p;
+}
+
+MaxwellCurve maxwell_curve(const State& s, double kT) {
+    MaxwellCurve c;
+    c.kT = kT;
+    if (s.size() == 0) return c;
+    const auto [lo_it, hi_it] = std::minmax_element(s.mass.begin(), s.mass.end());
+    const double lo = *lo_it, hi = *hi_it;
+    constexpr int kClasses = 24;
+    // one class when every mass is the same (to rounding)
+    const int classes = hi > lo * (1 + 1e-12) ? kClasses : 1;
+    std::vector<double> count(classes, 0.0), sum(classes, 0.0);
+    const double span = classes > 1 ? std::log(hi / lo) : 1.0;
+    for (double m : s.mass) {
+        const int k = classes > 1 ? std::min(classes - 1, static_cast<int>(std::log(m / lo) / span * classes)) : 0;
+        count[k] += 1.0;
+        sum[k] += m;
+    }
+    for (int k = 0; k < classes; ++k)
+        if (count[k] > 0) {
+            c.mass.push_back(sum[k] / count[k]);
+            c.weight.push_back(count[k] / static_cast<double>(s.size()));
+        }
+    return c;
+}
+
+void FieldGrid::reset(int nx, int ny, double width, double height) {
+    nx_ = std::max(nx, 1);
+    ny_ = std::max(ny, 1);
+    width_ = width > 0 ? width : 1.0;
+    height_ = height > 0 ? height : 1.0;
+    weight_ = 0.0;
+    for (auto* a : {&count_, &speed_, &mass_, &px_, &py_, &ke_}) a->assign(static_cast<std::size_t>(nx_) * ny_, 0.0);
+}
+
+void FieldGrid::accumulate(const State& s, double keep) {
+    keep = std::clamp(keep, 0.0, 1.0);
+    for (auto* a : {&count_, &speed_, &mass_, &px_, &py_, &ke_})
+        for (double& x : *a) x *= keep;
+    weight_ = weight_ * keep + 1.0;
+    const double sx = nx_ / width_, sy = ny_ / height_;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int cx = std::clamp(static_cast<int>(s.position[i].x() * sx), 0, nx_ - 1);
+        const int cy = std::clamp(static_cast<int>(s.position[i].y() * sy), 0, ny_ - 1);
+        const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
+        const Vec2& v = s.velocity[i];
+        const double m = s.mass[i];
+        count_[c] += 1.0;
+        speed_[c] += v.norm();
+        mass_[c] += m;
+        px_[c] += m * v.x();
+        py_[c] += m * v.y();
+        ke_[c] += 0.5 * m * v.squaredNorm();
+    }
+}
+
+double FieldGrid::value(FieldKind kind, int i, int j) const {
+    if (i < 0 || j < 0 || i >= nx_ || j >= ny_ || weight_ <= 0) return NAN;
+    const std::size_t c = static_cast<std::size_t>(j) * nx_ + i;
+    const double cell_area = (width_ / nx_) * (height_ / ny_);
+    switch (kind) {
+        case FieldKind::Density: return count_[c] / weight_ / cell_area;
+        case FieldKind::Speed: return count_[c] > 0 ? speed_[c] / count_[c] : NAN;
+        case FieldKind::Temperature:
+            // (1/n) [sum 1/2 m v^2 - |sum m v|^2 / (2 sum m)]: kT about the cell's mean velocity
+            if (!(count_[c] > 0) || !(mass_[c] > 0)) return NAN;
+            return std::max(0.0, ke_[c] - 0.5 * (px_[c] * px_[c] + py_[c] * py_[c]) / mass_[c]) / count_[c];
+        case FieldKind::Off: break;
+    }
+    return NAN;
 }
 
 // ---- settings ---------------------------------------------------------------------
@@ -217,7 +331,7 @@ Settings load_settings(const std::filesystem::path& file) {
             if (key == "window_w") s.window_w = std::clamp(std::stoi(value), 320, 16384);
             else if (key == "window_h") s.window_h = std::clamp(std::stoi(value), 240, 16384);
             else if (key == "scene") s.scene = value;
-            else if (key == "color_mode") s.color_mode = std::clamp(std::stoi(value), 0, 2);
+            else if (key == "color_mode") s.color_mode = std::clamp(std::stoi(value), 0, 3);
             else if (key == "history") s.history = std::max(0, std::stoi(value));
             else if (key == "speed") s.speed = std::max(0.0, std::stod(value));
             else if (key == "show_plots") s.show_plots = value == "1" || value == "true";

@@ -93,7 +93,7 @@ long index_of_id(const State& state, std::int32_t id);
 // ---- plot history -------------------------------------------------------------
 
 struct History {
-    std::vector<double> t, ubar, ke_trans, ke_rot;  // s, -, J, J
+    std::vector<double> t, ubar, ke_trans, ke_rot, pe;  // s, -, J, J, J (pe: gravity with buoyancy)
     struct Mark {
         double t = 0.0;      // s
         std::string label;   // e.g. "e = 0.83"
@@ -103,9 +103,57 @@ struct History {
 
     void clear();
     // Keeps at most max_points by dropping every other point when full.
-    void add(double t_s, double ubar_value, double ke_t, double ke_r, std::size_t max_points = 20000);
+    void add(double t_s, double ubar_value, double ke_t, double ke_r, double pe_j, std::size_t max_points = 20000);
     // First index with t >= t_from.
     std::size_t first_at(double t_from) const;
+};
+
+// ---- live measurements (physics.md 11.2) ---------------------------------------------
+
+// The distribution of the peculiar speeds |v_i - u| (u the centre-of-mass
+// velocity) as a probability density over `bins` equal bins of [0, v_max]
+// (speeds beyond v_max are counted in the normalisation, not drawn), with kT
+// from core's granular_temperature.
+struct SpeedHistogram {
+    std::vector<double> edges;    // bins + 1, m/s
+    std::vector<double> density;  // bins, s/m: count / (N * bin width)
+    double kT = 0.0;              // J
+    std::size_t n = 0;
+};
+SpeedHistogram speed_histogram(const State& s, int bins, double v_max);
+
+// The 2D Maxwell-Boltzmann speed density at temperature kT (physics.md 11.2),
+// p(v) = (m v / kT) exp(-m v^2 / (2 kT)) for one mass. For a mixture the same
+// kT is given to every species (equipartition, what a mixture relaxes to) and
+// the curve is the number-weighted sum over species; masses are pooled into
+// at most 24 logarithmic classes (their mean mass each), so a continuous size
+// distribution costs 24 terms, and one mass gives the single curve exactly.
+struct MaxwellCurve {
+    std::vector<double> mass, weight;  // kg, number fraction (sum 1)
+    double kT = 0.0;                   // J
+    double operator()(double v) const;
+};
+MaxwellCurve maxwell_curve(const State& s, double kT);
+
+// A coarse field binned from particle centres into nx x ny cells of the box
+// (physics.md 11.2), averaged in time: every accumulate() keeps `keep` of the
+// old sums (0: the current state alone). Empty cells read NaN.
+enum class FieldKind { Off, Density, Speed, Temperature };
+class FieldGrid {
+public:
+    void reset(int nx, int ny, double width, double height);
+    void accumulate(const State& s, double keep);
+    // number density (1/m^2), mean speed |v| (m/s) or kT about the cell's own
+    // mean velocity (J) of cell (i, j), j = 0 at the floor
+    double value(FieldKind kind, int i, int j) const;
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
+
+private:
+    int nx_ = 0, ny_ = 0;
+    double width_ = 1.0, height_ = 1.0;
+    double weight_ = 0.0;  // sum of the weights the sums carry (frames averaged)
+    std::vector<double> count_, speed_, mass_, px_, py_, ke_;
 };
 
 // ---- remembered settings ----------------------------------------------------------
@@ -118,7 +166,7 @@ std::filesystem::path config_dir();
 struct Settings {
     int window_w = 1280, window_h = 800;  // window (not drawable) size
     std::string scene;                    // last scene: built-in name or file path
-    int color_mode = 1;                   // render::ColorMode
+    int color_mode = 1;                   // render::ColorMode (flat, speed, spin, group)
     int history = 2;                      // index into the history-length choices
     double speed = 1.0;                   // simulated s per real s; 0: as fast as possible
     bool show_plots = true;

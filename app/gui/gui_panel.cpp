@@ -51,6 +51,14 @@ void GuiApp::build_ui() {
     }
 }
 
+std::string GuiApp::real_time_text() const {
+    if (paused_) return "paused";
+    const std::string x = render::has_glyph(ImGui::GetFont(), 0xD7) ? "\xC3\x97" : "x";
+    const double f = sim_per_real_;
+    const std::string factor = f >= 10 ? num(f, "%.0f") : f >= 0.1 ? num(f, "%.2f") : num(f, "%.2g");
+    return "running at " + factor + x + " real time" + (fast_ ? " (as fast as possible)" : "");
+}
+
 void GuiApp::build_panel() {
     begin_fixed_window("Controls", layout_.panel, ImGuiWindowFlags_None);
     ImGui::PushItemWidth(-ImGui::GetFontSize() * 7.5f);
@@ -88,6 +96,20 @@ void GuiApp::build_panel() {
         log_widget("view.speed");
         help_marker("simulated seconds per real second");
     }
+    {
+        // how fast the simulation really runs: it slows rather than the frame rate
+        const std::string text = real_time_text();
+        const bool slow = !paused_ && !fast_ && sim_per_real_ < 0.95 * speed_;
+        ImGui::TextColored(slow ? kWarnColor : kDimColor, "%s", text.c_str());
+        log_widget("view.real_time");
+        if (slow) help_marker("the physics gets what the frame leaves of 1/36 s (drawing first), so the window "
+                              "stays responsive and the simulation runs behind the speed asked for");
+        if (log_.enabled() && Clock::now() - last_rate_log_ > std::chrono::seconds(1)) {
+            last_rate_log_ = Clock::now();
+            log_.event("real_time", "\"sim_per_real\":" + json_short(sim_per_real_) + ",\"text\":" + json_string(text) +
+                                        ",\"budget_ms\":" + json_short(physics_budget_ * 1e3));
+        }
+    }
 
     if (!error_.empty()) {
         ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
@@ -112,10 +134,24 @@ void GuiApp::build_panel() {
     if (ImGui::CollapsingHeader("Particles")) {
         int n = static_cast<int>(sim_->state().size());
         const int n_max = static_cast<int>(std::max<long>({count_capacity(sim_->scene()), n, 2}));
-        if (ImGui::SliderInt("count N", &n, 1, n_max, "%d", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
-            set_count(n, "slider");
+        if (slider_int("count N", &n, 1, n_max, true)) set_count(n, "slider");
         log_widget("particles.count");
-        if (ImGui::Combo("colour", &color_mode_, kColorModes, 3)) log_.set("view.color_mode", kColorModes[color_mode_]);
+        // sizes and box: a new initial state on release (growing them live
+        // would overlap the particles or leave them outside)
+        double r_max = e.particles.largest_radius();
+        const double r_hi = 0.1 * std::min(sim_->scene().box.width, sim_->scene().box.height);
+        if (slider_double("radius r", &r_max, std::min(1e-4, r_hi), r_hi, "%.3g m", true)) set_radius(r_max);
+        if (ImGui::IsItemDeactivatedAfterEdit()) restart_with("particles.radius", json_short(e.particles.radius));
+        log_widget("particles.radius");
+        help_marker("the largest radius of [particles] (a spread keeps its shape); restarts on release");
+        double rho_p = e.particles.density;
+        if (slider_double("density", &rho_p, 10.0, 20000.0, "%.4g kg/m3", true)) set_density(rho_p);
+        log_widget("particles.density");
+        help_marker("the particles' density: live, the masses follow");
+        if (ImGui::Combo("colour", &color_mode_, kColorModes, 4)) {
+            color_scale_ = render::RunColorScale(static_cast<render::ColorMode>(color_mode_));
+            log_.set("view.color_mode", kColorModes[color_mode_]);
+        }
         log_widget("view.color_mode");
         if (ImGui::InputInt("seed", &seed_input_)) {
             seed_input_ = std::max(0, seed_input_);
@@ -150,6 +186,11 @@ void GuiApp::build_panel() {
         if (enum_combo("drag", &e.fluid.drag))
             apply_scene(e, "fluid.drag", json_string(to_string(e.fluid.drag)), std::string("drag ") + to_string(e.fluid.drag));
         log_widget("fluid.drag");
+        if (ImGui::Checkbox("added mass", &e.fluid.added_mass))
+            apply_scene(e, "fluid.added_mass", e.fluid.added_mass ? "true" : "false",
+                        e.fluid.added_mass ? "added mass on" : "added mass off");
+        log_widget("fluid.added_mass");
+        help_marker("the fluid carried along with a particle, C_A m_fluid (physics.md 5.3)");
         if (ImGui::Checkbox("buoyancy", &e.fluid.buoyancy))
             apply_scene(e, "fluid.buoyancy", e.fluid.buoyancy ? "true" : "false",
                         e.fluid.buoyancy ? "buoyancy on" : "buoyancy off");
@@ -198,7 +239,7 @@ void GuiApp::build_panel() {
     ImGui::SetNextItemOpen(true, open_cond);
     if (ImGui::CollapsingHeader("Time step")) {
         scene_slider("dt", &e.integrator.dt, 1e-6, 1e-2, "%.2e s", true, "integrator.dt", "dt", "%.2g");
-        if (ImGui::SliderInt("substeps", &e.integrator.substeps, 1, 50, "%d", ImGuiSliderFlags_AlwaysClamp))
+        if (slider_int("substeps", &e.integrator.substeps, 1, 50, false))
             apply_scene(e, "integrator.substeps", std::to_string(e.integrator.substeps),
                         "substeps " + std::to_string(e.integrator.substeps));
         log_widget("integrator.substeps");
@@ -208,12 +249,19 @@ void GuiApp::build_panel() {
     ImGui::SetNextItemOpen(!test, open_cond);
     if (ImGui::CollapsingHeader("Scene")) {
         const auto& scenes = builtin_scenes();
-        if (ImGui::BeginCombo("built-in", scene_ref_.c_str())) {
+        const bool builtin = std::any_of(scenes.begin(), scenes.end(), [&](const auto& s) { return s.name == scene_ref_; });
+        if (ImGui::BeginCombo("built-in", builtin ? scene_ref_.c_str() : "(a file)")) {
             for (const auto& s : scenes)
                 if (ImGui::Selectable(s.name.c_str(), s.name == scene_ref_)) load_new_scene(s.name);
             ImGui::EndCombo();
         }
         log_widget("scene.builtin");
+        if (!builtin) {
+            // the whole path, wrapped: a file scene is not a built-in one
+            ImGui::PushStyleColor(ImGuiCol_Text, kDimColor);
+            ImGui::TextWrapped("file: %s", scene_ref_.c_str());
+            ImGui::PopStyleColor();
+        }
         const bool enter = ImGui::InputTextWithHint("##file", "path/to/scene.toml", open_path_, sizeof open_path_,
                                                     ImGuiInputTextFlags_EnterReturnsTrue);
         log_widget("scene.file");
@@ -258,6 +306,7 @@ void GuiApp::build_flow() {
 
 void GuiApp::build_boundaries() {
     Scene& e = edit_;
+
     // the floor's vibration, live; Gamma = A (2 pi f)^2 / g says whether a
     // resting layer leaves the floor (> 1)
     const double g = e.forces.gravity.norm();
@@ -281,6 +330,12 @@ void GuiApp::build_boundaries() {
     else
         ImGui::TextColored(kDimColor, "Gamma: - (no gravity)");
     help_marker("the floor oscillates along its normal, A sin(2 pi f t); a resting layer leaves it once Gamma > 1");
+
+
+    // the box: a new initial state on release; the range from the applied box
+    const BoxParams& applied = sim_->scene().box;
+    restart_slider("box width", &e.box.width, applied.width / 5, applied.width * 5, "%.4g m", true, "box.width");
+    restart_slider("box height", &e.box.height, applied.height / 5, applied.height * 5, "%.4g m", true, "box.height");
 
     for (std::size_t i = 0; i < all_outlets_.size(); ++i) {
         bool open = outlet_open_[i] != 0;

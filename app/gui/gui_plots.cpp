@@ -32,6 +32,7 @@ void GuiApp::build_plots() {
     ImGui::SameLine();
     if (ImGui::Checkbox("plots", &show_plots_)) log_.set_bool("view.plots", show_plots_);
     log_widget("view.plots");
+    build_measurements();
 
     const double now = sim_->state().time;
     const double span = kHistory[history_choice_].seconds;
@@ -50,7 +51,8 @@ void GuiApp::build_plots() {
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const float avail_w = ImGui::GetContentRegionAvail().x, avail_h = ImGui::GetContentRegionAvail().y;
     const float gap = 6.0f;
-    const float ph = std::floor((avail_h - gap) / 2);
+    const int plots = show_histogram_ ? 3 : 2;
+    const float ph = std::floor((avail_h - gap * (plots - 1)) / plots);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const float font_px = std::clamp(std::round(std::min(avail_w, ph) / 24.0f), 13.0f, 16.0f);
     {
@@ -80,11 +82,32 @@ void GuiApp::build_plots() {
         rot.name = "rotational";
         rot.x = tr.x;
         rot.y = slice(history_.ke_rot);
-        spec.curves = {std::move(tr), std::move(rot)};
+        // the total, as energy.png draws it: kinetic, plus gravity's potential when there is gravity
+        const bool gravity = sim_->scene().forces.gravity.squaredNorm() > 0;
+        render::PlotCurve total;
+        total.name = gravity ? "total (with potential)" : "total kinetic";
+        total.x = tr.x;
+        const std::vector<double> pe = slice(history_.pe);
+        for (std::size_t k = 0; k < tr.y.size(); ++k) total.y.push_back(tr.y[k] + rot.y[k] + (gravity ? pe[k] : 0.0));
+        total.dashed = true;
+        if (gravity) {
+            render::PlotCurve pot;
+            pot.name = "potential";
+            pot.x = tr.x;
+            pot.y = pe;
+            spec.y.min = NAN;  // a potential may be negative
+            spec.curves = {std::move(tr), std::move(rot), std::move(pot), std::move(total)};
+        } else {
+            spec.curves = {std::move(tr), std::move(rot), std::move(total)};
+        }
+        spec.title = gravity ? "energy" : "kinetic energy";
         add_marks(spec);
         render::draw_plot(dl, {origin.x, origin.y + ph + gap, origin.x + avail_w, origin.y + 2 * ph + gap}, spec, font_px);
     }
-    ImGui::Dummy(ImVec2(avail_w, 2 * ph + gap));
+    if (show_histogram_)
+        draw_speed_histogram(dl, {origin.x, origin.y + 2 * (ph + gap), origin.x + avail_w, origin.y + 3 * ph + 2 * gap},
+                             font_px);
+    ImGui::Dummy(ImVec2(avail_w, plots * ph + (plots - 1) * gap));
     ImGui::End();
     ImGui::PopStyleVar();
 }
@@ -121,7 +144,7 @@ void GuiApp::build_status() {
     if (paused_) {
         ImGui::TextColored(kWarnColor, "   PAUSED");
     } else if (behind_) {
-        ImGui::TextColored(kErrorColor, "   slower than real time (%.2gx), re-synced", sim_per_real_);
+        ImGui::TextColored(kErrorColor, "   behind: %s", real_time_text().c_str());
     }
     if (!notice_.empty() && Clock::now() < notice_until_) {
         ImGui::SameLine();
@@ -138,6 +161,8 @@ void GuiApp::build_box_overlay() {
     // box-viewport pixels -> window points
     auto to_window = [&](const Vec2& px) { return ImVec2(B.x0 + static_cast<float>(px.x()) * inv, B.y0 + static_cast<float>(px.y()) * inv); };
 
+    build_field_overlay(dl);
+    build_velocity_arrows(dl);
     // the colour bar, in window points
     if (view_.has_color_bar) {
         render::BoxView v = view_;
@@ -154,7 +179,9 @@ void GuiApp::build_box_overlay() {
         v.bar_y1 = B.y0 + v.bar_y1 * inv;
         v.wall_px *= inv;
         v.font_px = std::clamp(v.font_px * inv, 13.0f, 18.0f);
-        render::draw_color_bar(dl, v, render::resolve_color_range(sim_->state(), draw_options()));
+        // with a field on, the bar is the field's (it covers the particles' colours)
+        render::draw_color_bar(dl, v, field_kind_ != 0 ? field_color_range()
+                                                       : render::resolve_color_range(sim_->state(), draw_options()));
     }
 
     const State& s = sim_->state();

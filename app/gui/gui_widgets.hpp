@@ -8,6 +8,8 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -26,7 +28,7 @@ inline const HistoryChoice kHistory[] = {{"last 10 s", 10}, {"last 30 s", 30}, {
                                   {"last 300 s", 300}, {"whole run", 0}};
 inline constexpr int kHistoryCount = static_cast<int>(sizeof kHistory / sizeof kHistory[0]);
 
-inline const char* kColorModes[] = {"flat", "speed", "spin"};
+inline const char* kColorModes[] = {"flat", "speed", "spin", "group"};  // render::ColorMode order
 
 // "Ū" and "τ" when the font has them (DejaVu), else ASCII.
 inline std::string ubar_name() { return render::has_glyph(ImGui::GetFont(), 0x16A) ? "\xC5\xAA" : "Ubar"; }
@@ -38,10 +40,88 @@ inline std::string num(double v, const char* fmt = "%.4g") {
     return buf;
 }
 
+// Slider positions: t in [0, 1] <-> value, linear or logarithmic. A log
+// slider whose low end is 0 keeps t = 0 for 0 and maps (0, 1] onto
+// [hi * 1e-6, hi] (six decades), so small values (air's viscosity) stay reachable.
+inline double slider_low_end(double lo, double hi) { return lo > 0 ? lo : hi * 1e-6; }
+inline double slider_fraction(double v, double lo, double hi, bool log_scale) {
+    if (!(hi > lo)) return 0.0;
+    if (!log_scale || hi <= 0) return std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
+    const double a = slider_low_end(lo, hi);
+    if (v <= a) return 0.0;
+    return std::clamp(std::log(v / a) / std::log(hi / a), 0.0, 1.0);
+}
+inline double slider_value(double t, double lo, double hi, bool log_scale) {
+    t = std::clamp(t, 0.0, 1.0);
+    if (!log_scale || hi <= 0) return lo + t * (hi - lo);
+    if (lo <= 0 && t <= 0) return lo;
+    const double a = slider_low_end(lo, hi);
+    return a * std::pow(hi / a, t);
+}
+
+// A slider whose position is drawn as a translucent fill from the left edge
+// beneath the digits, not as ImGui's handle, which hid a digit ("0.5|00").
+// The text is the value printed with fmt (printf; "%%" for a percent sign).
+inline bool fill_slider(const char* label, double* v, double lo, double hi, const char* fmt, bool log_scale) {
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    double t = slider_fraction(*v, lo, hi, log_scale);
+    float tf = static_cast<float>(t);
+    char text[96];
+    std::snprintf(text, sizeof text, fmt, *v);
+    // the text as a literal format: ImGui prints it through printf
+    std::string literal;
+    for (const char* c = text; *c; ++c) literal += (*c == '%') ? std::string("%%") : std::string(1, *c);
+    dl->ChannelsSplit(2);
+    dl->ChannelsSetCurrent(1);
+    ImGui::PushStyleColor(ImGuiCol_FrameBg, IM_COL32(0, 0, 0, 0));
+    ImGui::PushStyleColor(ImGuiCol_FrameBgHovered, IM_COL32(0, 0, 0, 0));
+    ImGui::PushStyleColor(ImGuiCol_FrameBgActive, IM_COL32(0, 0, 0, 0));
+    ImGui::PushStyleColor(ImGuiCol_SliderGrab, IM_COL32(0, 0, 0, 0));
+    ImGui::PushStyleColor(ImGuiCol_SliderGrabActive, IM_COL32(0, 0, 0, 0));
+    const bool changed = ImGui::SliderFloat(label, &tf, 0.0f, 1.0f, literal.c_str(),
+                                            ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_NoInput |
+                                                ImGuiSliderFlags_NoRoundToFormat);
+    ImGui::PopStyleColor(5);
+    const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+    if (changed) {
+        *v = slider_value(tf, lo, hi, log_scale);
+        t = tf;
+    }
+    // beneath the text: the frame and the fill up to the value
+    dl->ChannelsSetCurrent(0);
+    const ImVec2 a = ImGui::GetItemRectMin();
+    const float w = std::max(ImGui::CalcItemWidth(), 1.0f);
+    const ImVec2 b(a.x + w, ImGui::GetItemRectMax().y);
+    const ImGuiStyle& st = ImGui::GetStyle();
+    const ImU32 bg = ImGui::GetColorU32(active ? ImGuiCol_FrameBgActive : hovered ? ImGuiCol_FrameBgHovered : ImGuiCol_FrameBg);
+    dl->AddRectFilled(a, b, bg, st.FrameRounding);
+    // where ImGui puts t = 0 and 1 (its grab padding of 2 px and half the grab)
+    const float inset = 2.0f + 0.5f * st.GrabMinSize;
+    const float x = a.x + inset + static_cast<float>(t) * (b.x - a.x - 2 * inset);
+    if (t > 0) {
+        ImVec4 fill = st.Colors[active ? ImGuiCol_SliderGrabActive : ImGuiCol_SliderGrab];
+        fill.w *= 0.45f;
+        dl->AddRectFilled(a, ImVec2(x, b.y), ImGui::GetColorU32(fill), st.FrameRounding);
+    }
+    // the position as a thin line along the bottom edge, clear of the digits
+    dl->AddRectFilled(ImVec2(std::max(a.x, x - 1.0f), b.y - 3.0f), ImVec2(std::min(b.x, x + 1.0f), b.y),
+                      ImGui::GetColorU32(ImGuiCol_SliderGrabActive));
+    dl->ChannelsMerge();
+    return changed;
+}
+
 inline bool slider_double(const char* label, double* v, double lo, double hi, const char* fmt, bool log_scale) {
-    ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
-    if (log_scale) flags |= ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_NoRoundToFormat;
-    return ImGui::SliderScalar(label, ImGuiDataType_Double, v, &lo, &hi, fmt, flags);
+    return fill_slider(label, v, lo, hi, fmt, log_scale);
+}
+
+// An integer slider drawn the same way.
+inline bool slider_int(const char* label, int* v, int lo, int hi, bool log_scale) {
+    double x = *v;
+    if (!fill_slider(label, &x, lo, hi, "%.0f", log_scale)) return false;
+    const int n = std::clamp(static_cast<int>(std::lround(x)), lo, hi);
+    if (n == *v) return false;
+    *v = n;
+    return true;
 }
 
 template <class E>

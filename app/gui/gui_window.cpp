@@ -99,6 +99,7 @@ void GuiApp::open() {
         scene_ref_ = "friction";
         scene = load_scene(scene_ref_, opt_.overrides);
     }
+    scene.measure.pressure = true;  // the panel shows it live (a tally of the impulses; the motion is the same)
     sim_ = std::make_unique<Simulation>(scene);
     sim_->set_threads(hardware_threads());  // the particle loops on all cores
     edit_ = scene;
@@ -203,17 +204,16 @@ void GuiApp::restart_tracking() {
     tracker_.start(s.time, mean_speed(s));
     history_.clear();
     const Energies ke = kinetic_energy(s);
-    history_.add(s.time, tracker_.ubar(mean_speed(s)).value_or(NAN), ke.translational, ke.rotational);
-    // fixed colour scales, so colours mean the same speed all run
-    const auto& pp = sim_->scene().particles;
-    double vmax = 0, wmax = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        vmax = std::max(vmax, s.velocity[i].norm());
-        wmax = std::max(wmax, std::abs(s.omega[i]));
-    }
-    speed_max_ = std::max(vmax, pp.velocity_distribution == VelocityDistribution::Maxwell ? 2.5 * pp.max_speed
-                                                                                          : pp.max_speed);
-    omega_max_ = std::max(wmax, pp.max_omega);
+    history_.add(s.time, tracker_.ubar(mean_speed(s)).value_or(NAN), ke.translational, ke.rotational,
+                     sim_->potential_energy());
+    // the frames' colour scale, from this state on (physics.md-free: render/run_frame)
+    color_scale_ = render::RunColorScale(static_cast<render::ColorMode>(std::clamp(color_mode_, 0, 3)));
+    update_draw_options();
+    pressure_ = NAN;
+    wall_pressure_.clear();
+    sim_->reset_interval();
+    last_pressure_ = Clock::now();
+    field_t_ = -1.0;
     sim_debt_ = 0;
     rate_samples_.clear();
     drag_id_ = -1;
@@ -232,14 +232,15 @@ Layout GuiApp::compute_layout(float width, float height) const {
     return L;
 }
 
-render::DrawOptions GuiApp::draw_options() const {
-    render::DrawOptions o;
-    o.color_mode = static_cast<render::ColorMode>(std::clamp(color_mode_, 0, 2));
-    o.speed_max = speed_max_;
-    o.omega_max = omega_max_;
-    o.outside = render::Rgb{0.075f, 0.08f, 0.095f};
-    return o;
+void GuiApp::update_draw_options() {
+    const State& s = sim_->state();
+    draw_ = color_scale_.next(s, s.time);
+    render::add_group_legend(sim_->scene(), s, draw_);
+    draw_.outside = render::Rgb{0.075f, 0.08f, 0.095f};
 }
+
+const render::DrawOptions& GuiApp::draw_options() const { return draw_; }
+
 void GuiApp::draw_frame() {
     int dw = 0, dh = 0;
     SDL_GL_GetDrawableSize(window_, &dw, &dh);
