@@ -62,6 +62,54 @@ void main() {
 }
 )";
 
+// The same disk as one GL point (DrawOptions::small_disks_as_points): the
+// point covers the quad's square, and gl_PointCoord (origin top-left, so y
+// down like `local`) gives the offset from the centre.
+const char* kPointVertex = R"(#version 330 core
+layout(location = 0) in vec4 disk;        // centre x, y (m), radius m, angle rad
+layout(location = 1) in float value;
+uniform vec2 viewport;
+uniform vec2 origin;
+uniform float scale;
+uniform vec2 value_map;
+flat out float radius;
+flat out float half_side;                 // px, half the point's side
+flat out vec2 spot;
+flat out float t;
+void main() {
+    radius = max(disk.z * scale, 0.75);
+    half_side = radius + 1.0;
+    gl_PointSize = 2.0 * half_side;
+    spot = 0.5 * radius * vec2(cos(disk.w), -sin(disk.w));
+    t = clamp((value - value_map.x) * value_map.y, 0.0, 1.0);
+    vec2 p = origin + vec2(disk.x, -disk.y) * scale;
+    gl_Position = vec4(2.0 * p.x / viewport.x - 1.0, 1.0 - 2.0 * p.y / viewport.y, 0.0, 1.0);
+}
+)";
+
+const char* kPointFragment = R"(#version 330 core
+flat in float radius;
+flat in float half_side;
+flat in vec2 spot;
+flat in float t;
+uniform sampler2D colormap;
+uniform int use_map;
+uniform vec3 flat_color;
+uniform float spot_size;
+out vec4 frag;
+void main() {
+    vec2 local = (gl_PointCoord - vec2(0.5)) * (2.0 * half_side);
+    float coverage = clamp(radius - length(local) + 0.5, 0.0, 1.0);
+    if (coverage <= 0.0) discard;
+    vec3 c = use_map != 0 ? texture(colormap, vec2(t * (255.0 / 256.0) + 0.5 / 256.0, 0.5)).rgb
+                          : flat_color;
+    float luma = dot(c, vec3(0.299, 0.587, 0.114));
+    vec3 spot_color = luma > 0.8 ? c * 0.55 : mix(c, vec3(1.0), 0.55);
+    float in_spot = clamp(spot_size * radius - length(local - spot) + 0.5, 0.0, 1.0);
+    frag = vec4(mix(c, spot_color, spot_size > 0.0 ? in_spot : 0.0), coverage);
+}
+)";
+
 const char* kRectVertex = R"(#version 330 core
 layout(location = 0) in vec2 pixel;
 uniform vec2 viewport;
@@ -188,6 +236,15 @@ void ParticleRenderer::init(const GlFunctions& gl) {
     u_disk_flat_ = gl.GetUniformLocation(disk_program_, "flat_color");
     u_disk_spot_ = gl.GetUniformLocation(disk_program_, "spot_size");
     u_disk_map_ = gl.GetUniformLocation(disk_program_, "colormap");
+    point_program_ = build_program(gl, kPointVertex, kPointFragment, "particle renderer (points)");
+    u_point_viewport_ = gl.GetUniformLocation(point_program_, "viewport");
+    u_point_origin_ = gl.GetUniformLocation(point_program_, "origin");
+    u_point_scale_ = gl.GetUniformLocation(point_program_, "scale");
+    u_point_value_ = gl.GetUniformLocation(point_program_, "value_map");
+    u_point_use_map_ = gl.GetUniformLocation(point_program_, "use_map");
+    u_point_flat_ = gl.GetUniformLocation(point_program_, "flat_color");
+    u_point_spot_ = gl.GetUniformLocation(point_program_, "spot_size");
+    u_point_map_ = gl.GetUniformLocation(point_program_, "colormap");
     u_rect_viewport_ = gl.GetUniformLocation(rect_program_, "viewport");
     u_rect_color_ = gl.GetUniformLocation(rect_program_, "color");
 
@@ -199,6 +256,16 @@ void ParticleRenderer::init(const GlFunctions& gl) {
     disk_vao_ = quad.vao;
     quad_vbo_ = quad.quad_vbo;
     instance_vbo_ = quad.instance_vbo;
+
+    // points: the instance stream read per vertex
+    gl.GenVertexArrays(1, &point_vao_);
+    gl.BindVertexArray(point_vao_);
+    gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<const void*>(4 * sizeof(float)));
+    gl.BindVertexArray(0);
 
     gl.GenVertexArrays(1, &rect_vao_);
     gl.BindVertexArray(rect_vao_);
@@ -232,12 +299,14 @@ void ParticleRenderer::shutdown() {
     const GlFunctions& gl = *gl_;
     gl.DeleteProgram(disk_program_);
     gl.DeleteProgram(rect_program_);
+    gl.DeleteProgram(point_program_);
     const GLuint buffers[] = {quad_vbo_, instance_vbo_, rect_vbo_};
     gl.DeleteBuffers(3, buffers);
-    const GLuint arrays[] = {disk_vao_, rect_vao_};
-    gl.DeleteVertexArrays(2, arrays);
+    const GLuint arrays[] = {disk_vao_, rect_vao_, point_vao_};
+    gl.DeleteVertexArrays(3, arrays);
     gl.DeleteTextures(3, colormap_tex_);
-    disk_program_ = rect_program_ = 0;
+    disk_program_ = rect_program_ = point_program_ = 0;
+    point_vao_ = 0;
     disk_vao_ = quad_vbo_ = instance_vbo_ = rect_vao_ = rect_vbo_ = 0;
     colormap_tex_[0] = colormap_tex_[1] = colormap_tex_[2] = 0;
     gl_ = nullptr;
@@ -333,24 +402,40 @@ BoxView ParticleRenderer::draw_scene(const pb::State& state, const pb::BoxParams
             gl.Scissor(x0, vh - y1, static_cast<int>(std::ceil(view.right)) - x0,
                        y1 - static_cast<int>(std::floor(view.top)));
         }
-        gl.UseProgram(disk_program_);
-        gl.Uniform2f(u_disk_viewport_, static_cast<float>(vw), static_cast<float>(vh));
-        gl.Uniform2f(u_disk_origin_, static_cast<float>(view.left), static_cast<float>(view.bottom));
-        gl.Uniform1f(u_disk_scale_, static_cast<float>(view.scale));
-        gl.Uniform2f(u_disk_value_, static_cast<float>(range.lo),
+        // points while every disk fits in the image margin (a point whose
+        // centre leaves the viewport is dropped whole: periodic images)
+        double r_max = 0.0;
+        if (options.small_disks_as_points)
+            for (double r : state.radius) r_max = std::max(r_max, r);
+        const bool points = options.small_disks_as_points && std::max(r_max * view.scale, 0.75) + 1.0 < view.margin;
+        stats_.points = points;
+        const GLuint program = points ? point_program_ : disk_program_;
+        gl.UseProgram(program);
+        gl.Uniform2f(points ? u_point_viewport_ : u_disk_viewport_, static_cast<float>(vw), static_cast<float>(vh));
+        gl.Uniform2f(points ? u_point_origin_ : u_disk_origin_, static_cast<float>(view.left),
+                     static_cast<float>(view.bottom));
+        gl.Uniform1f(points ? u_point_scale_ : u_disk_scale_, static_cast<float>(view.scale));
+        gl.Uniform2f(points ? u_point_value_ : u_disk_value_, static_cast<float>(range.lo),
                      static_cast<float>(1.0 / (range.hi - range.lo)));
-        gl.Uniform1i(u_disk_use_map_, options.color_mode != ColorMode::Flat);
-        gl.Uniform3f(u_disk_flat_, options.flat_color.r, options.flat_color.g, options.flat_color.b);
-        gl.Uniform1f(u_disk_spot_, options.show_spot ? kSpotSize : 0.0f);
-        gl.Uniform1i(u_disk_map_, 0);
+        gl.Uniform1i(points ? u_point_use_map_ : u_disk_use_map_, options.color_mode != ColorMode::Flat);
+        gl.Uniform3f(points ? u_point_flat_ : u_disk_flat_, options.flat_color.r, options.flat_color.g,
+                     options.flat_color.b);
+        gl.Uniform1f(points ? u_point_spot_ : u_disk_spot_, options.show_spot ? kSpotSize : 0.0f);
+        gl.Uniform1i(points ? u_point_map_ : u_disk_map_, 0);
         gl.ActiveTexture(GL_TEXTURE0);
         gl.BindTexture(GL_TEXTURE_2D, colormap_tex_[range.map == Colormap::BlueRed ? 1 : range.map == Colormap::Groups ? 2 : 0]);
-        gl.BindVertexArray(disk_vao_);
+        gl.BindVertexArray(points ? point_vao_ : disk_vao_);
         gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
         // orphan last frame's storage, then fill
         gl.BufferData(GL_ARRAY_BUFFER, instances_.size() * sizeof(float), nullptr, GL_STREAM_DRAW);
         gl.BufferSubData(GL_ARRAY_BUFFER, 0, instances_.size() * sizeof(float), instances_.data());
-        gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count);
+        if (points) {
+            gl.Enable(GL_PROGRAM_POINT_SIZE);
+            gl.DrawArrays(GL_POINTS, 0, count);
+            gl.Disable(GL_PROGRAM_POINT_SIZE);
+        } else {
+            gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count);
+        }
         ++stats_.draw_calls;
         stats_.instances = count;
         gl.Disable(GL_SCISSOR_TEST);

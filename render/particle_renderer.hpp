@@ -33,6 +33,12 @@ struct DrawOptions {
     double range_lo = NAN, range_hi = NAN;
     std::vector<std::string> group_names;  // Group: the legend's names, by population ("": left out)
     bool show_spot = true;    // the light spot at half radius in the angle direction
+    // Small disks (whole disk within the image margin) as GL points, one
+    // vertex each instead of an instanced quad of four: the same coverage
+    // formula, a quarter of the vertex work and half the primitives, which
+    // is what software GL (llvmpipe) spends its time on with many particles.
+    // The window sets it; frames keep the quads.
+    bool small_disks_as_points = false;
     bool color_bar = true;    // reserve room for (and, with an overlay pass, draw) a colour bar
     Rgb background{0.12f, 0.13f, 0.16f};  // box interior
     Rgb outside{0.06f, 0.06f, 0.08f};     // letterbox around the box
@@ -94,6 +100,7 @@ class WallRenderer;
 struct DrawStats {
     int draw_calls = 0;   // GL draw calls of the last draw()
     int instances = 0;    // disks drawn (periodic ghosts included)
+    bool points = false;  // drawn as GL points (DrawOptions::small_disks_as_points)
 };
 
 class ParticleRenderer {
@@ -123,6 +130,7 @@ public:
 private:
     const GlFunctions* gl_ = nullptr;
     GLuint disk_program_ = 0, rect_program_ = 0;
+    GLuint point_program_ = 0, point_vao_ = 0;  // small_disks_as_points
     GLuint disk_vao_ = 0, quad_vbo_ = 0, instance_vbo_ = 0;
     GLuint rect_vao_ = 0, rect_vbo_ = 0;
     GLuint colormap_tex_[3] = {0, 0, 0};  // Viridis, BlueRed, Groups
@@ -130,6 +138,8 @@ private:
           u_disk_value_ = -1, u_disk_use_map_ = -1, u_disk_flat_ = -1,
           u_disk_spot_ = -1, u_disk_map_ = -1;
     GLint u_rect_viewport_ = -1, u_rect_color_ = -1;
+    GLint u_point_viewport_ = -1, u_point_origin_ = -1, u_point_scale_ = -1, u_point_value_ = -1,
+          u_point_use_map_ = -1, u_point_flat_ = -1, u_point_spot_ = -1, u_point_map_ = -1;
     std::vector<float> instances_;  // (M x 5): x m, y m, r m, angle rad, colour value
     DrawStats stats_;
     std::unique_ptr<WallRenderer> walls_;

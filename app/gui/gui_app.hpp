@@ -186,6 +186,7 @@ private:
     FieldGrid field_;
     double field_t_ = -1.0;             // simulated time of the last accumulation
     double field_top_ = 1.0;            // top of the field's colour scale (last drawn)
+    double field_mean_ = NAN;           // mean over the cells (last drawn; density: N/A)
     double hist_vmax_ = 0.0;            // m/s, the histogram's axis (kept steady)
     bool hist_drawn_ = false;           // the histogram was drawn (a frame, for the log)
     bool show_arrows_ = false;

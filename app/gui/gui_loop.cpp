@@ -20,7 +20,7 @@ namespace {
 
 // Physics wall time allowed per frame: what is left of kTargetFrame after the
 // rest of the frame (panel, drawing, swap: their running averages), between
-// kMinBudget and kMaxBudget. Beyond it the loop drops what it owes and the
+// kMinBudget (or a fifth of the rest) and kMaxBudget. Beyond it the loop drops what it owes and the
 // panel says how far behind real time it runs, instead of spiralling: the
 // frame rate holds and the simulation slows.
 constexpr double kTargetFrame = 1.0 / 36.0;  // s: 30 fps with some room
@@ -159,8 +159,10 @@ int GuiApp::run() {
         times_avg_.draw += k * (times_.draw - times_avg_.draw);
         times_avg_.swap += k * (times_.swap - times_avg_.swap);
         if (frame_ > 0) times_avg_.total += (frame_ == 1 ? 1.0 : k) * (real_dt - times_avg_.total);
-        physics_budget_ = std::clamp(kTargetFrame - (times_avg_.ui + times_avg_.draw + times_avg_.swap), kMinBudget,
-                                     kMaxBudget);
+        // when the rest alone overruns the target (a loaded machine), the
+        // physics still gets a fifth of it: the frame rate is lost anyway
+        const double rest = times_avg_.ui + times_avg_.draw + times_avg_.swap;
+        physics_budget_ = std::clamp(kTargetFrame - rest, std::min(kMaxBudget, std::max(kMinBudget, 0.2 * rest)), kMaxBudget);
 
         ++frame_;
         if (opt_.exit_after_frames >= 0 && frame_ >= opt_.exit_after_frames) quit_ = true;

@@ -20,7 +20,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr ImU32 kMaxwellColor = IM_COL32(214, 39, 40, 255);  // red: no other curve of a gas scene has it
-const char* kFieldNames[] = {"off", "number density", "speed", "kT"};
+const char* kFieldNames[] = {"off", "number density", "speed", "kT"};  // FieldKind order
+const char* kFieldLabels[] = {"off", "density", "speed", "kT"};  // the radio buttons
 const char* kFieldUnits[] = {"", "1/m2", "m/s", "J"};
 // The pressure is the mean over this much real time (the impulses of every
 // step in it: physics.md 11.2).
@@ -43,6 +44,7 @@ void GuiApp::update_measurements() {
                                   ",\"histogram\":" + (hist_drawn_ ? "true" : "false") +
                                   ",\"field\":" + json_string(kFieldNames[field_kind_]) +
                                   ",\"field_top\":" + json_short(field_kind_ != 0 ? field_top_ : NAN) +
+                                  ",\"field_mean\":" + json_short(field_kind_ != 0 ? field_mean_ : NAN) +
                                   ",\"arrows\":" + (show_arrows_ ? "true" : "false"));
     hist_drawn_ = false;
     // the pressure from core's [measure] (the window switches it on): the
@@ -79,28 +81,32 @@ void GuiApp::update_measurements() {
 }
 
 void GuiApp::build_measurements() {
-    // the controls: one line above the plots
+    // the controls: two lines above the plots (histogram on the first, beside "plots")
+    ImGui::SameLine();
     if (ImGui::Checkbox("histogram", &show_histogram_)) log_.set_bool("view.histogram", show_histogram_);
     log_widget("view.histogram");
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("the distribution of |v - u| against the 2D Maxwell-Boltzmann curve at the measured kT");
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(ImGui::GetFontSize() * 7.5f);
-    if (ImGui::Combo("field", &field_kind_, kFieldNames, 4)) {
-        field_t_ = -1.0;
-        log_.set("view.field", kFieldNames[field_kind_]);
-    }
-    log_widget("view.field");
+    ImGui::TextUnformatted("field");
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("a coarse field over the box, binned from particle centres and averaged over about "
                           "10 frames (noisy where a cell holds few particles)");
-    ImGui::SameLine();
-    if (ImGui::Checkbox("arrows", &show_arrows_)) log_.set_bool("view.arrows", show_arrows_);
+    for (int k = 0; k < 4; ++k) {
+        ImGui::SameLine();
+        if (ImGui::RadioButton(kFieldLabels[k], field_kind_ == k) && field_kind_ != k) {
+            field_kind_ = k;
+            field_t_ = -1.0;
+            log_.set("view.field", kFieldNames[field_kind_]);
+        }
+        log_widget((std::string("view.field.") + kFieldLabels[k]).c_str());
+    }
+    if (ImGui::Checkbox("velocity arrows", &show_arrows_)) log_.set_bool("view.arrows", show_arrows_);
     log_widget("view.arrows");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("velocity arrows (at most about 3000)");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("at most about 3000 (every k-th particle)");
     if (field_kind_ != 0) {
-        ImGui::SetNextItemWidth(ImGui::GetFontSize() * 10.0f);
-        if (slider_int("field cells", &field_cells_, 4, 64, false)) {
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
+        if (slider_int("cells", &field_cells_, 4, 64, false)) {
             field_t_ = -1.0;
             log_.set("view.field_cells", field_cells_);
         }
@@ -119,7 +125,7 @@ void GuiApp::build_measurements() {
             double disks = 0.0;
             for (double r : s.radius) disks += kPi * r * r;
             const double phi = disks / area;
-            line += "   Z = PA/(N kT) = " + num(pressure_ * area / (s.size() * kT_), "%.3g");
+            line += "\nZ = PA/(N kT) = " + num(pressure_ * area / (s.size() * kT_), "%.3g");
             if (phi < 0.7) line += " (elastic hard disks: " + num(henderson_z(phi), "%.3g") + ")";
         }
     }
@@ -141,9 +147,17 @@ void GuiApp::draw_speed_histogram(ImDrawList* dl, const render::PixelRect& rect,
     const State& s = sim_->state();
     // the range: a nice number above nearly all speeds, changed only when
     // the speeds outgrow it or fall well inside it (a steady axis)
+    // (of the peculiar speeds: a bed shaken as a whole has a narrow distribution)
+    Vec2 p = Vec2::Zero();
+    double m = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        p += s.mass[i] * s.velocity[i];
+        m += s.mass[i];
+    }
+    const Vec2 u = m > 0 ? Vec2(p / m) : Vec2::Zero();
     std::vector<double> speeds;
     speeds.reserve(s.size());
-    for (const auto& v : s.velocity) speeds.push_back(v.norm());
+    for (const auto& v : s.velocity) speeds.push_back((v - u).norm());
     const double target = render::round_up_nice(1.25 * render::robust_top(speeds, 0.99));
     if (target > 0 && (target > hist_vmax_ || target < 0.4 * hist_vmax_)) hist_vmax_ = target;
     const double v_max = hist_vmax_ > 0 ? hist_vmax_ : 1.0;
@@ -191,9 +205,12 @@ void GuiApp::build_field_overlay(ImDrawList* dl) {
             const double v = field_.value(kind, i, j);
             if (std::isfinite(v)) values.push_back(v);
         }
-    double top = render::round_up_nice(render::robust_top(values, 0.98));
+    double top = render::robust_top(values, 0.98);
     if (!(top > 0)) top = 1.0;
     field_top_ = top;
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    field_mean_ = values.empty() ? NAN : sum / values.size();
     const double cw = sim_->scene().box.width / field_.nx(), ch = sim_->scene().box.height / field_.ny();
     for (int j = 0; j < field_.ny(); ++j)
         for (int i = 0; i < field_.nx(); ++i) {
@@ -237,7 +254,7 @@ void GuiApp::build_velocity_arrows(ImDrawList* dl) {
     // the typical fast particle's arrow: three radii, 8 to 40 px
     const double r_px = view_.to_pixels(r_sum / speeds.size()) * inv;
     const double len_px = std::clamp(3.0 * r_px, 8.0, 40.0);
-    const ImU32 col = IM_COL32(255, 255, 255, 210);
+    const ImU32 col = IM_COL32(255, 255, 255, 255);
     for (std::size_t i = 0; i < s.size(); i += every) {
         const Vec2 p = view_.to_pixel(s.position[i]);
         const Vec2 v = s.velocity[i];

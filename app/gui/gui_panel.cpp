@@ -53,6 +53,7 @@ void GuiApp::build_ui() {
 
 std::string GuiApp::real_time_text() const {
     if (paused_) return "paused";
+    if (!(sim_per_real_ > 0)) return "running (measuring the rate)";
     const std::string x = render::has_glyph(ImGui::GetFont(), 0xD7) ? "\xC3\x97" : "x";
     const double f = sim_per_real_;
     const std::string factor = f >= 10 ? num(f, "%.0f") : f >= 0.1 ? num(f, "%.2f") : num(f, "%.2g");

@@ -33,6 +33,7 @@ void GuiApp::build_plots() {
     if (ImGui::Checkbox("plots", &show_plots_)) log_.set_bool("view.plots", show_plots_);
     log_widget("view.plots");
     build_measurements();
+    ImGui::Spacing();
 
     const double now = sim_->state().time;
     const double span = kHistory[history_choice_].seconds;

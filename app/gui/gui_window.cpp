@@ -237,6 +237,13 @@ void GuiApp::update_draw_options() {
     draw_ = color_scale_.next(s, s.time);
     render::add_group_legend(sim_->scene(), s, draw_);
     draw_.outside = render::Rgb{0.075f, 0.08f, 0.095f};
+    // small disks as GL points (cheaper on software GL); PARTICLEBOX_GUI_QUADS=1
+    // keeps the frames' quads, to compare (docs/performance.md, "The window")
+    static const bool quads = [] {
+        const char* v = std::getenv("PARTICLEBOX_GUI_QUADS");
+        return v && *v && std::string(v) != "0";
+    }();
+    draw_.small_disks_as_points = !quads;
 }
 
 const render::DrawOptions& GuiApp::draw_options() const { return draw_; }

@@ -6,9 +6,16 @@
 //       the PNG has at least MIN_COLOURS distinct colours, and at least
 //       MIN_PARTICLE_PIXELS saturated pixels (particle colours, not the grey
 //       box or walls) inside the rect (default: the whole image)
-//   gui_check state FILE WIDTH HEIGHT [N]
+//   gui_check state FILE WIDTH HEIGHT [N [FLOOR]]
 //       every particle is inside the WIDTH x HEIGHT box (m), no two overlap
-//       by more than 1 % of the smaller radius, ids are 0..N-1 (and N rows)
+//       by more than 1 % of the smaller radius, ids are 0..N-1 (and N rows);
+//       FLOOR: the lowest the floor goes (a vibrated floor moves down to -A)
+//   gui_check colour FILE R G B TOL MIN MAX X0 Y0 X1 Y1
+//       between MIN and MAX pixels inside the rect are within TOL (each
+//       channel) of the colour R G B (MAX < 0: no upper limit)
+//   gui_check sizes FILE RADIUS DENSITY
+//       every particle has this radius and the mass of a sphere of it at
+//       this density, 4/3 pi r^3 rho (relative 1e-9: the state file's digits)
 //   gui_check crop IN OUT X Y W H SCALE
 //       a magnified crop, for looking at details
 #include "render/png.hpp"
@@ -56,7 +63,7 @@ int check_png(const std::string& path, long min_colours, long min_particle_px, i
     return 0;
 }
 
-int check_state(const std::string& path, double W, double H, long expect_n) {
+int check_state(const std::string& path, double W, double H, long expect_n, double floor_y) {
     std::ifstream in(path);
     if (!in) return fail("cannot read " + path);
     std::string line;
@@ -82,7 +89,7 @@ int check_state(const std::string& path, double W, double H, long expect_n) {
         if (ps[i].id != static_cast<long>(i)) return fail("ids are not 0..N-1 in order at row " + std::to_string(i));
         const auto& p = ps[i];
         const double tol = 0.01 * p.r;
-        if (!(p.x - p.r >= -tol && p.x + p.r <= W + tol && p.y - p.r >= -tol && p.y + p.r <= H + tol))
+        if (!(p.x - p.r >= -tol && p.x + p.r <= W + tol && p.y - p.r >= floor_y - tol && p.y + p.r <= H + tol))
             return fail("particle " + std::to_string(p.id) + " is outside the box");
     }
     // all pairs through a coarse grid
@@ -115,6 +122,55 @@ int check_state(const std::string& path, double W, double H, long expect_n) {
     return 0;
 }
 
+int check_colour(const std::string& path, int cr, int cg, int cb, int tol, long lo, long hi, int rx0, int ry0,
+                 int rx1, int ry1) {
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> px;
+    try {
+        px = pb::render::read_png(path, w, h);
+    } catch (const std::exception& e) {
+        return fail(e.what());
+    }
+    long n = 0;
+    for (int y = std::max(0, ry0); y < std::min(h, ry1); ++y)
+        for (int x = std::max(0, rx0); x < std::min(w, rx1); ++x) {
+            const std::uint8_t* p = &px[(static_cast<std::size_t>(y) * w + x) * 4];
+            if (std::abs(p[0] - cr) <= tol && std::abs(p[1] - cg) <= tol && std::abs(p[2] - cb) <= tol) ++n;
+        }
+    std::printf("png %s: %ld pixels near (%d, %d, %d) in [%d, %d) x [%d, %d)\n", path.c_str(), n, cr, cg, cb, rx0, rx1,
+                ry0, ry1);
+    if (n < lo) return fail(std::to_string(n) + " pixels of that colour, expected at least " + std::to_string(lo));
+    if (hi >= 0 && n > hi) return fail(std::to_string(n) + " pixels of that colour, expected at most " + std::to_string(hi));
+    return 0;
+}
+
+int check_sizes(const std::string& path, double radius, double density) {
+    std::ifstream in(path);
+    if (!in) return fail("cannot read " + path);
+    std::string line;
+    std::getline(in, line);
+    long rows = 0;
+    const double mass = density * 4.0 / 3.0 * 3.14159265358979323846 * radius * radius * radius;
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        std::vector<double> f;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) f.push_back(std::strtod(cell.c_str(), nullptr));
+        if (f.size() < 9) return fail("short row: " + line);
+        if (std::abs(f[7] - radius) > 1e-9 * radius)
+            return fail("radius " + std::to_string(f[7]) + " in row " + std::to_string(rows) + ", expected " +
+                        std::to_string(radius));
+        if (std::abs(f[8] - mass) > 1e-9 * mass)
+            return fail("mass " + std::to_string(f[8]) + " in row " + std::to_string(rows) + ", expected " +
+                        std::to_string(mass));
+        ++rows;
+    }
+    if (rows == 0) return fail("no particles in " + path);
+    std::printf("state %s: %ld particles of r = %.6g m, m = %.6g kg\n", path.c_str(), rows, radius, mass);
+    return 0;
+}
+
 int crop(const std::string& in, const std::string& out, int x0, int y0, int cw, int ch, int scale) {
     int w = 0, h = 0;
     const auto px = pb::render::read_png(in, w, h);
@@ -137,13 +193,20 @@ int main(int argc, char** argv) {
         for (int k = 0; k < 4 && a.size() == 8; ++k) r[k] = static_cast<int>(std::atof(a[4 + k].c_str()));
         return check_png(a[1], std::atol(a[2].c_str()), std::atol(a[3].c_str()), r[0], r[1], r[2], r[3]);
     }
-    if ((a.size() == 4 || a.size() == 5) && a[0] == "state")
+    if (a.size() >= 4 && a.size() <= 6 && a[0] == "state")
         return check_state(a[1], std::atof(a[2].c_str()), std::atof(a[3].c_str()),
-                           a.size() == 5 ? std::atol(a[4].c_str()) : -1);
+                           a.size() >= 5 ? std::atol(a[4].c_str()) : -1, a.size() == 6 ? std::atof(a[5].c_str()) : 0.0);
+    if (a.size() == 12 && a[0] == "colour") {
+        auto i = [&](int k) { return static_cast<int>(std::atof(a[k].c_str())); };
+        return check_colour(a[1], i(2), i(3), i(4), i(5), std::atol(a[6].c_str()), std::atol(a[7].c_str()), i(8), i(9),
+                            i(10), i(11));
+    }
+    if (a.size() == 4 && a[0] == "sizes")
+        return check_sizes(a[1], std::atof(a[2].c_str()), std::atof(a[3].c_str()));
     if (a.size() == 8 && a[0] == "crop")
         return crop(a[1], a[2], std::atoi(a[3].c_str()), std::atoi(a[4].c_str()), std::atoi(a[5].c_str()),
                     std::atoi(a[6].c_str()), std::atoi(a[7].c_str()));
     std::fprintf(stderr, "usage: gui_check png FILE MIN_COLOURS MIN_PARTICLE_PIXELS [X0 Y0 X1 Y1] | state FILE W H [N] | "
-                         "crop IN OUT X Y W H SCALE\n");
+                         "colour FILE R G B TOL MIN MAX X0 Y0 X1 Y1 | sizes FILE RADIUS DENSITY | crop IN OUT X Y W H SCALE\n");
     return 2;
 }

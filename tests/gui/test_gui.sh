@@ -20,6 +20,12 @@
 #    drag (the box gets the mouse back once the pointer leaves the panel)
 # 7. a flowing fluid (taylor-green): the flow-speed slider changes
 #    fluid.flow_speed live and the dumped state is still valid
+# 8. the added-mass toggle, the density slider (live: the masses follow),
+#    the radius and box-width sliders (a new initial state on release): the
+#    dumped state has those radii, masses and box
+# 9. the plots column: the real-time factor is shown, the speed histogram
+#    draws its Maxwell-Boltzmann curve (screenshot pixels) and goes when
+#    switched off, the density field averages to N/A, velocity arrows draw
 set -euo pipefail
 
 PB=${1:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
@@ -46,7 +52,7 @@ if [ "${3:-}" != "--inside-xvfb" ]; then
 
     # the rest inside a virtual X server
     export XDG_CONFIG_HOME="$work/config"
-    exec timeout 90 xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$PB" "$CHECK" --inside-xvfb "$work"
+    exec timeout 220 xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$PB" "$CHECK" --inside-xvfb "$work"
 fi
 
 work=$4
@@ -224,7 +230,8 @@ is "$A > 0.025 && $A < 0.055" || fail "floor amplitude $A after the drag, expect
 is "$F > 15 && $F < 45" || fail "floor frequency $F after the drag, expected about 30 Hz"
 is "$G > 0 && (($G - $A * (2 * 3.14159265358979 * $F)^2 / 9.81) / $G)^2 < 1e-6" ||
     fail "Gamma $G is not A (2 pi f)^2 / g for A = $A, f = $F"
-"$CHECK" state state_vib.csv 0.8 0.8 1 || fail "state after the vibration run"
+# the floor oscillates about y = 0 with amplitude A: the sphere may be below y = r
+"$CHECK" state state_vib.csv 0.8 0.8 1 "-$A" || fail "state after the vibration run"
 echo "ok: floor vibration A = $A m, f = $F Hz, Gamma = $G"
 
 # ---- 6. the box takes clicks after the panel had one ------------------------------------
@@ -279,5 +286,119 @@ U=$(grep '"key":"fluid.flow_speed"' ev_flow.jsonl | grep -v '"event":"widget"' |
 is "$U > 0.05 && $U < 0.5" || fail "flow speed $U after the drag, expected about 0.16 m/s"
 "$CHECK" state state_flow.csv 0.1 0.1 200 || fail "state after the flow run"
 echo "ok: flow speed U0 = $U m/s"
+
+# ---- 8. added mass, density, radius and box ---------------------------------------------
+# gas: 1000 spheres of r = 0.02 m, 2500 kg/m3, in a 3.5449 m box
+EVLOG=ev_ctl.jsonl
+"$PB" gui gas --panel-layout test --log-events ev_ctl.jsonl --exit-after-frames 3000 --max-fps 60 \
+    --dump-state state_ctl.csv >app.out 2>app.err &
+app=$!
+wait_for '"event":"layout"' 20
+xdotool search --sync --name '^particlebox' windowfocus --sync
+read -r cx0 cy0 cx1 cy1 <<<"$(widget fluid.added_mass)"
+[ -n "${cx0:-}" ] || fail "no added-mass checkbox in the log"
+xdotool mousemove "$(px "$cx0 + 8")" "$(px "($cy0 + $cy1) / 2")"
+sleep 0.2
+xdotool click 1
+wait_for '"key":"fluid.added_mass","value":true' 5
+# density: a log slider over [10, 20000] kg/m3 (2500 at 0.73 of it), to about 450
+drag_slider particles.density 0.73 0.5
+wait_for '"event":"set","key":"particles.density"' 5
+# radius: a log slider over [1e-4, 0.354] m (0.02 at 0.65), to about 0.009; restarts on release
+drag_slider particles.radius 0.65 0.55
+wait_for '"key":"particles.radius".*"restarted":true' 5
+# box width: a log slider over [W/5, 5 W] (W at 0.5), to about 4.9 m; restarts on release
+drag_slider box.width 0.5 0.6
+wait_for '"key":"box.width".*"restarted":true' 5
+sleep 0.3
+xdotool key Escape
+wait "$app" || fail "the controls run exited with status $?"
+last_value() {  # the value of the last "set" event of key $1
+    grep "\"event\":\"set\",\"key\":\"$1\"" "$EVLOG" | tail -n 1 | sed -E 's/.*"value":([-0-9.eE+]+).*/\1/'
+}
+D=$(last_value particles.density)
+R=$(last_value particles.radius)
+W=$(last_value box.width)
+is "$D > 200 && $D < 1000" || fail "density $D after the drag, expected about 450 kg/m3"
+is "$R > 0.004 && $R < 0.016" || fail "radius $R after the drag, expected about 0.009 m"
+is "$W > 4 && $W < 6" || fail "box width $W after the drag, expected about 4.9 m"
+# the new state: every particle of radius R and mass 4/3 pi R^3 D, inside W x 3.5449, 1000 of them
+"$CHECK" sizes state_ctl.csv "$R" "$D" || fail "radii and masses after the sliders"
+"$CHECK" state state_ctl.csv "$W" "$L" 1000 || fail "state after the box-width slider"
+echo "ok: added mass on, density $D kg/m3, radius $R m, box width $W m"
+
+# ---- 9. the plots column: real time, histogram, field, arrows --------------------------------
+EVLOG=ev_plot.jsonl
+"$PB" gui gas --panel-layout test --log-events ev_plot.jsonl --exit-after-frames 3000 --max-fps 60 >app.out 2>app.err &
+app=$!
+wait_for '"event":"layout"' 20
+xdotool search --sync --name '^particlebox' windowfocus --sync
+# a measured, non-zero factor (the rate needs 0.2 s of frames first)
+wait_for '"event":"real_time","sim_per_real":[-0-9.eE+]+,"text":"running at [0-9.]*[1-9][0-9.]*(×|x) real time' 10
+echo "ok: $(grep -o '"text":"running[^"]*"' ev_plot.jsonl | tail -n 1)"
+read -r hx0 hy0 hx1 hy1 <<<"$(widget plot.histogram)"
+read -r ix0 iy0 ix1 iy1 <<<"$(interior ev_plot.jsonl)"
+[ -n "${hx0:-}" ] || fail "no histogram rect in the log"
+click_widget() {
+    local x0 y0 x1 y1
+    read -r x0 y0 x1 y1 <<<"$(widget "$1")"
+    [ -n "${x0:-}" ] || fail "no widget $1 in the log"
+    xdotool mousemove "$(px "$x0 + 8")" "$(px "($y0 + $y1) / 2")"
+    sleep 0.2
+    xdotool click 1
+}
+screenshot() {  # the Screenshot button; prints the file it wrote (runs in $(...): no globals)
+    local before n
+    before=$(grep -c '"event":"screenshot"' "$EVLOG" || true)
+    click_widget button.screenshot
+    for ((n = 0; n < 50; ++n)); do
+        [ "$(grep -c '"event":"screenshot"' "$EVLOG" || true)" -gt "$before" ] && break
+        sleep 0.1
+    done
+    grep '"event":"screenshot"' "$EVLOG" | tail -n 1 | sed -E 's/.*"file":"([^"]+)".*/\1/'
+}
+# the Maxwell-Boltzmann curve is the plots' only red (214, 39, 40): a line of
+# about 1.5 px over the plot's width gives some hundreds of pixels
+shot=$(screenshot)
+[ -n "$shot" ] || fail "no screenshot"
+"$CHECK" colour "$shot" 214 39 40 40 150 -1 "$hx0" "$hy0" "$hx1" "$hy1" || fail "no Maxwell-Boltzmann curve in $shot"
+cp "$shot" shot_histogram.png
+wait_for '"event":"measure".*"pressure":[0-9].*"histogram":true' 5
+m=$(grep '"event":"measure"' ev_plot.jsonl | tail -n 1)
+kT=$(sed -E 's/.*"kT":([-0-9.eE+]+).*/\1/' <<<"$m")
+P=$(sed -E 's/.*"pressure":([-0-9.eE+]+|null).*/\1/' <<<"$m")
+# kT: uniform speeds in [0, 0.1] m/s give (1/2) m <v^2> = m (0.1)^2 / 6 at the start, m = 0.0838 kg;
+# the gas cools (e = 0.8), so below that and well above zero within the test's seconds
+is "$kT > 1e-5 && $kT < 1.5e-4" || fail "kT = $kT J, expected below m (0.1 m/s)^2 / 6 = 1.4e-4 J"
+is "$P > 0" || fail "pressure $P, expected > 0"
+# switched off: the red curve is gone from the whole plots column (above the status line)
+click_widget view.histogram
+wait_for '"key":"view.histogram","value":false' 5
+sleep 0.3
+shot=$(screenshot)
+"$CHECK" colour "$shot" 214 39 40 40 0 20 "$hx0" 0 1280 "$hy1" || fail "Maxwell-Boltzmann curve still drawn after switching it off"
+# the number-density field: its mean over the cells is N / A exactly (every centre in one cell)
+click_widget view.field.density
+wait_for '"key":"view.field","value":"number density"' 5
+wait_for '"event":"measure".*"field":"number density","field_top":[0-9]' 5
+sleep 1.2
+m=$(grep '"event":"measure".*"field":"number density"' ev_plot.jsonl | tail -n 1)
+mean=$(sed -E 's/.*"field_mean":([-0-9.eE+]+).*/\1/' <<<"$m")
+top=$(sed -E 's/.*"field_top":([-0-9.eE+]+).*/\1/' <<<"$m")
+is "(($mean - 1000 / ($L * $L)) / $mean)^2 < 1e-18" || fail "field mean $mean, expected N/A = $(px "1000000 / ($L * $L)")e-3 /m2"
+is "$top >= $mean && $top < 6 * $mean" || fail "field colour top $top, expected between the mean $mean and 6x"
+click_widget view.field.off
+wait_for '"key":"view.field","value":"off"' 5
+# velocity arrows: white lines in the box, where nothing else is white
+shot=$(screenshot)
+"$CHECK" colour "$shot" 255 255 255 30 0 60 "$ix0" "$iy0" "$ix1" "$iy1" || fail "white in the box before the arrows"
+click_widget view.arrows
+wait_for '"key":"view.arrows","value":true' 5
+sleep 0.3
+shot=$(screenshot)
+"$CHECK" colour "$shot" 255 255 255 30 500 -1 "$ix0" "$iy0" "$ix1" "$iy1" || fail "no velocity arrows in $shot"
+xdotool key Escape
+wait "$app" || fail "the plots run exited with status $?"
+echo "ok: histogram with its Maxwell-Boltzmann curve (kT = $kT J, P = $P N/m), density field mean $mean /m2 = N/A, arrows"
 
 echo "gui test: all passed"
