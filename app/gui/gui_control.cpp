@@ -37,9 +37,10 @@ void GuiApp::scene_slider(const char* label, double* value, double lo, double hi
 
 void GuiApp::restart_slider(const char* label, double* value, double lo, double hi, const char* format,
                             bool log_scale, const char* key) {
-    slider_double(label, value, lo, hi, format, log_scale);
-    if (ImGui::IsItemDeactivatedAfterEdit()) restart_with(key, json_short(*value));
+    bool committed = false;
+    slider_double(label, value, lo, hi, format, log_scale, &committed);
     log_widget(key);
+    if (committed) restart_with(key, json_short(*value));
 }
 
 bool GuiApp::restart_with(const std::string& key, const std::string& value_json) {

@@ -141,9 +141,10 @@ void GuiApp::build_panel() {
         // would overlap the particles or leave them outside)
         double r_max = e.particles.largest_radius();
         const double r_hi = 0.1 * std::min(sim_->scene().box.width, sim_->scene().box.height);
-        if (slider_double("radius r", &r_max, std::min(1e-4, r_hi), r_hi, "%.3g m", true)) set_radius(r_max);
-        if (ImGui::IsItemDeactivatedAfterEdit()) restart_with("particles.radius", json_short(e.particles.radius));
+        bool committed = false;
+        if (slider_double("radius r", &r_max, std::min(1e-4, r_hi), r_hi, "%.3g m", true, &committed)) set_radius(r_max);
         log_widget("particles.radius");
+        if (committed) restart_with("particles.radius", json_short(e.particles.radius));
         help_marker("the largest radius of [particles] (a spread keeps its shape); restarts on release");
         double rho_p = e.particles.density;
         if (slider_double("density", &rho_p, 10.0, 20000.0, "%.4g kg/m3", true)) set_density(rho_p);

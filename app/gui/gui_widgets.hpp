@@ -61,8 +61,11 @@ inline double slider_value(double t, double lo, double hi, bool log_scale) {
 
 // A slider whose position is drawn as a translucent fill from the left edge
 // beneath the digits, not as ImGui's handle, which hid a digit ("0.5|00").
+// Ctrl+click opens a field to type the value.
 // The text is the value printed with fmt (printf; "%%" for a percent sign).
-inline bool fill_slider(const char* label, double* v, double lo, double hi, const char* fmt, bool log_scale) {
+// *committed (if given): the value is final, the drag released or a value typed.
+inline bool fill_slider(const char* label, double* v, double lo, double hi, const char* fmt, bool log_scale,
+                        bool* committed = nullptr) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     double t = slider_fraction(*v, lo, hi, log_scale);
     float tf = static_cast<float>(t);
@@ -83,7 +86,10 @@ inline bool fill_slider(const char* label, double* v, double lo, double hi, cons
                                                 ImGuiSliderFlags_NoRoundToFormat);
     ImGui::PopStyleColor(5);
     const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
-    if (changed) {
+    const bool ctrl = ImGui::GetIO().KeyCtrl;
+    if (committed) *committed = ImGui::IsItemDeactivatedAfterEdit();
+    bool edited = changed && !ctrl;  // ctrl+click types a value instead (below)
+    if (edited) {
         *v = slider_value(tf, lo, hi, log_scale);
         t = tf;
     }
@@ -107,11 +113,31 @@ inline bool fill_slider(const char* label, double* v, double lo, double hi, cons
     dl->AddRectFilled(ImVec2(std::max(a.x, x - 1.0f), b.y - 3.0f), ImVec2(std::min(b.x, x + 1.0f), b.y),
                       ImGui::GetColorU32(ImGuiCol_SliderGrabActive));
     dl->ChannelsMerge();
-    return changed;
+    // ctrl+click: type the value (ImGui's own text input would edit the position)
+    const std::string popup = std::string("##type ") + label;
+    if (hovered && ctrl && ImGui::IsMouseClicked(0)) ImGui::OpenPopup(popup.c_str());
+    if (ImGui::BeginPopup(popup.c_str())) {
+        double x = *v;
+        if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+        ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8);
+        if (ImGui::InputDouble("##value", &x, 0.0, 0.0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+            if (std::isfinite(x)) {
+                *v = std::clamp(x, lo, hi);
+                edited = true;
+                if (committed) *committed = true;
+            }
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::SameLine();
+        ImGui::TextDisabled("[%g, %g], Enter", lo, hi);
+        ImGui::EndPopup();
+    }
+    return edited;
 }
 
-inline bool slider_double(const char* label, double* v, double lo, double hi, const char* fmt, bool log_scale) {
-    return fill_slider(label, v, lo, hi, fmt, log_scale);
+inline bool slider_double(const char* label, double* v, double lo, double hi, const char* fmt, bool log_scale,
+                          bool* committed = nullptr) {
+    return fill_slider(label, v, lo, hi, fmt, log_scale, committed);
 }
 
 // An integer slider drawn the same way.
