@@ -191,7 +191,8 @@ private:
     bool hist_drawn_ = false;           // the histogram was drawn (a frame, for the log)
     bool show_arrows_ = false;
     Clock::time_point last_rate_log_{};
-    double physics_budget_ = 0.025;     // s of physics per frame, adapted to what drawing leaves
+    double physics_budget_ = 0.025;
+    double physics_credit_ = 0.0;       // s the physics may still spend (advance_simulation)     // s of physics per frame, adapted to what drawing leaves
 
     // measurements (rolling, for the status line)
     FrameTimes times_, times_avg_;

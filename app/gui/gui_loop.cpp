@@ -33,7 +33,6 @@ constexpr double kMaxFrameDebt = 0.1;     // s
 }  // namespace
 
 void GuiApp::advance_simulation(double real_dt) {
-    const auto start = Clock::now();
     const double dt = sim_->scene().integrator.dt;
     auto one_step = [&] {
         sim_->step();
@@ -45,17 +44,28 @@ void GuiApp::advance_simulation(double real_dt) {
         one_step();
         log_.event("step", "\"steps\":" + std::to_string(sim_->state().steps));
     } else if (!paused_) {
+        // the physics' wall-time credit: this frame's budget plus what the
+        // last frames overspent (negative). One step may cost more than a
+        // budget (20 000 particles on a loaded machine, 100 000 anywhere):
+        // then the next frames draw without stepping until it is paid back,
+        // so the frame rate holds and the simulation runs slower.
+        physics_credit_ = std::min(physics_credit_ + physics_budget_, physics_budget_);
+        auto spend = [&](Clock::time_point t0) {
+            physics_credit_ -= std::chrono::duration<double>(Clock::now() - t0).count();
+        };
         if (fast_) {
             // as fast as possible: the whole budget, whatever it buys
-            apply_drag(std::max(dt, sim_per_real_ * real_dt));
-            do {
+            if (physics_credit_ > 0) apply_drag(std::max(dt, sim_per_real_ * real_dt));
+            while (physics_credit_ > 0) {
+                const auto t0 = Clock::now();
                 one_step();
-            } while (std::chrono::duration<double>(Clock::now() - start).count() < physics_budget_);
+                spend(t0);
+            }
         } else {
             sim_debt_ += std::min(real_dt, kMaxFrameDebt) * speed_;
-            apply_drag(sim_debt_);
+            if (physics_credit_ > 0) apply_drag(sim_debt_);
             while (sim_debt_ >= dt) {
-                if (std::chrono::duration<double>(Clock::now() - start).count() >= physics_budget_) {
+                if (physics_credit_ <= 0) {
                     // cannot keep up: drop what is owed (re-sync) and say so
                     sim_debt_ = 0;
                     ++resyncs_;
@@ -63,7 +73,9 @@ void GuiApp::advance_simulation(double real_dt) {
                     behind_until_ = Clock::now() + std::chrono::milliseconds(1500);
                     break;
                 }
+                const auto t0 = Clock::now();
                 one_step();
+                spend(t0);
                 sim_debt_ -= dt;
             }
         }

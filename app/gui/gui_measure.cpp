@@ -135,6 +135,12 @@ void GuiApp::build_measurements() {
         ImGui::SetTooltip("kT: fluctuation kinetic energy per particle, (1/N) sum 1/2 m |v - u|^2; P: virial "
                           "pressure over the last half second, kinetic term plus the impulses of the impacts "
                           "(physics.md 11.2); Z against Henderson's hard-disk equation of state");
+    if (field_kind_ != 0) {
+        // the field's scale in words too (the colour bar beside the box shows it, except in flat colour)
+        const render::ColorRange r = field_color_range();
+        ImGui::TextColored(kDimColor, "field: %s, 0 to %.3g %s (viridis, %d x %d cells)", r.label.c_str(), r.hi,
+                           r.unit.c_str(), field_.nx(), field_.ny());
+    }
     if (wall_pressure_.size() >= 4) {
         ImGui::PushStyleColor(ImGuiCol_Text, kDimColor);
         ImGui::TextWrapped("on the walls: left %.3g, right %.3g, floor %.3g, ceiling %.3g N/m", wall_pressure_[0],
