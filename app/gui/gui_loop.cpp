@@ -1,5 +1,5 @@
-// The frame loop: events -> physics (paced to real time, capped at
-// kPhysicsBudget of wall time) -> the ImGui panel, plots and status -> the
+// The frame loop: events -> physics (paced to real time, within a wall-time
+// budget per frame) -> measurements -> the ImGui panel, plots and status -> the
 // box drawn by ParticleRenderer into its rect -> ImGui drawn by
 // ImGuiGlRenderer -> swap.
 #include "gui_app.hpp"
@@ -20,11 +20,12 @@ namespace {
 
 // Physics wall time allowed per frame: what is left of kTargetFrame after the
 // rest of the frame (panel, drawing, swap: their running averages), between
-// kMinBudget (or a fifth of the rest) and kMaxBudget. Beyond it the loop drops what it owes and the
-// panel says how far behind real time it runs, instead of spiralling: the
-// frame rate holds and the simulation slows.
+// kMinBudget (or a fifth of the rest) and kMaxBudget, spent as a credit
+// (advance_simulation). Beyond it the loop drops what it owes and the panel
+// says how far behind real time it runs, instead of spiralling: the frame
+// rate holds and the simulation slows.
 constexpr double kTargetFrame = 1.0 / 36.0;  // s: 30 fps with some room
-constexpr double kMinBudget = 0.004;          // s: the physics never stops
+constexpr double kMinBudget = 0.004;          // s: the physics never stops for good
 constexpr double kMaxBudget = 0.025;          // s
 // Most real time a frame may owe (a stalled frame, e.g. a window drag, is not
 // caught up).
