@@ -1,5 +1,5 @@
-// The frame loop: events -> physics (paced to real time, capped at
-// kPhysicsBudget of wall time) -> the ImGui panel, plots and status -> the
+// The frame loop: events -> physics (paced to real time, within a wall-time
+// budget per frame) -> measurements -> the ImGui panel, plots and status -> the
 // box drawn by ParticleRenderer into its rect -> ImGui drawn by
 // ImGuiGlRenderer -> swap.
 #include "gui_app.hpp"
@@ -18,9 +18,15 @@ namespace pb::gui {
 
 namespace {
 
-// Physics wall time allowed per frame: beyond it the loop drops what it owes
-// and says "slower than real time" instead of spiralling.
-constexpr double kPhysicsBudget = 0.025;  // s
+// Physics wall time allowed per frame: what is left of kTargetFrame after the
+// rest of the frame (panel, drawing, swap: their running averages), between
+// kMinBudget (or a fifth of the rest) and kMaxBudget, spent as a credit
+// (advance_simulation). Beyond it the loop drops what it owes and the panel
+// says how far behind real time it runs, instead of spiralling: the frame
+// rate holds and the simulation slows.
+constexpr double kTargetFrame = 1.0 / 36.0;  // s: 30 fps with some room
+constexpr double kMinBudget = 0.004;          // s: the physics never stops for good
+constexpr double kMaxBudget = 0.025;          // s
 // Most real time a frame may owe (a stalled frame, e.g. a window drag, is not
 // caught up).
 constexpr double kMaxFrameDebt = 0.1;     // s
@@ -28,7 +34,6 @@ constexpr double kMaxFrameDebt = 0.1;     // s
 }  // namespace
 
 void GuiApp::advance_simulation(double real_dt) {
-    const auto start = Clock::now();
     const double dt = sim_->scene().integrator.dt;
     auto one_step = [&] {
         sim_->step();
@@ -40,17 +45,28 @@ void GuiApp::advance_simulation(double real_dt) {
         one_step();
         log_.event("step", "\"steps\":" + std::to_string(sim_->state().steps));
     } else if (!paused_) {
+        // the physics' wall-time credit: this frame's budget plus what the
+        // last frames overspent (negative). One step may cost more than a
+        // budget (20 000 particles on a loaded machine, 100 000 anywhere):
+        // then the next frames draw without stepping until it is paid back,
+        // so the frame rate holds and the simulation runs slower.
+        physics_credit_ = std::min(physics_credit_ + physics_budget_, physics_budget_);
+        auto spend = [&](Clock::time_point t0) {
+            physics_credit_ -= std::chrono::duration<double>(Clock::now() - t0).count();
+        };
         if (fast_) {
             // as fast as possible: the whole budget, whatever it buys
-            apply_drag(std::max(dt, sim_per_real_ * real_dt));
-            do {
+            if (physics_credit_ > 0) apply_drag(std::max(dt, sim_per_real_ * real_dt));
+            while (physics_credit_ > 0) {
+                const auto t0 = Clock::now();
                 one_step();
-            } while (std::chrono::duration<double>(Clock::now() - start).count() < kPhysicsBudget);
+                spend(t0);
+            }
         } else {
             sim_debt_ += std::min(real_dt, kMaxFrameDebt) * speed_;
-            apply_drag(sim_debt_);
+            if (physics_credit_ > 0) apply_drag(sim_debt_);
             while (sim_debt_ >= dt) {
-                if (std::chrono::duration<double>(Clock::now() - start).count() >= kPhysicsBudget) {
+                if (physics_credit_ <= 0) {
                     // cannot keep up: drop what is owed (re-sync) and say so
                     sim_debt_ = 0;
                     ++resyncs_;
@@ -58,7 +74,9 @@ void GuiApp::advance_simulation(double real_dt) {
                     behind_until_ = Clock::now() + std::chrono::milliseconds(1500);
                     break;
                 }
+                const auto t0 = Clock::now();
                 one_step();
+                spend(t0);
                 sim_debt_ -= dt;
             }
         }
@@ -69,7 +87,8 @@ void GuiApp::advance_simulation(double real_dt) {
     const State& s = sim_->state();
     if (s.time > history_.t.back()) {
         const Energies ke = kinetic_energy(s);
-        history_.add(s.time, tracker_.ubar(mean_speed(s)).value_or(NAN), ke.translational, ke.rotational);
+        history_.add(s.time, tracker_.ubar(mean_speed(s)).value_or(NAN), ke.translational, ke.rotational,
+                     sim_->potential_energy());
     }
     const auto now = Clock::now();
     rate_samples_.push_back({now, s.steps, sim_->counters().collisions, s.time, s.size()});
@@ -107,13 +126,15 @@ int GuiApp::run() {
         SDL_GL_GetDrawableSize(window_, &dw, &dh);
         fb_scale_ = ww > 0 ? static_cast<float>(dw) / ww : 1.0f;
         layout_ = compute_layout(static_cast<float>(ww), static_cast<float>(wh));
-        view_ = render::fit_box(sim_->scene().box, std::max(1, static_cast<int>(std::round(layout_.box.w() * fb_scale_))),
-                                std::max(1, static_cast<int>(std::round(layout_.box.h() * fb_scale_))), draw_options());
 
         const auto t0 = Clock::now();
         advance_simulation(real_dt);
         log_.set_clock(frame_, sim_->state().time);
         const auto t1 = Clock::now();
+        update_draw_options();
+        update_measurements();
+        view_ = render::fit_box(sim_->scene().box, std::max(1, static_cast<int>(std::round(layout_.box.w() * fb_scale_))),
+                                std::max(1, static_cast<int>(std::round(layout_.box.h() * fb_scale_))), draw_options());
         ImGui_ImplSDL2_NewFrame();
         {
             // ImGui 1.86's SDL backend reads the pointer from
@@ -151,6 +172,10 @@ int GuiApp::run() {
         times_avg_.draw += k * (times_.draw - times_avg_.draw);
         times_avg_.swap += k * (times_.swap - times_avg_.swap);
         if (frame_ > 0) times_avg_.total += (frame_ == 1 ? 1.0 : k) * (real_dt - times_avg_.total);
+        // when the rest alone overruns the target (a loaded machine), the
+        // physics still gets a fifth of it: the frame rate is lost anyway
+        const double rest = times_avg_.ui + times_avg_.draw + times_avg_.swap;
+        physics_budget_ = std::clamp(kTargetFrame - rest, std::min(kMaxBudget, std::max(kMinBudget, 0.2 * rest)), kMaxBudget);
 
         ++frame_;
         if (opt_.exit_after_frames >= 0 && frame_ >= opt_.exit_after_frames) quit_ = true;
@@ -168,7 +193,8 @@ int GuiApp::run() {
                            json_short(times_avg_.sim * 1e3) + ",\"ui\":" + json_short(times_avg_.ui * 1e3) +
                            ",\"draw\":" + json_short(times_avg_.draw * 1e3) + ",\"swap\":" +
                            json_short(times_avg_.swap * 1e3) + "}" + ",\"steps_per_s\":" +
-                           json_short(steps_per_s_) + ",\"sim_per_real\":" + json_short(sim_per_real_));
+                           json_short(steps_per_s_) + ",\"sim_per_real\":" + json_short(sim_per_real_) +
+                           ",\"budget_ms\":" + json_short(physics_budget_ * 1e3));
     save_on_exit();
     return 0;
 }
