@@ -24,6 +24,13 @@ if(PARTICLEBOX_SANITIZE OR PARTICLEBOX_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The browser build (scripts/build-web configures with Emscripten): core/ and
+# web/ only.
+if(EMSCRIPTEN)
+  include(web/emscripten.cmake)
+  return()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -40,6 +47,13 @@ if(PARTICLEBOX_BUILD_RENDER)
   add_subdirectory(render)
 endif()
 add_subdirectory(app)
+
+# `cmake --build build --target web`: the static site in build-web/site
+# (scripts/build-web), offered when Emscripten is installed.
+find_program(PB_EMCC emcc)
+if(PB_EMCC)
+  add_custom_target(web COMMAND ${CMAKE_SOURCE_DIR}/scripts/build-web USES_TERMINAL)
+endif()
 
 if(PARTICLEBOX_BUILD_TESTS)
   enable_testing()

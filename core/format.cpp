@@ -5,18 +5,62 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 namespace pb {
+
+namespace {
+
+#ifdef __cpp_lib_to_chars
+std::string shortest_text(double v) {
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, res.ptr);
+}
+#else
+// The same text as std::to_chars(v) for a standard library without it for
+// doubles (Emscripten's libc++, the browser build): the fewest significant
+// digits that read back to v, written fixed or scientific, whichever is
+// shorter (fixed on a tie).
+std::string shortest_text(double v) {
+    char buf[64];
+    int digits = 1;
+    for (; digits < 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
+    std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
+    const std::string sci = buf;
+    const bool negative = sci[0] == '-';
+    const std::size_t e = sci.find('e');
+    std::string mantissa_digits = sci.substr(negative, e - negative);
+    mantissa_digits.erase(std::remove(mantissa_digits.begin(), mantissa_digits.end(), '.'), mantissa_digits.end());
+    const int exponent = std::atoi(sci.c_str() + e + 1);
+    std::string fixed;
+    if (exponent >= digits - 1) {
+        // an integer: to_chars writes its exact value, at least exponent + 1 digits
+        if (std::size_t(exponent) + 1 > sci.size()) return sci;
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+        fixed = buf + std::size_t(negative);
+    } else if (exponent >= 0) {
+        fixed = mantissa_digits.substr(0, std::size_t(exponent) + 1) + "." + mantissa_digits.substr(std::size_t(exponent) + 1);
+    } else {
+        fixed = "0." + std::string(std::size_t(-exponent - 1), '0') + mantissa_digits;
+    }
+    if (negative) fixed = "-" + fixed;
+    return fixed.size() <= sci.size() ? fixed : sci;
+}
+#endif
+
+}  // namespace
 
 // Shortest text that reads back to the same double; exponent without "+" or
 // leading zeros ("1e-4", not "1e-04").
 std::string format_number(double v) {
     if (std::isnan(v)) return "nan";
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v);
-    std::string s(buf, res.ptr);
+    std::string s = shortest_text(v);
     const auto e = s.find('e');
     if (e != std::string::npos) {
         std::string mantissa = s.substr(0, e);

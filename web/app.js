@@ -1,0 +1,348 @@
+// The page: scene picker, sliders, play/pause/step/reset, the particles
+// (WebGL2, or a 2D canvas without it), live plots and "download this scene".
+// The physics is core/ in WebAssembly (particlebox.js, web/pb_web.cpp); every
+// slider goes through the scene parser as `--set key=value` would.
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const params = new URLSearchParams(location.search);
+const state = {
+  lab: null, playing: params.get("paused") !== "1", speed: 1,
+  history: { t: [], ubar: [], ke: [], pe: [] },
+  speedScale: 0, msPerStep: 0.05, lastFrame: 0,
+  window: { since: 0, sim: 0, frames: 0 },  // the last second: wall ms, simulated s, frames
+  stats: { fps: 0, rate: 0, frames: 0 },
+};
+window.pb = state;  // for the tests (tests/web)
+
+function message(text) { $("message").textContent = text || ""; }
+
+// ---- drawing the particles -------------------------------------------------
+
+const view = (() => {
+  const canvas = $("box");
+  const gl = params.get("canvas2d") === "1" ? null : canvas.getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
+  const overlay = document.createElement("canvas");
+  overlay.width = canvas.width; overlay.height = canvas.height;
+  overlay.style.cssText = "position:absolute;left:0;top:0;width:100%;height:100%;pointer-events:none";
+  canvas.parentElement.style.position = "relative";
+  canvas.parentElement.appendChild(overlay);
+  const octx = overlay.getContext("2d");
+  const ctx2d = gl ? null : canvas.getContext("2d");
+
+  let program = null, buffer = null, vao = null, uniforms = {};
+  if (gl) {
+    const vs = `#version 300 es
+      layout(location = 0) in vec2 corner;
+      layout(location = 1) in vec4 particle;  // x, y, radius, speed
+      uniform vec2 scale; uniform vec2 offset; uniform float vmax;
+      out vec2 local; out float level;
+      void main() {
+        local = corner;
+        level = clamp(particle.w / vmax, 0.0, 1.0);
+        vec2 p = particle.xy + corner * particle.z;
+        gl_Position = vec4(p * scale + offset, 0.0, 1.0);
+      }`;
+    const fs = `#version 300 es
+      precision mediump float;
+      in vec2 local; in float level; out vec4 colour;
+      // viridis, a cubic through its ends and middle
+      vec3 viridis(float t) {
+        vec3 a = vec3(0.267, 0.005, 0.329), b = vec3(0.128, 0.567, 0.551), c = vec3(0.993, 0.906, 0.144);
+        return t < 0.5 ? mix(a, b, t * 2.0) : mix(b, c, t * 2.0 - 1.0);
+      }
+      void main() {
+        float r = length(local);
+        if (r > 1.0) discard;
+        vec3 c = viridis(level) * (r > 0.82 ? 0.75 : 1.0);
+        colour = vec4(c, 1.0);
+      }`;
+    const compile = (type, src) => {
+      const s = gl.createShader(type);
+      gl.shaderSource(s, src); gl.compileShader(s);
+      if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(s));
+      return s;
+    };
+    program = gl.createProgram();
+    gl.attachShader(program, compile(gl.VERTEX_SHADER, vs));
+    gl.attachShader(program, compile(gl.FRAGMENT_SHADER, fs));
+    gl.linkProgram(program);
+    for (const u of ["scale", "offset", "vmax"]) uniforms[u] = gl.getUniformLocation(program, u);
+    vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    const quad = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, quad);
+    gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, 1, 1]), gl.STATIC_DRAW);
+    gl.enableVertexAttribArray(0);
+    gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
+    buffer = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+    gl.enableVertexAttribArray(1);
+    gl.vertexAttribPointer(1, 4, gl.FLOAT, false, 0, 0);
+    gl.vertexAttribDivisor(1, 1);
+  }
+
+  let vmax = 0;
+  function draw(lab, M) {
+    const W = canvas.width, H = canvas.height, pad = 12;
+    const bw = lab.boxWidth(), bh = lab.boxHeight();
+    const s = Math.min((W - 2 * pad) / bw, (H - 2 * pad) / bh);  // px per m
+    const x0 = (W - s * bw) / 2, y0 = (H - s * bh) / 2;           // box corner, px from the left and bottom
+    const n = lab.count();
+    const data = n ? new Float32Array(M.HEAPF32.buffer, lab.particlesPointer(), 4 * n) : new Float32Array(0);
+    // colour scale: the fastest speed, smoothed so the colours do not flicker
+    let top = 0;
+    for (let i = 3; i < data.length; i += 4) top = Math.max(top, data[i]);
+    vmax = vmax > 0 ? 0.95 * vmax + 0.05 * top : top;
+    if (!(vmax > 0)) vmax = 1;
+    if (gl) {
+      gl.viewport(0, 0, W, H);
+      gl.clearColor(1, 1, 1, 1);
+      gl.clear(gl.COLOR_BUFFER_BIT);
+      gl.useProgram(program);
+      gl.uniform2f(uniforms.scale, (2 * s) / W, (2 * s) / H);
+      gl.uniform2f(uniforms.offset, (2 * x0) / W - 1, (2 * y0) / H - 1);
+      gl.uniform1f(uniforms.vmax, vmax);
+      gl.bindVertexArray(vao);
+      gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+      gl.bufferData(gl.ARRAY_BUFFER, data, gl.STREAM_DRAW);
+      gl.drawArraysInstanced(gl.TRIANGLE_STRIP, 0, 4, n);
+    } else {
+      ctx2d.fillStyle = "#fff";
+      ctx2d.fillRect(0, 0, W, H);
+      for (let i = 0; i < n; ++i) {
+        const t = Math.min(1, data[4 * i + 3] / vmax);
+        ctx2d.fillStyle = `hsl(${270 - 210 * t}, 70%, ${30 + 30 * t}%)`;
+        ctx2d.beginPath();
+        ctx2d.arc(x0 + s * data[4 * i], H - y0 - s * data[4 * i + 1], Math.max(0.5, s * data[4 * i + 2]), 0, 2 * Math.PI);
+        ctx2d.fill();
+      }
+    }
+    // the box and the obstacles, on the overlay
+    octx.clearRect(0, 0, W, H);
+    octx.strokeStyle = "#333"; octx.lineWidth = 2;
+    octx.strokeRect(x0, H - y0 - s * bh, s * bw, s * bh);
+    const segs = lab.segmentsPointer(), count = lab.segmentCount();
+    if (count) {
+      const seg = new Float32Array(M.HEAPF32.buffer, segs, 5 * count);
+      octx.strokeStyle = "#666"; octx.lineCap = "round";
+      for (let k = 0; k < count; ++k) {
+        octx.lineWidth = Math.max(2, 2 * s * seg[5 * k + 4]);
+        octx.beginPath();
+        octx.moveTo(x0 + s * seg[5 * k], H - y0 - s * seg[5 * k + 1]);
+        octx.lineTo(x0 + s * seg[5 * k + 2], H - y0 - s * seg[5 * k + 3]);
+        octx.stroke();
+      }
+    }
+    return data;
+  }
+  return { draw, webgl: !!gl };
+})();
+
+// ---- sliders ---------------------------------------------------------------
+
+// slider position <-> scene value (as --set text)
+const scales = {
+  linear: { toValue: (p) => p, fromValue: (v) => v },
+  log: { toValue: (p) => Math.pow(10, p), fromValue: (v) => Math.log10(v) },
+  // fluid density: the left end is no fluid (0)
+  log0: { toValue: (p, input) => (p <= Number(input.min) ? 0 : Math.pow(10, p)),
+          fromValue: (v, input) => (v > 0 ? Math.log10(v) : Number(input.min)) },
+};
+
+function sliderText(input, value) {
+  const key = input.dataset.key;
+  if (key === "forces.gravity") return `${Number(value.toPrecision(4))} m/s²`;
+  if (key === "fluid.density") return value === 0 ? "0 (no fluid)" : `${Number(value.toPrecision(3))} kg/m³`;
+  if (key === "integrator.dt") return `${value.toExponential(2)} s`;
+  if (key === "particles.count") return String(value);
+  return value.toFixed(2);
+}
+
+function gravityVector() {
+  const text = state.lab.value("forces.gravity");
+  const g = JSON.parse(text);
+  return g;
+}
+
+function sliderValue(input) {
+  const p = Number(input.value);
+  if (input.dataset.scale === "gravity") return p;
+  return (scales[input.dataset.scale] || scales.linear).toValue(p, input);
+}
+
+function assignment(input, value) {
+  const key = input.dataset.key;
+  if (key === "forces.gravity") {
+    const [gx, gy] = gravityVector();
+    const norm = Math.hypot(gx, gy);
+    const dir = norm > 0 ? [gx / norm, gy / norm] : [0, -1];
+    return `${key}=[${dir[0] * value},${dir[1] * value}]`;
+  }
+  return `${key}=${value}`;
+}
+
+function syncSliders() {
+  for (const input of document.querySelectorAll("#sliders input")) {
+    const key = input.dataset.key;
+    let value;
+    if (key === "forces.gravity") {
+      const [gx, gy] = gravityVector();
+      value = Math.hypot(gx, gy);
+      input.value = value;
+    } else {
+      value = Number(state.lab.value(key));
+      input.value = (scales[input.dataset.scale] || scales.linear).fromValue(value, input);
+    }
+    $(input.id + "-out").textContent = sliderText(input, value);
+  }
+}
+
+function applySlider(input) {
+  const value = sliderValue(input);
+  const error = state.lab.set(assignment(input, value));
+  if (error) { message(error); syncSliders(); return; }
+  message("");
+  if (input.dataset.restart) { restart(false); return; }
+  $(input.id + "-out").textContent = sliderText(input, value);
+}
+
+for (const input of document.querySelectorAll("#sliders input")) {
+  // a restarting slider (N) acts when released, the others while they move
+  input.addEventListener(input.dataset.restart ? "change" : "input", () => applySlider(input));
+  if (input.dataset.restart)
+    input.addEventListener("input", () => { $(input.id + "-out").textContent = sliderText(input, sliderValue(input)); });
+}
+
+// ---- the run ---------------------------------------------------------------
+
+function clearHistory() {
+  state.history = { t: [], ubar: [], ke: [], pe: [] };
+}
+
+function record() {
+  const lab = state.lab, h = state.history;
+  const t = lab.time();
+  if (h.t.length && h.t[h.t.length - 1] === t) return;
+  h.t.push(t); h.ubar.push(lab.ubar()); h.ke.push(lab.kineticEnergy()); h.pe.push(lab.potentialEnergy());
+  if (h.t.length > 4000)  // keep every other point: the plots stay cheap on long runs
+    for (const k of Object.keys(h)) h[k] = h[k].filter((_, i) => i % 2 === 0 || i === h[k].length - 1);
+}
+
+function restart(reload) {
+  const lab = state.lab;
+  const error = reload ? lab.load($("scene").value, (params.getAll("set") || []).join("\n")) : lab.reset();
+  if (error) { message(error); return false; }
+  clearHistory();
+  record();
+  syncSliders();
+  $("description").textContent = lab.description();
+  return true;
+}
+
+function setPlaying(on) {
+  state.playing = on;
+  $("play").textContent = on ? "pause" : "play";
+  state.window = { since: performance.now(), sim: 0, frames: 0 };
+}
+
+function advance(wallSeconds) {
+  const lab = state.lab;
+  const dt = lab.dt();
+  const budgetMs = 12;  // of a 16.7 ms frame: the rest draws
+  let want = Number.isFinite(state.speed) ? state.speed * wallSeconds : Infinity;
+  let steps = Math.floor(want / dt + state.speedScale);
+  if (Number.isFinite(want)) state.speedScale = want / dt + state.speedScale - steps;  // the fraction carries over
+  const start = performance.now();
+  let taken = 0;
+  while (steps > 0) {
+    const chunk = Math.max(1, Math.min(steps, Math.floor(2 / state.msPerStep)));  // about 2 ms at a time
+    const t0 = performance.now();
+    const done = lab.step(chunk);
+    const ms = performance.now() - t0;
+    if (done > 0) state.msPerStep = 0.8 * state.msPerStep + 0.2 * Math.max(1e-4, ms / done);
+    taken += done; steps -= chunk;
+    if (done < chunk) { setPlaying(false); message(`t_max = ${lab.tMax()} s reached: reset, or raise it in the scene`); break; }
+    if (performance.now() - start > budgetMs) { state.speedScale = 0; break; }  // behind: drop what is left
+  }
+  return taken * dt;
+}
+
+function formatTime(t) { return t < 10 ? t.toFixed(3) : t.toFixed(2); }
+
+function drawPlots(data) {
+  const lab = state.lab, h = state.history;
+  const tau = lab.tau();
+  Plots.line($("ubar-plot"), [{ xs: h.t, ys: h.ubar, color: "#1f77b4" }],
+             { xlabel: "t (s)", ymin: 0, ymax: 1.05, hline: lab.threshold(), vline: tau,
+               vlabel: Number.isFinite(tau) ? `τ = ${tau.toPrecision(4)} s` : "" });
+  const series = [{ xs: h.t, ys: h.ke, color: "#2ca02c", name: "kinetic (J)" }];
+  if (lab.hasGravity()) {
+    series.push({ xs: h.t, ys: h.pe, color: "#9467bd", name: "potential" });
+    series.push({ xs: h.t, ys: h.ke.map((k, i) => k + h.pe[i]), color: "#444", name: "total" });
+  }
+  Plots.line($("energy-plot"), series, { xlabel: "t (s)" });
+  const speeds = [];
+  for (let i = 3; i < data.length; i += 4) speeds.push(data[i]);
+  Plots.histogram($("histogram"), speeds, 30, "speed (m/s)");
+}
+
+function frame(now) {
+  const lab = state.lab;
+  const wall = state.lastFrame ? Math.min(0.1, (now - state.lastFrame) / 1000) : 0;
+  state.lastFrame = now;
+  if (state.playing) state.window.sim += advance(wall);
+  record();
+  const data = view.draw(lab, Module);
+  drawPlots(data);
+
+  const w = state.window;
+  w.frames++;
+  state.stats.frames++;
+  if (now - w.since >= 1000) {
+    state.stats.fps = (1000 * w.frames) / (now - w.since);
+    state.stats.rate = state.playing ? w.sim / ((now - w.since) / 1000) : NaN;
+    state.window = { since: now, sim: 0, frames: 0 };
+    $("fps").textContent = state.stats.fps.toFixed(0);
+    const rate = state.stats.rate;
+    $("rate").textContent = Number.isFinite(rate) ? `${rate.toPrecision(3)} simulated s per s` : "paused";
+    $("slow").hidden = !(rate < 1);
+    if (rate < 1) $("slow").textContent = `slower than real time (${rate.toPrecision(2)}×)`;
+  }
+  $("t").textContent = formatTime(lab.time());
+  $("n").textContent = lab.count();
+  const ubar = lab.ubar(), tau = lab.tau();
+  $("ubar").textContent = Number.isFinite(ubar) ? ubar.toFixed(3) : "–";
+  $("tau").textContent = Number.isFinite(tau) ? `${tau.toPrecision(4)} s` : "–";
+  requestAnimationFrame(frame);
+}
+
+let Module = null;
+createParticlebox().then((M) => {
+  Module = M;
+  state.lab = new M.Lab();
+  const names = M.builtinSceneNames().split("\n").filter(Boolean);
+  for (const name of names) $("scene").add(new Option(name, name));
+  $("scene").value = names.includes(params.get("scene")) ? params.get("scene") : "friction";
+  const speed = params.get("speed");
+  if (speed) $("speed").value = speed;
+  state.speed = Number($("speed").value);
+  if (!restart(true)) { $("scene").value = "friction"; restart(true); }
+  setPlaying(state.playing);
+
+  $("scene").addEventListener("change", () => { params.delete("set"); restart(true); message(""); });
+  $("play").addEventListener("click", () => setPlaying(!state.playing));
+  $("step").addEventListener("click", () => { setPlaying(false); state.lab.step(1); });
+  $("reset").addEventListener("click", () => { restart(false); message(""); });
+  $("speed").addEventListener("change", () => { state.speed = Number($("speed").value); state.speedScale = 0; });
+  $("download").addEventListener("click", () => {
+    const blob = new Blob([state.lab.sceneToml()], { type: "application/toml" });
+    const a = document.createElement("a");
+    a.href = URL.createObjectURL(blob);
+    a.download = `${state.lab.sceneName()}.toml`;
+    a.click();
+    URL.revokeObjectURL(a.href);
+  });
+  window.pbReady = true;
+  requestAnimationFrame(frame);
+});
