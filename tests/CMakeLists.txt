@@ -47,3 +47,10 @@ if(TARGET pbrender AND PB_HAVE_GUI)
   add_test(NAME gui COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/test_gui.sh $<TARGET_FILE:particlebox> $<TARGET_FILE:gui_check>)
   set_tests_properties(gui PROPERTIES TIMEOUT 120)
 endif()
+
+# The browser build (web/, tests/web/run.sh): builds build-web with Emscripten,
+# runs the WASM core against this build's particlebox bit for bit and the page
+# in headless chromium; skipped with one line (exit 77) when emscripten, node
+# or chromium is missing.
+add_test(NAME web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/run.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:particlebox>)
+set_tests_properties(web PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -9,7 +9,7 @@ const params = new URLSearchParams(location.search);
 const state = {
   lab: null, playing: params.get("paused") !== "1", speed: 1,
   history: { t: [], ubar: [], ke: [], pe: [] },
-  speedScale: 0, msPerStep: 0.05, lastFrame: 0,
+  speedScale: 0, msPerStep: 0.05, lastFrame: 0, plotted: 0,
   window: { since: 0, sim: 0, frames: 0 },  // the last second: wall ms, simulated s, frames
   stats: { fps: 0, rate: 0, frames: 0 },
 };
@@ -21,7 +21,7 @@ function message(text) { $("message").textContent = text || ""; }
 
 const view = (() => {
   const canvas = $("box");
-  const gl = params.get("canvas2d") === "1" ? null : canvas.getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
+  const gl = params.get("canvas2d") === "1" ? null : canvas.getContext("webgl2", { antialias: false });
   const overlay = document.createElement("canvas");
   overlay.width = canvas.width; overlay.height = canvas.height;
   overlay.style.cssText = "position:absolute;left:0;top:0;width:100%;height:100%;pointer-events:none";
@@ -138,6 +138,7 @@ const view = (() => {
   }
   return { draw, webgl: !!gl };
 })();
+state.webgl = view.webgl;
 
 // ---- sliders ---------------------------------------------------------------
 
@@ -249,7 +250,9 @@ function setPlaying(on) {
 function advance(wallSeconds) {
   const lab = state.lab;
   const dt = lab.dt();
-  const budgetMs = 12;  // of a 16.7 ms frame: the rest draws
+  // stepping gets what drawing leaves of a 60 Hz frame (16.7 ms), at least 2 ms
+  const ms = state.stats.ms || { draw: 0, plots: 0 };
+  const budgetMs = Math.max(2, 14 - ms.draw - ms.plots);
   let want = Number.isFinite(state.speed) ? state.speed * wallSeconds : Infinity;
   let steps = Math.floor(want / dt + state.speedScale);
   if (Number.isFinite(want)) state.speedScale = want / dt + state.speedScale - steps;  // the fraction carries over
@@ -267,6 +270,10 @@ function advance(wallSeconds) {
   }
   return taken * dt;
 }
+
+// "slower than real time" below this many simulated seconds per second: 1,
+// less what a second's count of frames can mismeasure (a frame in 60)
+const kSlow = 0.97;
 
 function formatTime(t) { return t < 10 ? t.toFixed(3) : t.toFixed(2); }
 
@@ -291,10 +298,20 @@ function frame(now) {
   const lab = state.lab;
   const wall = state.lastFrame ? Math.min(0.1, (now - state.lastFrame) / 1000) : 0;
   state.lastFrame = now;
+  const t0 = performance.now();
   if (state.playing) state.window.sim += advance(wall);
+  const t1 = performance.now();
   record();
   const data = view.draw(lab, Module);
-  drawPlots(data);
+  const t2 = performance.now();
+  // the plots at 10 per second: enough for the eye, and a tenth of the cost
+  if (now - state.plotted >= 100) { drawPlots(data); state.plotted = now; }
+  const t3 = performance.now();
+  // where a frame's time goes (ms, smoothed): for the benchmark in tests/web
+  const ms = state.stats.ms || (state.stats.ms = { step: 0, draw: 0, plots: 0 });
+  ms.step = 0.9 * ms.step + 0.1 * (t1 - t0);
+  ms.draw = 0.9 * ms.draw + 0.1 * (t2 - t1);
+  ms.plots = 0.9 * ms.plots + 0.1 * (t3 - t2);
 
   const w = state.window;
   w.frames++;
@@ -306,8 +323,8 @@ function frame(now) {
     $("fps").textContent = state.stats.fps.toFixed(0);
     const rate = state.stats.rate;
     $("rate").textContent = Number.isFinite(rate) ? `${rate.toPrecision(3)} simulated s per s` : "paused";
-    $("slow").hidden = !(rate < 1);
-    if (rate < 1) $("slow").textContent = `slower than real time (${rate.toPrecision(2)}×)`;
+    $("slow").hidden = !(rate < kSlow);
+    if (rate < kSlow) $("slow").textContent = `slower than real time (${rate.toPrecision(2)}×)`;
   }
   $("t").textContent = formatTime(lab.time());
   $("n").textContent = lab.count();
