@@ -281,7 +281,7 @@ function drawPlots(data) {
   const lab = state.lab, h = state.history;
   const tau = lab.tau();
   Plots.line($("ubar-plot"), [{ xs: h.t, ys: h.ubar, color: "#1f77b4" }],
-             { xlabel: "t (s)", ymin: 0, ymax: 1.05, hline: lab.threshold(), vline: tau,
+             { xlabel: "t (s)", ymin: 0, ymax: Math.max(1.05, ...h.ubar.filter(Number.isFinite)), hline: lab.threshold(), vline: tau,
                vlabel: Number.isFinite(tau) ? `τ = ${tau.toPrecision(4)} s` : "" });
   const series = [{ xs: h.t, ys: h.ke, color: "#2ca02c", name: "kinetic (J)" }];
   if (lab.hasGravity()) {
