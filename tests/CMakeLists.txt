@@ -52,5 +52,24 @@ endif()
 # runs the WASM core against this build's particlebox bit for bit and the page
 # in headless chromium; skipped with one line (exit 77) when emscripten, node
 # or chromium is missing.
+# ctest shows a skipped test's name only, so the reason is also said here
+# (stderr, which scripts/build shows).
+find_program(PB_EMCMAKE emcmake)
+find_program(PB_NODE node)
+find_program(PB_NPM npm)
+set(PB_WEB_MISSING "")
+foreach(tool IN ITEMS EMCMAKE NODE NPM)
+  if(NOT PB_${tool})
+    string(TOLOWER ${tool} name)
+    list(APPEND PB_WEB_MISSING ${name})
+  endif()
+endforeach()
+if(NOT EXISTS /usr/bin/chromium AND NOT DEFINED ENV{CHROMIUM})
+  list(APPEND PB_WEB_MISSING chromium)
+endif()
+if(PB_WEB_MISSING)
+  string(REPLACE ";" ", " PB_WEB_MISSING "${PB_WEB_MISSING}")
+  message(NOTICE "web test skipped: ${PB_WEB_MISSING} not installed (scripts/install-deps installs them)")
+endif()
 add_test(NAME web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/run.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:particlebox>)
 set_tests_properties(web PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900)
