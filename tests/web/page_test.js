@@ -25,13 +25,13 @@ function check(ok, what) {
 
 function pageUrl(query) { return `file://${site}/index.html?${query}`; }
 
-async function launch() {
+async function launch(extra = []) {
   return puppeteer.launch({
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     headless: true,
     // root in a container: no sandbox; no GPU: WebGL2 through SwiftShader
     args: ["--no-sandbox", "--headless=new", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
-           "--ignore-gpu-blocklist", "--allow-file-access-from-files"],
+           "--ignore-gpu-blocklist", "--allow-file-access-from-files", ...extra],
     defaultViewport: { width: 1140, height: 900 },
   });
 }
@@ -175,40 +175,52 @@ async function rect(page, selector) {
     check(errors.length === 0, `no errors in the page: ${errors.join("; ")}`);
     await page.close();
 
-    // 4. the benchmark: 2000 particles of the gas scene (area fraction 0.1),
-    //    real time asked for; frames counted by requestAnimationFrame
-    const width = Math.sqrt((2000 * Math.PI * 0.02 * 0.02) / 0.1);
-    for (const dt of ["0.0001", "0.001"]) {
-      const sets = [`particles.count=2000`, `box.width=${width}`, `box.height=${width}`, `integrator.dt=${dt}`]
-        .map((s) => `set=${encodeURIComponent(s)}`).join("&");
-      const bench = await open(browser, `scene=gas&speed=1&${sets}`);
-      await new Promise((r) => setTimeout(r, 1500));
-      const result = await bench.page.evaluate((seconds) => new Promise((resolve) => {
-        let frames = 0, start = 0, sim0 = pb.lab.time();
-        function tick(now) {
-          if (!start) start = now;
-          else frames++;
-          if (now - start < seconds * 1000) requestAnimationFrame(tick);
-          else resolve({ fps: (1000 * frames) / (now - start), rate: (pb.lab.time() - sim0) / ((now - start) / 1000),
-                         n: pb.lab.count(), slow: !document.getElementById("slow").hidden, webgl: pb.webgl,
-                         ms: pb.stats.ms, shown: pb.stats.rate });
-        }
-        requestAnimationFrame(tick);
-      }), benchSeconds);
-      check(result.n === 2000, `the benchmark has ${result.n} particles`);
-      const ms = result.ms;
-      console.log(`bench: ${result.n} particles (gas, dt = ${dt} s, ${result.webgl ? "WebGL2" : "2D canvas"}), ` +
-                  `${result.fps.toFixed(1)} fps over ${benchSeconds} s, ${result.rate.toPrecision(3)} simulated s per ` +
-                  `wall s, "slower than real time" ${result.slow ? "shown" : "not shown"}; a frame's own work: ` +
-                  `stepping ${ms.step.toFixed(1)} ms, drawing ${ms.draw.toFixed(1)} ms, plots ${ms.plots.toFixed(1)} ms ` +
-                  `(every 100 ms)`);
-      // the page's own figure of the last whole second against its indicator
-      check(result.slow === result.shown < 0.97,
-            `the indicator (${result.slow ? "shown" : "hidden"}) agrees with the page's rate (${result.shown})`);
-      await bench.page.close();
-    }
   } finally {
     await browser.close();
+  }
+  // 4. the benchmark: 2000 particles of the gas scene (area fraction 0.1),
+  //    real time asked for; frames counted by requestAnimationFrame. Headless
+  //    chromium paces frames by a synthetic 60 Hz clock, and on a loaded
+  //    machine a late frame costs it whole periods; without that cap
+  //    (--disable-frame-rate-limit) the count is how many frames the page can
+  //    make in a second, which is what decides whether a 60 Hz display is kept.
+  const width = Math.sqrt((2000 * Math.PI * 0.02 * 0.02) / 0.1);
+  for (const [flags, runs] of [[[], ["0.001"]], [["--disable-gpu-vsync", "--disable-frame-rate-limit"], ["0.0001", "0.001"]]]) {
+    const browser = await launch(flags);
+    try {
+      for (const dt of runs) {
+        const sets = [`particles.count=2000`, `box.width=${width}`, `box.height=${width}`, `integrator.dt=${dt}`]
+          .map((s) => `set=${encodeURIComponent(s)}`).join("&");
+        const bench = await open(browser, `scene=gas&speed=1&${sets}`);
+        await new Promise((r) => setTimeout(r, 1500));
+        const result = await bench.page.evaluate((seconds) => new Promise((resolve) => {
+          let frames = 0, start = 0, sim0 = pb.lab.time();
+          function tick(now) {
+            if (!start) start = now;
+            else frames++;
+            if (now - start < seconds * 1000) requestAnimationFrame(tick);
+            else resolve({ fps: (1000 * frames) / (now - start), rate: (pb.lab.time() - sim0) / ((now - start) / 1000),
+                           n: pb.lab.count(), slow: !document.getElementById("slow").hidden, webgl: pb.webgl,
+                           ms: pb.stats.ms, shown: pb.stats.rate });
+          }
+          requestAnimationFrame(tick);
+        }), benchSeconds);
+        check(result.n === 2000, `the benchmark has ${result.n} particles`);
+        const ms = result.ms;
+        console.log(`bench${flags.length ? " (no frame-rate limit)" : " (60 Hz frame clock)"}: ${result.n} particles ` +
+                    `(gas, dt = ${dt} s, ${result.webgl ? "WebGL2" : "2D canvas"}), ` +
+                    `${result.fps.toFixed(1)} fps over ${benchSeconds} s, ${result.rate.toPrecision(3)} simulated s per ` +
+                    `wall s, "slower than real time" ${result.slow ? "shown" : "not shown"}; a frame's own work: ` +
+                    `stepping ${ms.step.toFixed(1)} ms, drawing ${ms.draw.toFixed(1)} ms, plots ${ms.plots.toFixed(1)} ms ` +
+                    `(every 100 ms)`);
+        // the page's own figure of the last whole second against its indicator
+        check(result.slow === result.shown < 0.97,
+              `the indicator (${result.slow ? "shown" : "hidden"}) agrees with the page's rate (${result.shown})`);
+        await bench.page.close();
+      }
+    } finally {
+      await browser.close();
+    }
   }
   console.log(`page_test: ${passed} passed, ${failures} failed`);
   process.exit(failures ? 1 : 0);
