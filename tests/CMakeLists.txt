@@ -72,4 +72,6 @@ if(PB_WEB_MISSING)
   message(NOTICE "web test skipped: ${PB_WEB_MISSING} not installed (scripts/install-deps installs them)")
 endif()
 add_test(NAME web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/run.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:particlebox>)
-set_tests_properties(web PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900)
+# Alone: it builds with every core and measures frame rates, and other
+# suites time signals against their runs.
+set_tests_properties(web PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
