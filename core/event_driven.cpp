@@ -293,7 +293,8 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
         const int cy = std::clamp(static_cast<int>(std::floor(x.y() / ch_)), 0, ncy_ - 1);
         cell_insert(i, cell_index(cx, cy));
     }
-    st_.heap.reserve(4 * n_ + 1024);
+    pending_.assign(n_, Event{kInf, 0, -1, 0, 0, Event::Pair});
+    queue_.reset(n_);
     for (std::size_t i = 0; i < n_; ++i) predict(s, i);
 }
 
@@ -323,6 +324,7 @@ void EventDrivenStepper::restore(const EventDrivenState& saved) {
             throw std::runtime_error("event-driven state: particle " + std::to_string(i) + " is out of range");
     for (std::int32_t h : saved.head)
         if (!particle_or_none(h)) throw std::runtime_error("event-driven state: a cell list is out of range");
+    std::vector<Event> pending(n_, Event{kInf, 0, -1, 0, 0, Event::Pair});
     for (const Event& e : saved.heap) {
         const bool owner = e.i >= 0 && e.i < n;
         const bool partner = e.type == Event::Pair ? e.j >= 0 && e.j < n
@@ -330,11 +332,33 @@ void EventDrivenStepper::restore(const EventDrivenState& saved) {
                                                            e.cj <= (static_cast<std::size_t>(e.j) < box_sides_ ? 0u : 2u)
                                                      : e.j >= 0 && e.j < 4;
         if (!owner || !partner) throw std::runtime_error("event-driven state: an event is out of range");
+        // only the owner's latest prediction is its event (older ones: stale
+        // entries of a lazily cleaned heap, as earlier versions saved it)
+        if (e.seq != saved.seq[e.i]) continue;
+        if (!(e.t < kInf) || pending[e.i].t < kInf)
+            throw std::runtime_error("event-driven state: particle " + std::to_string(e.i) +
+                                     " has more than one event, or one that never happens");
+        pending[e.i] = e;
     }
-    if (!std::is_heap(saved.heap.begin(), saved.heap.end(), Later{}))
-        throw std::runtime_error("event-driven state: the event queue is not in heap order");
     st_ = saved;
-    for (std::size_t i = 0; i < n_; ++i) set_acceleration(i);
+    st_.heap.clear();
+    pending_ = std::move(pending);
+    queue_.reset(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+        set_acceleration(i);
+        queue_.set(i, pending_[i].t);
+    }
+}
+
+const EventDrivenState& EventDrivenStepper::state() const {
+    st_.heap.clear();
+    for (const Event& e : pending_)
+        if (e.t < kInf) st_.heap.push_back(e);
+    // earliest first, the order they will be processed in (and a binary heap
+    // as earlier versions laid theirs out)
+    std::sort(st_.heap.begin(), st_.heap.end(),
+              [](const Event& a, const Event& b) { return a.t < b.t || (a.t == b.t && a.i < b.i); });
+    return st_;
 }
 
 void EventDrivenStepper::cell_insert(std::size_t i, int cell) {
@@ -532,17 +556,6 @@ double EventDrivenStepper::pair_time(const State& s, std::size_t i, std::size_t 
     return st_.now + best;
 }
 
-void EventDrivenStepper::push(const Event& e) {
-    st_.heap.push_back(e);
-    std::push_heap(st_.heap.begin(), st_.heap.end(), Later{});
-}
-
-void EventDrivenStepper::compact_heap() {
-    st_.heap.erase(std::remove_if(st_.heap.begin(), st_.heap.end(), [&](const Event& e) { return e.seq != st_.seq[e.i]; }),
-                st_.heap.end());
-    std::make_heap(st_.heap.begin(), st_.heap.end(), Later{});
-}
-
 void EventDrivenStepper::predict(State& s, std::size_t i) {
     update(s, i, st_.now);
     Event best{kInf, static_cast<std::int32_t>(i), -1, 0, 0, Event::Pair};
@@ -605,7 +618,12 @@ void EventDrivenStepper::predict(State& s, std::size_t i) {
         best.type = Event::Cross;
     }
     best.seq = ++st_.seq[i];
-    if (std::isfinite(best.t)) push(best);
+    if (!std::isfinite(best.t)) best.t = kInf;
+    // a pending event of another particle than the one being processed is
+    // replaced before it happened
+    if (pending_[i].t < kInf && static_cast<std::int64_t>(i) != head_) ++st_.stats.stale;
+    pending_[i] = best;
+    queue_.set(i, best.t);
 }
 
 void EventDrivenStepper::after_velocity_change(State& s, std::size_t i) {
@@ -720,14 +738,10 @@ void EventDrivenStepper::advance_to(State& s, double t_target) {
     if (s.size() != n_)
         throw std::runtime_error("EventDrivenStepper::advance_to: the state has " + std::to_string(s.size()) +
                                  " particles, the stepper was built for " + std::to_string(n_));
-    while (!st_.heap.empty() && st_.heap.front().t <= t_target) {
-        const Event ev = st_.heap.front();
-        std::pop_heap(st_.heap.begin(), st_.heap.end(), Later{});
-        st_.heap.pop_back();
-        if (ev.seq != st_.seq[ev.i]) {
-            ++st_.stats.stale;
-            continue;
-        }
+    // every event processed predicts its owner again, which replaces it
+    while (queue_.top_time() < kInf && queue_.top_time() <= t_target) {
+        const Event ev = pending_[queue_.top()];
+        head_ = ev.i;
         st_.now = std::max(st_.now, ev.t);
         switch (ev.type) {
             case Event::Pair:
@@ -746,17 +760,52 @@ void EventDrivenStepper::advance_to(State& s, double t_target) {
                 break;
             case Event::Cross: process_crossing(s, ev.i, ev.j); break;
         }
-        if (st_.heap.size() > 4 * n_ + 1024) compact_heap();
     }
+    head_ = -1;
     st_.now = std::max(st_.now, t_target);
-    for (std::size_t i = 0; i < n_; ++i) {
-        update(s, i, st_.now);
-        // round-off may leave a centre a hair outside its range
-        Vec2& x = s.position[i];
-        boundary_.clamp_periodic(x);
-        boundary_.clamp_to_walls(x, s.radius[i]);
-    }
+    synchronise(s);
     s.time = st_.now;
+}
+
+void EventDrivenStepper::synchronise(State& s) {
+    // the loop over every particle at the end of each advance_to: update()
+    // and the boundary's clamps written out so that nothing is re-evaluated
+    // per particle (the same operations in the same order, hence the same bits)
+    const double now = st_.now;
+    const bool plain_box = !boundary_.moving() && !boundary_.open_sides();
+    const bool px = boundary_.periodic_x(), py = boundary_.periodic_y();
+    const double width = boundary_.width(), height = boundary_.height();
+    const double top_x = std::nextafter(width, 0.0), top_y = std::nextafter(height, 0.0);
+    double* __restrict t_local = st_.t_local.data();
+    Vec2* __restrict position = s.position.data();
+    Vec2* __restrict velocity = s.velocity.data();
+    double* __restrict angle = s.angle.data();
+    const double* __restrict omega = s.omega.data();
+    const double* __restrict radius = s.radius.data();
+    const Vec2* __restrict accel = accel_.data();
+    for (std::size_t i = 0; i < n_; ++i) {
+        const double dt = now - t_local[i];
+        Vec2& x = position[i];
+        if (dt != 0.0) {
+            const Vec2& a = accel[i];
+            Vec2& v = velocity[i];
+            x += dt * (v + (0.5 * dt) * a);
+            v += dt * a;
+            angle[i] += omega[i] * dt;
+            t_local[i] = now;
+        }
+        // round-off may leave a centre a hair outside its range
+        if (!plain_box) {
+            boundary_.clamp_periodic(x);
+            boundary_.clamp_to_walls(x, radius[i]);
+            continue;
+        }
+        const double r = radius[i];
+        if (px) x.x() = std::clamp(x.x(), 0.0, top_x);
+        else if (width >= 2.0 * r) x.x() = std::clamp(x.x(), r, width - r);
+        if (py) x.y() = std::clamp(x.y(), 0.0, top_y);
+        else if (height >= 2.0 * r) x.y() = std::clamp(x.y(), r, height - r);
+    }
 }
 
 }  // namespace pb

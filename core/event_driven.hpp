@@ -33,11 +33,12 @@
 //     (grids of fewer than 4 cells along an axis become one cell there, and
 //     then the three images along that axis are all tried).
 //
-// Book-keeping: each particle owns at most one live event, the earliest of its
-// predictions, in a binary heap keyed by time. An event is stale when its owner
-// predicted again since (per-owner sequence number) or, for a pair event, when
-// the partner's velocity changed since the prediction (per-particle collision
-// counter); a stale-by-partner event makes its owner predict again at that
+// Book-keeping: each particle owns at most one event, the earliest of its
+// predictions, in its slot of the queue (core/event_queue.hpp, a tournament
+// tree: a new prediction replaces the old one in place, so nothing stale is
+// ever popped); events are processed in the order (time, owner). A pair event
+// is out of date when the partner's velocity changed since the prediction
+// (per-particle collision counter); it makes its owner predict again at that
 // time, which is exact because the owner's own motion did not change. After a
 // collision only the two partners predict again. Particles are synchronised
 // lazily: each has its own time of last update and is brought to the event time
@@ -98,6 +99,7 @@
 
 #include "boundary.hpp"
 #include "collision.hpp"
+#include "event_queue.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
@@ -113,7 +115,7 @@ struct EventDrivenStats {
     std::int64_t cell_crossings = 0;  // grid cells crossed (and periodic wraps)
     std::int64_t rests = 0;           // times a particle was put at rest on a wall
     std::int64_t elastic_tc = 0;      // pair collisions made elastic by the TC rule
-    std::int64_t stale = 0;           // invalidated events discarded
+    std::int64_t stale = 0;           // pending events replaced by a new prediction of their owner
     std::int64_t repredictions = 0;   // events whose partner had changed: the owner predicted again
     // Collisions plus wall hits plus crossings: the events that did work.
     std::int64_t events() const { return collisions + wall_hits + cell_crossings; }
@@ -157,7 +159,12 @@ struct EventDrivenState {
     std::vector<std::int32_t> cell;           // (N) grid cell
     std::vector<std::int32_t> next, prev;     // (N) neighbours in the cell's list (-1: none)
     std::vector<std::int32_t> head;           // (cells) first particle of each cell's list (-1: empty)
-    std::vector<EventDrivenEvent> heap;       // the queue, a binary heap (earliest first) as laid out
+    // The queue: every particle's pending event, earliest first (ties: lower
+    // owner first). Filled by EventDrivenStepper::state() for saving. Read
+    // back, any list is accepted and only each owner's current prediction
+    // (seq equal to the owner's) kept -- so the binary heaps of older versions,
+    // stale entries included, resume as they would have run.
+    std::vector<EventDrivenEvent> heap;
     EventDrivenStats stats;
 };
 
@@ -198,20 +205,15 @@ public:
     // The dynamic state, to save; restore() puts a saved one back (same scene,
     // same particles as when it was saved). Throws std::runtime_error if its
     // arrays do not fit this stepper's particles and grid.
-    const EventDrivenState& state() const { return st_; }
+    const EventDrivenState& state() const;
     void restore(const EventDrivenState& saved);
 
 private:
     using Event = EventDrivenEvent;
-    struct Later {
-        bool operator()(const Event& a, const Event& b) const {
-            if (a.t != b.t) return a.t > b.t;
-            if (a.i != b.i) return a.i > b.i;
-            return a.seq > b.seq;
-        }
-    };
 
     void update(State& s, std::size_t i, double t);
+    // every particle to st_.now, as update() does, and back into its range
+    void synchronise(State& s);
     Vec2 position_at(const State& s, std::size_t j, double t) const;
     Vec2 velocity_at(const State& s, std::size_t j, double t) const;
     void predict(State& s, std::size_t i);
@@ -230,8 +232,6 @@ private:
     int cell_index(int cx, int cy) const { return cy * ncx_ + cx; }
     void cell_insert(std::size_t i, int cell);
     void cell_remove(std::size_t i);
-    void push(const Event& e);
-    void compact_heap();
     // wall gap, its rate and the acceleration that drives it (physics.md 3.1 sides)
     void wall_gap(const State& s, std::size_t i, std::size_t wall, double& gap, double& rate, double& alpha) const;
     double wall_alpha(std::size_t i, std::size_t wall) const;
@@ -256,7 +256,11 @@ private:
     double cw_ = 0.0, ch_ = 0.0;
     bool images_x_ = false, images_y_ = false;  // periodic axis with one cell: try the 3 images
 
-    EventDrivenState st_;
+    // mutable: state() writes the queue into st_.heap (the rest is always current)
+    mutable EventDrivenState st_;
+    std::vector<Event> pending_;     // (N) each particle's predicted event (t = infinity: none)
+    EventQueue queue_;               // their times
+    std::int64_t head_ = -1;         // the owner of the event being processed (-1: none)
     std::vector<EventRecord>* log_ = nullptr;
     ImpulseTally* tally_ = nullptr;
 };

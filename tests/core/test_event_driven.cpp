@@ -609,3 +609,37 @@ TEST_CASE("event-driven: velocity-dependent forces are refused") {
     pb::State s = pb::make_initial_state(scene);
     CHECK_THROWS_AS(pb::EventDrivenStepper(scene, s), std::runtime_error);
 }
+
+TEST_CASE("event-driven: a saved queue with stale entries (older versions' heap) resumes as saved") {
+    // Earlier versions saved their binary heap as laid out, older predictions
+    // of an owner included. restore() keeps each owner's latest prediction
+    // only, so such a state continues exactly as one saved without them.
+    const pb::Scene scene = pb::load_scene("haff", {"integrator.method=\"event-driven\""});
+    pb::State s = pb::make_initial_state(scene);
+    pb::EventDrivenStepper ed(scene, s);
+    ed.advance_to(s, 0.05);
+    pb::EventDrivenState saved = ed.state();
+    REQUIRE(!saved.heap.empty());
+    pb::EventDrivenState with_stale = saved;
+    for (const pb::EventDrivenEvent& e : saved.heap) {
+        pb::EventDrivenEvent old = e;
+        old.seq -= 1;  // an earlier prediction of the same owner, due sooner
+        old.t = saved.now;
+        with_stale.heap.push_back(old);
+    }
+    pb::State a = s, b = s;
+    pb::EventDrivenStepper clean(scene, a), stale(scene, b);
+    clean.restore(saved);
+    stale.restore(with_stale);
+    CHECK(stale.state().heap.size() == saved.heap.size());
+    clean.advance_to(a, 0.1);
+    stale.advance_to(b, 0.1);
+    CHECK(pbtest::identical(a, b));
+    CHECK(clean.collisions() == stale.collisions());
+    // two current predictions for one particle are refused
+    pb::EventDrivenState twice = saved;
+    twice.heap.push_back(saved.heap.front());
+    pb::State c = s;
+    pb::EventDrivenStepper other(scene, c);
+    CHECK_THROWS_AS(other.restore(twice), std::runtime_error);
+}
