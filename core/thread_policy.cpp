@@ -12,9 +12,12 @@ constexpr double kWindowSeconds = 2e-3;
 // second thread only adds the risk of waiting for a busy core).
 constexpr double kMargin = 0.95;
 constexpr long kMinRunWindows = 16, kMaxRunWindows = 1024;
+// (the probe on all cores starts right after the one on one thread, so its
+// first step is skipped too; see step_done)
 }  // namespace
 
 void ThreadPolicy::choose(int threads) {
+    skip_next_ = threads != max_threads_;  // (the run continues on what the probe ended on otherwise)
     // the same answer again: probe half as often; a new one: soon again
     run_windows_ = threads == chosen_ ? std::min(kMaxRunWindows, 2 * run_windows_) : kMinRunWindows;
     chosen_ = threads;
@@ -25,27 +28,37 @@ void ThreadPolicy::choose(int threads) {
 
 void ThreadPolicy::step_done(double seconds) {
     if (max_threads_ == 1) return;
+    // The first step after a change of thread count pays for waking threads
+    // and moving data between caches: it is not counted (a run that changes
+    // rarely pays it rarely).
+    if (skip_next_) {
+        skip_next_ = false;
+        return;
+    }
     ++done_;
     elapsed_ += seconds;
     switch (phase_) {
         case Phase::ProbeOne:
             if (done_ < window_) return;
             one_per_step_ = elapsed_ / double(done_);
-            // windows of about kWindowSeconds (at least 4 steps)
-            window_ = std::clamp(long(kWindowSeconds / std::max(one_per_step_, 1e-9)), 4L, 1L << 20);
+            // windows of about kWindowSeconds (at least 8 steps)
+            window_ = std::clamp(long(kWindowSeconds / std::max(one_per_step_, 1e-9)), 8L, 1L << 20);
             phase_ = Phase::ProbeAll;
+            skip_next_ = max_threads_ != 1;
             done_ = 0;
             elapsed_ = 0.0;
             return;
         case Phase::ProbeAll: {
             // behind one thread's pace already (a core is busy): cut short
             const double one_thread_time = one_per_step_ * double(done_);
-            if (elapsed_ > one_thread_time && elapsed_ > 0.5 * kWindowSeconds) return choose(1);
+            if (2 * done_ >= window_ && elapsed_ > one_thread_time && elapsed_ > 0.5 * kWindowSeconds)
+                return choose(1);
             if (done_ < window_) return;
             return choose(elapsed_ < kMargin * one_thread_time ? max_threads_ : 1);
         }
         case Phase::Run:
             if (done_ < run_windows_ * window_) return;
+            skip_next_ = chosen_ != 1;
             phase_ = Phase::ProbeOne;
             done_ = 0;
             elapsed_ = 0.0;

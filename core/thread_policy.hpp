@@ -36,7 +36,8 @@ private:
     int max_threads_ = 1;
     int chosen_ = 1;
     Phase phase_ = Phase::ProbeOne;
-    long window_ = 4;            // steps per probe window (grown until a window lasts about kWindowSeconds)
+    bool skip_next_ = false;     // the next step follows a change of thread count: not timed
+    long window_ = 8;            // steps per probe window (grown until a window lasts about kWindowSeconds)
     long done_ = 0;              // steps of the current phase so far
     double elapsed_ = 0.0;       // s, wall time of the current phase so far
     double one_per_step_ = 0.0;  // s, a step on one thread in the last probe
