@@ -1,5 +1,7 @@
 #include "measure_fields.hpp"
 
+#include "metrics.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -115,13 +117,7 @@ SpeedHistogram speed_histogram(const std::vector<double>& speeds, double kT, dou
 }
 
 void append_peculiar_speeds(const State& s, std::vector<double>& speeds) {
-    double m = 0.0;
-    Vec2 p = Vec2::Zero();
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        m += s.mass[i];
-        p += s.mass[i] * s.velocity[i];
-    }
-    const Vec2 u = m > 0.0 ? Vec2(p / m) : Vec2::Zero();
+    const Vec2 u = centre_of_mass_velocity(s);
     for (std::size_t i = 0; i < s.size(); ++i) speeds.push_back((s.velocity[i] - u).norm());
 }
 

@@ -37,15 +37,19 @@ Energies kinetic_energy(const State& s) {
     return e;
 }
 
-double granular_temperature(const State& s) {
-    if (s.size() == 0) return 0.0;
+Vec2 centre_of_mass_velocity(const State& s) {
     Vec2 momentum = Vec2::Zero();
     double mass = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i) {
         momentum += s.mass[i] * s.velocity[i];
         mass += s.mass[i];
     }
-    const Vec2 u = momentum / mass;
+    return mass > 0.0 ? Vec2(momentum / mass) : Vec2::Zero();
+}
+
+double granular_temperature(const State& s) {
+    if (s.size() == 0) return 0.0;
+    const Vec2 u = centre_of_mass_velocity(s);
     double sum = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i) sum += 0.5 * s.mass[i] * (s.velocity[i] - u).squaredNorm();
     return sum / double(s.size());

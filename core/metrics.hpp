@@ -54,6 +54,8 @@ struct Sample {
 
 // Granular temperature (physics.md 11.2): kT = (1/N) sum 1/2 m |v - u|^2,
 // u the centre-of-mass velocity; 0 for an empty state.
+// The centre-of-mass velocity sum m v / sum m (zero without mass).
+Vec2 centre_of_mass_velocity(const State& s);
 double granular_temperature(const State& s);
 
 // One population's statistics (physics.md 11.2): its count, mean height

@@ -50,7 +50,7 @@ PySimulation::~PySimulation() {
 
 void PySimulation::restart_tracker() {
     // as run_simulation_with_hooks does at the start of a run
-    tracker_ = TauTracker(sim_.scene().run.tau_threshold);
+    tracker_ = TauTracker(sim_.scene().run);  // the threshold and run.ubar_reference
     tracker_.start(sim_.state().time, mean_speed(sim_.state(), sim_.threads()));
     next_output_ = sim_.state().time + sim_.scene().run.output_interval;
 }

@@ -91,6 +91,20 @@ std::string timeseries_row(const Sample& s, const TimeseriesColumns& c) {
 }
 
 namespace {
+// On a resume: the rows of a CSV file written before (or of its unfinished
+// .tmp) whose first column, the time, is at most t -- what the checkpoint
+// covers -- without the header.
+std::string rows_up_to(const fs::path& path, double t) {
+    const fs::path previous = fs::exists(path) ? path : fs::path(path.string() + ".tmp");
+    const auto text = read_text_file(previous.string());
+    std::istringstream lines(text ? *text : std::string());
+    std::string line, kept;
+    std::getline(lines, line);  // the header
+    while (std::getline(lines, line))
+        if (!line.empty() && std::strtod(line.c_str(), nullptr) <= t) kept += line + "\n";
+    return kept;
+}
+
 
 std::string read_or_throw(const fs::path& p) {
     auto text = read_text_file(p.string());
@@ -217,15 +231,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     if (scene.measure.groups) {
         const fs::path path = out / "groups.csv";
         std::string kept = "t,group,count,mean_height,mean_speed,kT\n";
-        if (checkpoint) {
-            const fs::path previous = fs::exists(path) ? path : fs::path(path.string() + ".tmp");
-            const auto text = read_text_file(previous.string());
-            std::istringstream lines(text ? *text : std::string());
-            std::string line;
-            std::getline(lines, line);  // the header
-            while (std::getline(lines, line))
-                if (!line.empty() && std::strtod(line.c_str(), nullptr) <= checkpoint->state.time) kept += line + "\n";
-        }
+        if (checkpoint) kept += rows_up_to(path, checkpoint->state.time);
         groups_file.emplace(path.string());
         groups_file->write(kept);
     }
@@ -269,15 +275,7 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
     if (!trajectory_ids.empty()) {
         const fs::path path = out / "trajectories.csv";
         std::string kept = "t,id,x,y,vx,vy,omega\n";
-        if (checkpoint) {
-            const fs::path previous = fs::exists(path) ? path : fs::path(path.string() + ".tmp");
-            const auto text = read_text_file(previous.string());
-            std::istringstream lines(text ? *text : std::string());
-            std::string line;
-            std::getline(lines, line);  // the header
-            while (std::getline(lines, line))
-                if (!line.empty() && std::strtod(line.c_str(), nullptr) <= checkpoint->state.time) kept += line + "\n";
-        }
+        if (checkpoint) kept += rows_up_to(path, checkpoint->state.time);
         trajectory_file.emplace(path.string());
         trajectory_file->write(kept);
         if (checkpoint) {

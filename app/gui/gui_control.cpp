@@ -151,7 +151,7 @@ bool GuiApp::reset(const char* why) {
         validate_scene(scene);
         State s = make_initial_state(scene);
         sim_ = std::make_unique<Simulation>(scene, std::move(s));
-        sim_->set_threads(hardware_threads());
+        sim_->set_threads(kAutoThreads);
     } catch (const SceneError& e) {
         error_ = std::string("reset: ") + e.what();
         return false;
@@ -170,7 +170,7 @@ bool GuiApp::load_new_scene(const std::string& name_or_path) {
         scene = load_scene(name_or_path);
         scene.measure.pressure = true;  // as open() does
         sim_ = std::make_unique<Simulation>(scene);
-        sim_->set_threads(hardware_threads());
+        sim_->set_threads(kAutoThreads);
     } catch (const SceneError& e) {
         error_ = e.what();
         return false;

@@ -4,6 +4,7 @@
 #include "gui_app.hpp"
 #include "gui_widgets.hpp"
 
+#include "core/metrics.hpp"
 #include "core/run_loop.hpp"
 #include "render/colormap.hpp"
 #include "render/overlay.hpp"
@@ -154,13 +155,7 @@ void GuiApp::draw_speed_histogram(ImDrawList* dl, const render::PixelRect& rect,
     // the range: a nice number above nearly all speeds, changed only when
     // the speeds outgrow it or fall well inside it (a steady axis)
     // (of the peculiar speeds: a bed shaken as a whole has a narrow distribution)
-    Vec2 p = Vec2::Zero();
-    double m = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        p += s.mass[i] * s.velocity[i];
-        m += s.mass[i];
-    }
-    const Vec2 u = m > 0 ? Vec2(p / m) : Vec2::Zero();
+    const Vec2 u = centre_of_mass_velocity(s);
     std::vector<double> speeds;
     speeds.reserve(s.size());
     for (const auto& v : s.velocity) speeds.push_back((v - u).norm());

@@ -208,13 +208,7 @@ SpeedHistogram speed_histogram(const State& s, int bins, double v_max) {
     h.density.assign(bins, 0.0);
     if (s.size() == 0) return h;
     // the centre-of-mass velocity, as granular_temperature takes it
-    Vec2 p = Vec2::Zero();
-    double m = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        p += s.mass[i] * s.velocity[i];
-        m += s.mass[i];
-    }
-    const Vec2 u = m > 0 ? Vec2(p / m) : Vec2::Zero();
+    const Vec2 u = centre_of_mass_velocity(s);
     const double per_bin = bins / v_max;
     for (std::size_t i = 0; i < s.size(); ++i) {
         const double v = (s.velocity[i] - u).norm();

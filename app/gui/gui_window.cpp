@@ -101,7 +101,7 @@ void GuiApp::open() {
     }
     scene.measure.pressure = true;  // the panel shows it live (a tally of the impulses; the motion is the same)
     sim_ = std::make_unique<Simulation>(scene);
-    sim_->set_threads(hardware_threads());  // the particle loops on all cores
+    sim_->set_threads(kAutoThreads);  // the particle loops on all cores unless one is busy (thread_policy.hpp)
     edit_ = scene;
     reset_outlets(scene);
     seed_input_ = static_cast<int>(scene.particles.seed);
@@ -200,7 +200,7 @@ void GuiApp::open() {
 
 void GuiApp::restart_tracking() {
     const State& s = sim_->state();
-    tracker_ = TauTracker(sim_->scene().run.tau_threshold);
+    tracker_ = TauTracker(sim_->scene().run);  // the threshold and run.ubar_reference
     tracker_.start(s.time, mean_speed(s));
     history_.clear();
     const Energies ke = kinetic_energy(s);
