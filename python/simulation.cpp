@@ -264,6 +264,53 @@ void PySimulation::set_omega(const py::object& values) {
     });
 }
 
+// New sizes and masses keep each particle's shape factor kappa = I / (m r^2)
+// (2/5 a sphere, 1/2 a disk): set_radii keeps the density (m grows as r^3),
+// set_masses the radius. Positive and finite, and a radius must fit the box.
+void PySimulation::set_radii(const py::object& values) {
+    Busy busy(*this);
+    const BoxParams& box = sim_.scene().box;
+    const double largest = 0.5 * std::min(box.width, box.height);
+    set_rows("set_radii", "radii in m", values, 1, [&](const double* r) {
+        const std::size_t n = sim_.state().size();
+        for (std::size_t i = 0; i < n; ++i)
+            if (!(r[i] > 0.0 && r[i] <= largest))
+                throw py::value_error("set_radii: row " + std::to_string(i) + " (" + std::to_string(r[i]) +
+                                      ") is out of range, accepted 0 < r <= " + std::to_string(largest) +
+                                      " m (half the box's shorter side)");
+        State& s = sim_.edit_state();
+        for (std::size_t i = 0; i < n; ++i) {
+            const double kappa = s.inertia[i] / (s.mass[i] * s.radius[i] * s.radius[i]);
+            const double scale = r[i] / s.radius[i];
+            s.radius[i] = r[i];
+            s.mass[i] *= scale * scale * scale;
+            s.inv_mass[i] = 1.0 / s.mass[i];
+            s.inertia[i] = kappa * s.mass[i] * r[i] * r[i];
+            s.inv_inertia[i] = 1.0 / s.inertia[i];
+        }
+        sim_.state_changed();
+    });
+}
+
+void PySimulation::set_masses(const py::object& values) {
+    Busy busy(*this);
+    set_rows("set_masses", "masses in kg", values, 1, [&](const double* m) {
+        const std::size_t n = sim_.state().size();
+        for (std::size_t i = 0; i < n; ++i)
+            if (!(m[i] > 0.0))
+                throw py::value_error("set_masses: row " + std::to_string(i) + " (" + std::to_string(m[i]) +
+                                      ") is out of range, accepted m > 0 kg");
+        State& s = sim_.edit_state();
+        for (std::size_t i = 0; i < n; ++i) {
+            s.inertia[i] *= m[i] / s.mass[i];
+            s.inv_inertia[i] = 1.0 / s.inertia[i];
+            s.mass[i] = m[i];
+            s.inv_mass[i] = 1.0 / m[i];
+        }
+        sim_.state_changed();
+    });
+}
+
 // ---- render
 
 py::array PySimulation::render(int width, int height, const std::string& color, const std::string& overlay) {

@@ -72,6 +72,8 @@ public:
     void set_positions(const py::object& values);
     void set_velocities(const py::object& values);
     void set_omega(const py::object& values);
+    void set_radii(const py::object& values);
+    void set_masses(const py::object& values);
 
     void set_threads(int threads);
     py::array render(int width, int height, const std::string& color, const std::string& overlay);

@@ -280,6 +280,16 @@ expected.
         .def("set_omega", &PySimulation::set_omega, py::arg("omega"), R"doc(
 New spins, an (N,) array of finite numbers (rad/s).
 )doc")
+        .def("set_radii", &PySimulation::set_radii, py::arg("radii"), R"doc(
+New radii, an (N,) array, each 0 < r <= half the box's shorter side (m).
+Each particle keeps its density (its mass and moment of inertia follow,
+m ~ r^3); overlaps this makes are pushed apart by the next step. Raises
+ValueError naming the row.
+)doc")
+        .def("set_masses", &PySimulation::set_masses, py::arg("masses"), R"doc(
+New masses, an (N,) array of numbers > 0 (kg). Each particle keeps its
+radius; its moment of inertia follows. Raises ValueError naming the row.
+)doc")
         .def("render", &PySimulation::render, py::arg("width") = 1280, py::arg("height") = 720,
              py::arg("color") = "speed", py::arg("overlay") = "auto", R"doc(
 The current state drawn off-screen (OSMesa) as `particlebox run --frames`

@@ -169,6 +169,30 @@ def test_setters_change_the_state_and_validate():
         sim.step(-1)
 
 
+def test_radius_and_mass_setters_keep_mass_inertia_and_density_consistent():
+    sim = pb.Simulation("friction")
+    r, m = sim.radii, sim.masses
+    r0, m0 = r.copy(), m.copy()
+    sim.set_radii(2.0 * r0)
+    np.testing.assert_array_equal(r, 2.0 * r0)  # the views see it
+    np.testing.assert_allclose(m, 8.0 * m0, rtol=1e-15)  # same density: m ~ r^3
+    sim.set_masses(m0)
+    np.testing.assert_array_equal(m, m0)
+    sim.step(50)  # a valid state to step from
+    assert np.isfinite(sim.positions).all()
+    with pytest.raises(ValueError, match=r"set_radii: row 2 \(-0.010000\) is out of range"):
+        bad = r.copy()
+        bad[2] = -0.01
+        sim.set_radii(bad)
+    with pytest.raises(ValueError, match="set_radii: row 0 .*half the box"):
+        sim.set_radii(np.full(35, 10.0))
+    with pytest.raises(ValueError, match="set_masses: row 4 .* accepted m > 0"):
+        bad = m.copy()
+        bad[4] = 0.0
+        sim.set_masses(bad)
+    np.testing.assert_array_equal(m, m0)  # nothing of a rejected array was applied
+
+
 def test_metrics_follow_the_state():
     sim = pb.Simulation(pb.load_scene("friction", {"collision.restitution": 0.5, "collision.friction": 0.0}))
     v, m = sim.velocities, sim.masses
