@@ -1,4 +1,6 @@
 #include "particle_renderer.hpp"
+
+#include <string>
 #include "flow_arrows.hpp"
 
 #include "wall_renderer.hpp"
@@ -39,8 +41,9 @@ void main() {
 
 // Analytic antialiasing: coverage ramps from 1 to 0 over the pixel that
 // straddles the edge (distance radius - 0.5 .. radius + 0.5).
-const char* kDiskFragment = R"(#version 330 core
-in vec2 local;
+// The shading both ways of drawing a disk share: coverage, colour and the
+// orientation spot at `local` (px from the centre, y down).
+const char* kDiskShading = R"(
 flat in float radius;
 flat in vec2 spot;
 flat in float t;
@@ -49,7 +52,7 @@ uniform int use_map;
 uniform vec3 flat_color;
 uniform float spot_size;                  // spot radius / disk radius (0: no spot)
 out vec4 frag;
-void main() {
+void shade(vec2 local) {
     float coverage = clamp(radius - length(local) + 0.5, 0.0, 1.0);
     if (coverage <= 0.0) discard;
     vec3 c = use_map != 0 ? texture(colormap, vec2(t * (255.0 / 256.0) + 0.5 / 256.0, 0.5)).rgb
@@ -61,6 +64,9 @@ void main() {
     frag = vec4(mix(c, spot_color, spot_size > 0.0 ? in_spot : 0.0), coverage);
 }
 )";
+
+const std::string kDiskFragment = std::string("#version 330 core\nin vec2 local;\n") + kDiskShading +
+                                  "void main() { shade(local); }\n";
 
 // The same disk as one GL point (DrawOptions::small_disks_as_points): the
 // point covers the quad's square, and gl_PointCoord (origin top-left, so y
@@ -87,28 +93,8 @@ void main() {
 }
 )";
 
-const char* kPointFragment = R"(#version 330 core
-flat in float radius;
-flat in float half_side;
-flat in vec2 spot;
-flat in float t;
-uniform sampler2D colormap;
-uniform int use_map;
-uniform vec3 flat_color;
-uniform float spot_size;
-out vec4 frag;
-void main() {
-    vec2 local = (gl_PointCoord - vec2(0.5)) * (2.0 * half_side);
-    float coverage = clamp(radius - length(local) + 0.5, 0.0, 1.0);
-    if (coverage <= 0.0) discard;
-    vec3 c = use_map != 0 ? texture(colormap, vec2(t * (255.0 / 256.0) + 0.5 / 256.0, 0.5)).rgb
-                          : flat_color;
-    float luma = dot(c, vec3(0.299, 0.587, 0.114));
-    vec3 spot_color = luma > 0.8 ? c * 0.55 : mix(c, vec3(1.0), 0.55);
-    float in_spot = clamp(spot_size * radius - length(local - spot) + 0.5, 0.0, 1.0);
-    frag = vec4(mix(c, spot_color, spot_size > 0.0 ? in_spot : 0.0), coverage);
-}
-)";
+const std::string kPointFragment = std::string("#version 330 core\nflat in float half_side;\n") + kDiskShading +
+                                   "void main() { shade((gl_PointCoord - vec2(0.5)) * (2.0 * half_side)); }\n";
 
 const char* kRectVertex = R"(#version 330 core
 layout(location = 0) in vec2 pixel;
@@ -224,7 +210,7 @@ ParticleRenderer::~ParticleRenderer() { shutdown(); }
 void ParticleRenderer::init(const GlFunctions& gl) {
     if (gl_) shutdown();
     if (!gl.loaded()) throw std::runtime_error("particle renderer: GL functions not loaded");
-    disk_program_ = build_program(gl, kDiskVertex, kDiskFragment, "particle renderer (disks)");
+    disk_program_ = build_program(gl, kDiskVertex, kDiskFragment.c_str(), "particle renderer (disks)");
     rect_program_ = build_program(gl, kRectVertex, kRectFragment, "particle renderer (box)");
     gl_ = &gl;
 
@@ -236,7 +222,7 @@ void ParticleRenderer::init(const GlFunctions& gl) {
     u_disk_flat_ = gl.GetUniformLocation(disk_program_, "flat_color");
     u_disk_spot_ = gl.GetUniformLocation(disk_program_, "spot_size");
     u_disk_map_ = gl.GetUniformLocation(disk_program_, "colormap");
-    point_program_ = build_program(gl, kPointVertex, kPointFragment, "particle renderer (points)");
+    point_program_ = build_program(gl, kPointVertex, kPointFragment.c_str(), "particle renderer (points)");
     u_point_viewport_ = gl.GetUniformLocation(point_program_, "viewport");
     u_point_origin_ = gl.GetUniformLocation(point_program_, "origin");
     u_point_scale_ = gl.GetUniformLocation(point_program_, "scale");
