@@ -365,13 +365,19 @@ void Exporter::plot_finished(const RunSeries& series, std::optional<double> tau)
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void Exporter::frame_of_final_state(const Simulation& sim, const fs::path& png) {
+void Exporter::frame_of_state(const Simulation& sim, const fs::path& png) {
 #ifdef PARTICLEBOX_HAVE_RENDER
     if (!renderer_) renderer_ = std::make_unique<RendererHolder>(
             width_, height_, render::RunColorScale(static_cast<render::ColorMode>(color_mode_), range_lo_, range_hi_));
     Sample s = take_sample(sim, TauTracker(scene_.run));
-    if (!series_.ubar.empty()) s.ubar = std::isfinite(series_.ubar.back()) ? std::optional<double>(series_.ubar.back())
-                                                                            : std::nullopt;
+    if (!series_.t.empty()) {
+        // the row nearest the state's time
+        const auto& t = series_.t;
+        const double now = sim.state().time;
+        std::size_t row = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), now) - t.begin());
+        if (row == t.size() || (row > 0 && now - t[row - 1] < t[row] - now)) --row;
+        s.ubar = std::isfinite(series_.ubar[row]) ? std::optional<double>(series_.ubar[row]) : std::nullopt;
+    }
     render_state(sim, s);
     render::write_png(png.string(), width_, height_, renderer_->rgba);
 #else

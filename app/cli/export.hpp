@@ -97,9 +97,10 @@ public:
     // goes on after them; nothing is cleared).
     void resume_after(const RunSeries& earlier, long frames_so_far);
     // particlebox plot: the plots of a finished run from its files, and with
-    // --frames the frame of its final state (the simulation holds it).
+    // --frames a frame of each state read back (the simulation holds it; Ubar
+    // from the row of plot_finished's series nearest its time).
     void plot_finished(const RunSeries& series, std::optional<double> tau);
-    void frame_of_final_state(const Simulation& sim, const std::filesystem::path& png);
+    void frame_of_state(const Simulation& sim, const std::filesystem::path& png);
 
     // Lines describing the written outputs, for the run's report.
     std::vector<std::string> written() const;

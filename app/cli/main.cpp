@@ -201,7 +201,9 @@ int main(int argc, char** argv) {
     pb::PlotOptions plot;  // app/cli/plot_command.cpp
     auto* plot_cmd = app.add_subcommand("plot", "the figures of a finished run from its directory: ubar.png, energy.png");
     plot_cmd->add_option("dir", plot.dir, "a run directory (the --out of particlebox run)")->required();
-    plot_cmd->add_flag("--frames", plot.frames, "also final_frame.png: the final state (final_state.csv) as a frame");
+    plot_cmd->add_flag("--frames", plot.frames,
+                       "also final_frame.png (final_state.csv) and, when the run kept a --vtk series, frames/ "
+                       "again: every state of it");
     plot_cmd->add_option("--plot-log", plot.exports.plot_log, "log axes: auto (log-log for Haff-type cooling) | none | x | y | xy")
         ->capture_default_str();
     plot_cmd->add_option("--size", plot.exports.size, "frame size WxH (default 1280x720)");

@@ -2,7 +2,12 @@
 
 #include "output_files.hpp"
 
+#include "core/scene_file.hpp"
+
 #include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cstring>
 #include <numeric>
 
 namespace pb {
@@ -33,6 +38,7 @@ std::string vtp_text(const State& s, bool with_groups) {
         out += "        </DataArray>\n";
     };
     scalar("radius", "Float64", [&](std::size_t i) { return format("%.17g", s.radius[i]); });
+    scalar("mass", "Float64", [&](std::size_t i) { return format("%.17g", s.mass[i]); });
     out += "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (std::size_t i : order)
         out += format("          %.17g %.17g 0\n", s.velocity[i].x(), s.velocity[i].y());
@@ -47,6 +53,86 @@ std::string vtp_text(const State& s, bool with_groups) {
     out += "  </PolyData>\n";
     out += "</VTKFile>\n";
     return out;
+}
+
+namespace {
+
+// The numbers of the DataArray named `name` (empty when there is none).
+std::vector<double> data_array(const std::string& text, const std::string& name, const std::string& source) {
+    const std::size_t at = text.find("Name=\"" + name + "\"");
+    if (at == std::string::npos) return {};
+    const std::size_t open = text.find('>', at), close = text.find("</DataArray>", at);
+    if (open == std::string::npos || close == std::string::npos || close < open)
+        throw SceneError(source + ": the array " + name + " is not closed (not a particlebox .vtp?)");
+    std::vector<double> values;
+    const char* p = text.c_str() + open + 1;
+    const char* end = text.c_str() + close;
+    while (p < end) {
+        char* next = nullptr;
+        const double v = std::strtod(p, &next);
+        if (next == p) {
+            if (std::isspace(static_cast<unsigned char>(*p))) { ++p; continue; }
+            throw SceneError(source + ": the array " + name + " holds something that is not a number");
+        }
+        values.push_back(v);
+        p = next;
+    }
+    return values;
+}
+
+}  // namespace
+
+VtpParticles read_vtp_particles(const std::string& text, const std::string& source) {
+    if (text.find("<VTKFile type=\"PolyData\"") == std::string::npos)
+        throw SceneError(source + ": not a VTK PolyData file");
+    VtpParticles p;
+    const std::vector<double> points = data_array(text, "Points", source);
+    const std::vector<double> velocity = data_array(text, "velocity", source);
+    const std::size_t n = points.size() / 3;
+    if (points.size() % 3 != 0 || velocity.size() != points.size())
+        throw SceneError(source + ": Points and velocity do not hold 3 numbers per particle each");
+    for (std::size_t i = 0; i < n; ++i) {
+        p.x.push_back(points[3 * i]);
+        p.y.push_back(points[3 * i + 1]);
+        p.vx.push_back(velocity[3 * i]);
+        p.vy.push_back(velocity[3 * i + 1]);
+    }
+    p.radius = data_array(text, "radius", source);
+    p.mass = data_array(text, "mass", source);
+    p.omega = data_array(text, "omega", source);
+    p.angle = data_array(text, "angle", source);
+    p.id = data_array(text, "id", source);
+    p.group = data_array(text, "group", source);
+    for (const auto* a : {&p.radius, &p.omega, &p.angle, &p.id})
+        if (a->size() != n) throw SceneError(source + ": an array (radius, omega, angle, id) does not hold one number per particle");
+    for (const auto* a : {&p.mass, &p.group})
+        if (!a->empty() && a->size() != n) throw SceneError(source + ": mass or group does not hold one number per particle");
+    return p;
+}
+
+std::vector<std::pair<double, std::string>> read_pvd_particles(const std::string& text, const std::string& source) {
+    std::vector<std::pair<double, std::string>> entries;
+    std::size_t at = 0;
+    while ((at = text.find("<DataSet ", at)) != std::string::npos) {
+        const std::size_t end = text.find("/>", at);
+        if (end == std::string::npos) throw SceneError(source + ": a DataSet is not closed");
+        const std::string entry = text.substr(at, end - at);
+        at = end;
+        auto attribute = [&](const char* key) -> std::string {
+            const std::size_t k = entry.find(std::string(key) + "=\"");
+            if (k == std::string::npos) return "";
+            const std::size_t v = k + std::strlen(key) + 2;
+            return entry.substr(v, entry.find('"', v) - v);
+        };
+        if (attribute("part") != "0") continue;
+        const std::string t = attribute("timestep"), file = attribute("file");
+        char* stop = nullptr;
+        const double time = std::strtod(t.c_str(), &stop);
+        if (t.empty() || *stop != '\0' || file.empty() || file.find('/') != std::string::npos)
+            throw SceneError(source + ": a DataSet without a time or a plain file name");
+        entries.emplace_back(time, file);
+    }
+    return entries;
 }
 
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries) {

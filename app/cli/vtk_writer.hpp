@@ -13,9 +13,22 @@
 namespace pb {
 
 // The .vtp text of a state: Points (x y 0) in id order, PointData arrays
-// radius, velocity (3 components), omega, angle, id, and with_groups (scenes
-// with [[group]]) group.
+// radius, mass, velocity (3 components), omega, angle, id, and with_groups
+// (scenes with [[group]]) group.
 std::string vtp_text(const State& s, bool with_groups = false);
+
+// A particle .vtp of vtp_text read back (plot DIR --frames): each array by
+// name, in the file's order (id order). mass is empty in files written before
+// it was added (the caller takes it from the density then), group when the
+// scene has no groups. Throws SceneError naming `source` on a malformed file.
+struct VtpParticles {
+    std::vector<double> x, y, vx, vy, radius, mass, omega, angle;
+    std::vector<double> id, group;
+};
+VtpParticles read_vtp_particles(const std::string& text, const std::string& source);
+
+// The (time, file) entries of part 0 (the particles) of a .pvd of pvd_text.
+std::vector<std::pair<double, std::string>> read_pvd_particles(const std::string& text, const std::string& source);
 
 // The .pvd text: one DataSet per (time, file name relative to the .pvd).
 std::string pvd_text(const std::vector<std::pair<double, std::string>>& entries);

@@ -21,6 +21,7 @@
 #include <chrono>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -95,6 +96,8 @@ private:
     void draw_speed_histogram(ImDrawList* dl, const render::PixelRect& rect, float font_px);
     void build_field_overlay(ImDrawList* dl);   // the field's cells over the box
     void build_velocity_arrows(ImDrawList* dl);
+    void update_trails();                        // once a frame after the physics: the tracked centres
+    void build_trails(ImDrawList* dl);           // their recent paths over the box
     render::ColorRange field_color_range() const;  // of the last drawn field
     // ---- gui_plots.cpp ----
     void build_plots();
@@ -190,6 +193,12 @@ private:
     double hist_vmax_ = 0.0;            // m/s, the histogram's axis (kept steady)
     bool hist_drawn_ = false;           // the histogram was drawn (a frame, for the log)
     bool show_arrows_ = false;
+    // Trails: the recent centres of every stride-th id (a stable choice while
+    // particles come and go), oldest first, in box metres.
+    bool show_trails_ = false;
+    std::int32_t trail_stride_ = 1;
+    double trail_t_ = -1.0;                          // simulated time of the last sample
+    std::map<std::int32_t, std::deque<Vec2>> trails_;
     Clock::time_point last_rate_log_{};
     double physics_budget_ = 0.025;
     double physics_credit_ = 0.0;       // s the physics may still spend (advance_simulation)     // s of physics per frame, adapted to what drawing leaves

@@ -133,6 +133,7 @@ int GuiApp::run() {
         const auto t1 = Clock::now();
         update_draw_options();
         update_measurements();
+        update_trails();
         view_ = render::fit_box(sim_->scene().box, std::max(1, static_cast<int>(std::round(layout_.box.w() * fb_scale_))),
                                 std::max(1, static_cast<int>(std::round(layout_.box.h() * fb_scale_))), draw_options());
         ImGui_ImplSDL2_NewFrame();

@@ -31,6 +31,10 @@ constexpr double kPressureWindow = 0.5;  // s
 // last ~10 frames, enough to calm a cell of a few particles.
 constexpr double kFieldKeep = 0.9;
 
+// Trails: about this many particles, each over this many frames.
+constexpr int kTrailCount = 150;
+constexpr int kTrailLength = 120;
+
 // Hard-disk compressibility Z = PA/(N kT) of an elastic gas at area fraction phi (Henderson 1975).
 double henderson_z(double phi) { return (1.0 + phi * phi / 8.0) / ((1.0 - phi) * (1.0 - phi)); }
 
@@ -46,7 +50,8 @@ void GuiApp::update_measurements() {
                                   ",\"field\":" + json_string(kFieldNames[field_kind_]) +
                                   ",\"field_top\":" + json_short(field_kind_ != 0 ? field_top_ : NAN) +
                                   ",\"field_mean\":" + json_short(field_kind_ != 0 ? field_mean_ : NAN) +
-                                  ",\"arrows\":" + (show_arrows_ ? "true" : "false"));
+                                  ",\"arrows\":" + (show_arrows_ ? "true" : "false") +
+                                  ",\"trails\":" + std::to_string(trails_.size()));
     hist_drawn_ = false;
     // the pressure from core's [measure] (the window switches it on): the
     // impulses since the last interval, then a new interval
@@ -104,6 +109,16 @@ void GuiApp::build_measurements() {
     if (ImGui::Checkbox("velocity arrows", &show_arrows_)) log_.set_bool("view.arrows", show_arrows_);
     log_widget("view.arrows");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("at most about 3000 (every k-th particle)");
+    ImGui::SameLine();
+    if (ImGui::Checkbox("trails", &show_trails_)) {
+        log_.set_bool("view.trails", show_trails_);
+        trails_.clear();
+        trail_t_ = -1.0;
+    }
+    log_widget("view.trails");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the paths of about %d particles over the last %d frames that moved, fading with age",
+                          kTrailCount, kTrailLength);
     if (field_kind_ != 0) {
         ImGui::SameLine();
         ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
@@ -223,6 +238,50 @@ void GuiApp::build_field_overlay(ImDrawList* dl) {
                               ImVec2(B.x0 + static_cast<float>(b.x()) * inv, B.y0 + static_cast<float>(b.y()) * inv),
                               ImGui::GetColorU32(ImVec4(c.r, c.g, c.b, 0.62f)));
         }
+}
+
+void GuiApp::update_trails() {
+    const State& s = sim_->state();
+    if (!show_trails_ || s.size() == 0) {
+        trails_.clear();
+        return;
+    }
+    if (trail_t_ >= 0 && s.time == trail_t_) return;  // paused: nothing new
+    if (s.time < trail_t_) trails_.clear();              // reset or a new scene
+    if (trails_.empty()) trail_stride_ = std::max<std::int32_t>(1, static_cast<std::int32_t>(s.size() / kTrailCount));
+    trail_t_ = s.time;
+    std::map<std::int32_t, std::deque<Vec2>> kept;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.id[i] % trail_stride_ != 0) continue;
+        auto old = trails_.find(s.id[i]);
+        std::deque<Vec2> path = old != trails_.end() ? std::move(old->second) : std::deque<Vec2>();
+        path.push_back(s.position[i]);
+        if (static_cast<int>(path.size()) > kTrailLength) path.pop_front();
+        kept.emplace(s.id[i], std::move(path));
+    }
+    trails_ = std::move(kept);  // the particles that left take their trails with them
+}
+
+void GuiApp::build_trails(ImDrawList* dl) {
+    if (!show_trails_) return;
+    const Rect& B = layout_.box;
+    const float inv = 1.0f / fb_scale_;
+    const BoxParams& box = sim_->scene().box;
+    for (const auto& [id, path] : trails_) {
+        const std::size_t n = path.size();
+        for (std::size_t k = 1; k < n; ++k) {
+            const Vec2 d = path[k] - path[k - 1];
+            // through a periodic side (or an outlet back to an inlet): no line across the box
+            if (std::abs(d.x()) > 0.5 * box.width || std::abs(d.y()) > 0.5 * box.height) continue;
+            const Vec2 a = view_.to_pixel(path[k - 1]), b = view_.to_pixel(path[k]);
+            // the newer half opaque, the older half fading out
+            const double age = double(n - 1 - k) / kTrailLength;
+            const int alpha = age < 0.5 ? 255 : static_cast<int>(255 * 2.0 * (1.0 - age));
+            dl->AddLine(ImVec2(B.x0 + static_cast<float>(a.x()) * inv, B.y0 + static_cast<float>(a.y()) * inv),
+                        ImVec2(B.x0 + static_cast<float>(b.x()) * inv, B.y0 + static_cast<float>(b.y()) * inv),
+                        IM_COL32(255, 255, 255, std::clamp(alpha, 0, 255)), 1.5f);
+        }
+    }
 }
 
 render::ColorRange GuiApp::field_color_range() const {

@@ -164,6 +164,7 @@ void GuiApp::build_box_overlay() {
 
     build_field_overlay(dl);
     build_velocity_arrows(dl);
+    build_trails(dl);
     // the colour bar, in window points
     if (view_.has_color_bar) {
         render::BoxView v = view_;

@@ -157,6 +157,45 @@ TEST_CASE("run --resume with --frames numbers the frames on; plot DIR draws a fi
     fs::remove_all(dir);
 }
 
+TEST_CASE("plot DIR --frames draws every state of a --vtk series again, as the run drew it") {
+    const auto dir = scratch_dir("plot_vtk_frames");
+    const auto a = (dir / "a").string();
+    // a gas whose speed scale moves while it cools: the redrawn frames must follow it as the run's did
+    REQUIRE(run_particlebox("run gas --tmax 0.4 -q --frames --vtk --size 200x150 --frame-every 0.1 --out " + a)
+                .exit_code == 0);
+    std::vector<std::string> original;
+    for (int k = 0; k <= 4; ++k) {
+        const fs::path f = dir / "a" / "frames" / ("frame_0000" + std::to_string(k) + ".png");
+        REQUIRE(fs::exists(f));
+        original.push_back(read_text(f));
+    }
+    CHECK(!fs::exists(dir / "a" / "frames" / "frame_00005.png"));
+    const auto same = run_particlebox("plot " + a + " --frames --size 200x150");
+    INFO(same.err);
+    REQUIRE(same.exit_code == 0);
+    CHECK(same.out.find("frame_00004.png (5, the states of the run's vtk series)") != std::string::npos);
+    // the states round-trip exactly (%.17g), the overlay and the scale are the run's: byte for byte
+    for (int k = 0; k <= 4; ++k) {
+        INFO(k);
+        CHECK(read_text(dir / "a" / "frames" / ("frame_0000" + std::to_string(k) + ".png")) == original[k]);
+    }
+    // other options: other pixels, the same number of frames
+    REQUIRE(run_particlebox("plot " + a + " --frames --size 200x150 --color spin -q").exit_code == 0);
+    CHECK(read_text(dir / "a" / "frames" / "frame_00002.png") != original[2]);
+    CHECK(!fs::exists(dir / "a" / "frames" / "frame_00005.png"));
+    // without a series: said, and only the final state drawn
+    REQUIRE(run_particlebox("run gas --tmax 0.1 -q --out " + (dir / "b").string()).exit_code == 0);
+    const auto bare = run_particlebox("plot " + (dir / "b").string() + " --frames --size 200x150");
+    CHECK(bare.exit_code == 0);
+    CHECK(bare.out.find("frames: only the final state (the run kept no vtk series") != std::string::npos);
+    CHECK(fs::exists(dir / "b" / "final_frame.png"));
+    CHECK(!fs::exists(dir / "b" / "frames"));
+    // a series with a file missing: one line, exit 2
+    fs::remove(dir / "a" / "vtk" / "particles_00003.vtp");
+    check_one_line(run_particlebox("plot " + a + " --frames"), "lists particles_00003.vtp, which is missing");
+    fs::remove_all(dir);
+}
+
 TEST_CASE("run.ubar_reference: peak for a scene that starts at rest, a value, and the default unchanged") {
     const auto dir = scratch_dir("ubar_reference");
     // bounce starts at rest: Ubar is undefined with the default

@@ -25,7 +25,8 @@
 #    dumped state has those radii, masses and box
 # 9. the plots column: the real-time factor is shown, the speed histogram
 #    draws its Maxwell-Boltzmann curve (screenshot pixels) and goes when
-#    switched off, the density field averages to N/A, velocity arrows draw
+#    switched off, the density field averages to N/A, velocity arrows draw,
+#    trails follow every k-th particle and draw
 set -euo pipefail
 
 PB=${1:?usage: test_gui.sh PARTICLEBOX GUI_CHECK}
@@ -397,8 +398,18 @@ wait_for '"key":"view.arrows","value":true' 5
 sleep 0.3
 shot=$(screenshot)
 "$CHECK" colour "$shot" 255 255 255 30 500 -1 "$ix0" "$iy0" "$ix1" "$iy1" || fail "no velocity arrows in $shot"
+# trails: the arrows off, then the paths of every 6th id (1000 / 150): ids 0, 6, .., 996 are 167
+click_widget view.arrows
+wait_for '"key":"view.arrows","value":false' 5
+click_widget view.trails
+wait_for '"key":"view.trails","value":true' 5
+wait_for '"event":"measure".*"arrows":false,"trails":167' 5
+sleep 1.5
+shot=$(screenshot)
+"$CHECK" colour "$shot" 255 255 255 30 300 -1 "$ix0" "$iy0" "$ix1" "$iy1" || fail "no trails in $shot"
+cp "$shot" shot_trails.png
 xdotool key Escape
 wait "$app" || fail "the plots run exited with status $?"
-echo "ok: histogram with its Maxwell-Boltzmann curve (kT = $kT J, P = $P N/m), density field mean $mean /m2 = N/A, arrows"
+echo "ok: histogram with its Maxwell-Boltzmann curve (kT = $kT J, P = $P N/m), density field mean $mean /m2 = N/A, arrows, trails"
 
 echo "gui test: all passed"
