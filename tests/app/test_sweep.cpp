@@ -197,9 +197,11 @@ TEST_CASE("sweep: --emit-jobs writes runnable commands; --collect of their runs 
 
 TEST_CASE("sweep: SIGINT stops the runs in flight (exit 130), --resume completes with the tables of an uninterrupted sweep") {
     const auto a = scratch_dir("sweep_int"), b = scratch_dir("sweep_plain");
-    // 48 runs of ~0.1 s each on 2 jobs
+    // 48 runs of ~0.1 s of CPU each on 2 jobs (every one to t = 3 s, at dt = 1e-5 s): a job spends
+    // nearly all its time inside a run, so the signal finds runs in flight on a quiet or a busy machine
     const std::string big = "sweep friction --vary collision.restitution=0.5:0.8:0.1 --vary collision.friction=0,0.25,0.5 "
-                            "--seeds 4 --tmax 3 --set particles.count=20 --set particles.max_speed=5 --jobs 2";
+                            "--seeds 4 --tmax 3 --set particles.count=20 --set particles.max_speed=5 --jobs 2 "
+                            "--set run.stop_at_ubar=0 --set integrator.dt=1e-5";
     const std::string cmd = "exec " + binary() + " " + big + " --out " + q(a / "sw") + " >" + q(a / "stdout") + " 2>" +
                             q(a / "stderr") + " </dev/null";
     const pid_t pid = ::fork();
@@ -208,9 +210,9 @@ TEST_CASE("sweep: SIGINT stops the runs in flight (exit 130), --resume completes
         ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    // interrupt once the sweep is under way: a run has finished (or ~1 s passed)
+    // interrupt once the sweep is under way: a run has finished (or ~20 s passed)
     const auto t0 = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1)) {
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         if (fs::exists(a / "sw" / "runs" / "c01_s02" / "summary.json")) break;
     }
