@@ -96,7 +96,51 @@ void Occupancy::add_all(const State& state) {
     for (std::size_t i = 0; i < state.size(); ++i) add(state.position[i], state.radius[i]);
 }
 
+void Occupancy::avoid_obstacles(const Scene& scene, double t) {
+    obstacles_.reset();
+    polygons_.clear();
+    if (scene.walls.empty()) return;
+    auto boundary = std::make_shared<BoundaryModel>(scene, t);
+    if (!boundary->has_obstacles()) return;
+    // a closed polygon's segments are consecutive elements of one obstacle
+    const auto& walls = boundary->walls();
+    for (std::size_t k = boundary->first_obstacle(); k < walls.size();) {
+        std::size_t end = k;
+        while (end < walls.size() && walls[end].obstacle == walls[k].obstacle) ++end;
+        if (scene.walls[static_cast<std::size_t>(walls[k].obstacle)].kind == WallShape::Polygon)
+            polygons_.emplace_back(k, end - k);
+        k = end;
+    }
+    obstacles_ = std::move(boundary);
+}
+
+bool Occupancy::obstacle_overlap(const Vec2& centre, double radius) const {
+    if (!obstacles_) return false;
+    // the steppers' contact query, at rest (no step behind it): any segment
+    // the enlarged disk touches
+    bool touches = false;
+    obstacles_->for_each_obstacle_contact(centre, centre, radius * (1.0 + kPlacementGap),
+                                          [&](std::size_t, const WallGap&) { touches = true; });
+    if (touches) return true;
+    // inside a closed polygon without touching it: the crossing number of a
+    // ray towards +x (the polygons are simple, scene validation)
+    const auto& walls = obstacles_->walls();
+    for (const auto& [first, count] : polygons_) {
+        bool inside = false;
+        for (std::size_t k = first; k < first + count; ++k) {
+            const Vec2& a = walls[k].a;
+            const Vec2& b = walls[k].b;
+            if ((a.y() > centre.y()) == (b.y() > centre.y())) continue;
+            const double x_cross = a.x() + (centre.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+            if (centre.x() < x_cross) inside = !inside;
+        }
+        if (inside) return true;
+    }
+    return false;
+}
+
 bool Occupancy::overlaps(const Vec2& centre, double radius) const {
+    if (obstacle_overlap(centre, radius)) return true;
     const double W = box_.width, H = box_.height;
     const bool periodic_x = box_.periodic_x(), periodic_y = box_.periodic_y();
     auto touches = [&](std::int32_t j) {

@@ -13,11 +13,14 @@
 #include "state.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace pb {
+
+class BoundaryModel;
 
 // An axis-aligned rectangle of the box, m. Parts outside the box do not count.
 struct Region {
@@ -28,7 +31,8 @@ Region whole_box(const BoxParams& box);
 
 // Where particles are, for "does a new disk overlap anything" while placing
 // more: a cell grid over the box (cells at least the largest diameter wide)
-// that grows as particles are added.
+// that grows as particles are added -- and, once asked to, the scene's
+// [[wall]] obstacles.
 class Occupancy {
 public:
     // max_radius: the largest radius expected (a larger one still works, more
@@ -37,10 +41,21 @@ public:
 
     void add(const Vec2& centre, double radius);
     void add_all(const State& state);
+    // From now on a disk also overlaps when it touches one of the scene's
+    // [[wall]] obstacles (placed where they are at time t) or lies inside a
+    // closed polygon: the obstacles' contact query of the steppers
+    // (BoundaryModel::for_each_obstacle_contact, physics.md 10.1), with the
+    // radius enlarged by the same relative gap of 1e-6. Nothing without
+    // obstacles (placements stay bit for bit as before).
+    void avoid_obstacles(const Scene& scene, double t = 0.0);
     // True when a disk at `centre` would overlap one already added (closer
     // than the sum of the radii, with a relative gap of 1e-6 so that no pair
-    // starts touching); through the periodic images in a periodic box.
+    // starts touching); through the periodic images in a periodic box. And,
+    // after avoid_obstacles, when it touches an obstacle (obstacle_overlap).
     bool overlaps(const Vec2& centre, double radius) const;
+    // The obstacle part alone: false without avoid_obstacles.
+    bool obstacle_overlap(const Vec2& centre, double radius) const;
+    bool avoids_obstacles() const { return obstacles_ != nullptr; }
     std::size_t size() const { return centres_.size(); }
 
 private:
@@ -53,6 +68,9 @@ private:
     std::vector<std::int32_t> next_;  // next disk of the same cell, per disk
     std::vector<Vec2> centres_;
     std::vector<double> radii_;
+    std::shared_ptr<const BoundaryModel> obstacles_;  // null: particles only
+    // the closed polygons among them: their first element and segment count
+    std::vector<std::pair<std::size_t, std::size_t>> polygons_;
 };
 
 // A new particle's motion.

@@ -12,17 +12,38 @@ namespace pb {
 
 namespace {
 
+// What a "does not fit" message adds when the scene has obstacles.
+const char* obstacles_note(const Scene& scene) {
+    return scene.walls.empty() ? "" : ", none touching a [[wall]] obstacle or inside a polygon";
+}
+
 // The grid layout, or a SceneError when n particles of radius r do not fit it.
+// With [[wall]] obstacles, the sites that touch one (or lie inside a polygon)
+// are skipped and the next sites of the full grid taken instead; without, or
+// when none of the first n touches, the layout is the plain grid's.
 std::vector<Vec2> grid_layout(const Scene& scene, long n, double r) {
     const long capacity = grid_capacity(scene.box, r);
-    if (n > capacity) {
+    auto does_not_fit = [&](long fits) {
         std::ostringstream msg;
-        msg << scene.source << ": particles.count = " << n << " does not fit the grid layout: at most "
-            << capacity << " particles of radius " << r << " m fit a " << scene.box.width
-            << " x " << scene.box.height << " m box (centres one diameter from the walls)";
+        msg << scene.source << ": particles.count = " << n << " does not fit the grid layout: at most " << fits
+            << " particles of radius " << r << " m fit a " << scene.box.width << " x " << scene.box.height
+            << " m box (centres one diameter from the walls" << obstacles_note(scene) << ")";
         throw SceneError(msg.str());
-    }
-    return grid_positions(scene.box, n, r);
+    };
+    if (n > capacity) does_not_fit(capacity);
+    std::vector<Vec2> sites = grid_positions(scene.box, n, r);
+    if (scene.walls.empty()) return sites;
+    Occupancy obstacles(scene.box, r, 1);
+    obstacles.avoid_obstacles(scene);
+    auto free = [&](const Vec2& x) { return !obstacles.obstacle_overlap(x, r); };
+    if (std::all_of(sites.begin(), sites.end(), free)) return sites;
+    sites = grid_positions(scene.box, capacity, r);
+    std::vector<Vec2> out;
+    for (const Vec2& x : sites)
+        if (free(x)) out.push_back(x);
+    if (static_cast<long>(out.size()) < n) does_not_fit(static_cast<long>(out.size()));
+    out.resize(static_cast<std::size_t>(n));
+    return out;
 }
 
 // Random sequential placement without overlaps, or a SceneError when the
@@ -30,6 +51,7 @@ std::vector<Vec2> grid_layout(const Scene& scene, long n, double r) {
 std::vector<Vec2> random_layout(const Scene& scene, const std::vector<double>& radii, ParticleGenerator& generator) {
     const double r_max = *std::max_element(radii.begin(), radii.end());
     Occupancy occupied(scene.box, r_max, radii.size());
+    occupied.avoid_obstacles(scene);
     const Region box = whole_box(scene.box);
     std::vector<Vec2> out;
     out.reserve(radii.size());
@@ -40,7 +62,8 @@ std::vector<Vec2> random_layout(const Scene& scene, const std::vector<double>& r
             for (double rr : radii) area += 3.141592653589793 * rr * rr;
             std::ostringstream msg;
             msg << scene.source << ": particles.count = " << radii.size()
-                << " does not fit the random layout: placed " << i << " without overlaps, then gave up"
+                << " does not fit the random layout: placed " << i << " without overlaps"
+                << obstacles_note(scene) << ", then gave up"
                 << " (area fraction " << area / (scene.box.width * scene.box.height)
                 << "; random placement jams near 0.5; use layout = \"grid\" or a larger box)";
             throw SceneError(msg.str());
@@ -89,6 +112,7 @@ void add_groups(const Scene& scene, State& s) {
     }
     Occupancy occupied(scene.box, r_max, total);
     occupied.add_all(s);
+    occupied.avoid_obstacles(scene);
     const double kappa = scene.inertia_factor();
     for (std::size_t k = 0; k < scene.groups.size(); ++k) {
         const GroupParams& group = scene.groups[k];
@@ -105,7 +129,7 @@ void add_groups(const Scene& scene, State& s) {
             std::ostringstream msg;
             msg << scene.source << ": [[group]] #" << (k + 1) << " (" << quoted_string(group.name)
                 << ") count = " << pp.count << " does not fit its region: placed " << placed
-                << " without overlaps, then found no room (accepted a count, sizes and region with room for "
+                << " without overlaps" << obstacles_note(scene) << ", then found no room (accepted a count, sizes and region with room for "
                    "them; random layout jams near area fraction 0.5)";
             throw SceneError(msg.str());
         };
