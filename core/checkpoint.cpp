@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -17,6 +18,12 @@ constexpr const char* kMagic = "particlebox-checkpoint 2";
 constexpr const char* kMagicPrefix = "particlebox-checkpoint ";
 
 std::string hex(double v) { return hex_double(v); }
+// A long double exactly (the energy budget's sums): hexadecimal, %La.
+std::string hex_long(long double v) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%La", v);
+    return buffer;
+}
 
 // Reads whitespace-separated fields line by line; any error names the line.
 class Reader {
@@ -46,6 +53,15 @@ public:
         if (first != key) return false;
         line(key);
         return true;
+    }
+    long double long_real() {
+        std::string f;
+        if (!(fields_ >> f)) fail("a number is missing");
+        char* end = nullptr;
+        const long double v = std::strtold(f.c_str(), &end);
+        if (end == f.c_str() || *end) fail("'" + f + "' is not a number");
+        if (!std::isfinite(v)) fail("has a budget term that is not finite");
+        return v;
     }
     double real() {
         std::string f;
@@ -169,6 +185,14 @@ std::string checkpoint_to_text(const Simulation& sim, const RunProgress& progres
         out << " " << queue.size();
         for (const QueuedParticle& q : queue) out << " " << q.group;
         out << "\n";
+    }
+    if (const EnergyBudget* budget = sim.energy_budget()) {
+        // the budget's running sums (written only for scenes with [measure]
+        // energy_budget, so others' files are as before)
+        const EnergyBudgetTotals b = budget->totals();
+        out << "budget " << hex_long(b.energy_start) << " " << hex_long(b.w_walls) << " " << hex_long(b.w_fluid) << " "
+            << hex_long(b.d_fluid) << " " << hex_long(b.d_impacts) << " " << hex_long(b.e_numerical) << " "
+            << hex_long(b.e_boundary) << "\n";
     }
     out << "end\n";
     return out.str();
@@ -339,6 +363,17 @@ Checkpoint checkpoint_from_text(const std::string& text, const std::string& sour
         if (queued != static_cast<std::int64_t>(in_queue)) r.fail("has groups for another queue");
         for (std::size_t k = 0; k < in_queue; ++k) cp.open_boundaries->queue[k].group = static_cast<std::int32_t>(r.integer());
     }
+    if (r.line_if("budget")) {
+        EnergyBudgetTotals b;
+        b.energy_start = r.long_real();
+        b.w_walls = r.long_real();
+        b.w_fluid = r.long_real();
+        b.d_fluid = r.long_real();
+        b.d_impacts = r.long_real();
+        b.e_numerical = r.long_real();
+        b.e_boundary = r.long_real();
+        cp.energy_budget = b;
+    }
     r.line("end");
     return cp;
 }
@@ -354,6 +389,9 @@ void restore_checkpoint(Simulation& sim, Checkpoint cp) {
     } catch (const std::runtime_error& e) {
         throw SceneError(std::string("checkpoint: ") + e.what());
     }
+    // restore() started the budget at the restored state; the saved sums
+    // continue the one that ran (a scene without the budget ignores them)
+    if (EnergyBudget* budget = sim.energy_budget(); budget && cp.energy_budget) budget->resume(*cp.energy_budget);
 }
 
 }  // namespace pb

@@ -120,6 +120,21 @@ void EnergyBudget::after_exchange(const State& s, const ForceModel& forces, bool
     else e_boundary_ += change;
 }
 
+EnergyBudgetTotals EnergyBudget::totals() const {
+    return {energy_start_, w_walls_, w_fluid_, d_fluid_, d_impacts_, e_numerical_, e_boundary_};
+}
+
+void EnergyBudget::resume(const EnergyBudgetTotals& t) {
+    *this = EnergyBudget();
+    energy_start_ = t.energy_start;
+    w_walls_ = t.w_walls;
+    w_fluid_ = t.w_fluid;
+    d_fluid_ = t.d_fluid;
+    d_impacts_ = t.d_impacts;
+    e_numerical_ = t.e_numerical;
+    e_boundary_ = t.e_boundary;
+}
+
 EnergyBudgetTerms EnergyBudget::terms(const State& s, const ForceModel& forces) const {
     EnergyBudgetTerms t;
     t.w_walls = double(w_walls_);

@@ -31,6 +31,15 @@ struct EnergyBudgetTerms {
     double residual = 0.0;     // ΔKE + ΔPE minus the sum of the terms: zero to rounding
 };
 
+// What the budget carries from step to step, exactly (long double): the
+// energy it started from and the six running terms. A checkpoint saves them,
+// so that a resumed run goes on with the same sums (the residual follows).
+struct EnergyBudgetTotals {
+    long double energy_start = 0.0L;
+    long double w_walls = 0.0L, w_fluid = 0.0L, d_fluid = 0.0L, d_impacts = 0.0L, e_numerical = 0.0L,
+                e_boundary = 0.0L;
+};
+
 class EnergyBudget {
 public:
     // Starts the budget at the state's energy, all terms zero.
@@ -63,6 +72,12 @@ public:
     // that is not a force (the event-driven step's impacts: is_impact).
     void before_exchange(const State& s, const ForceModel& forces);
     void after_exchange(const State& s, const ForceModel& forces, bool is_impact = false);
+
+    // The running sums, between steps (checkpoints are taken there: the
+    // per-stage copies of velocities and positions are not part of them).
+    EnergyBudgetTotals totals() const;
+    // Goes on from saved sums (a resume), as if the run had never stopped.
+    void resume(const EnergyBudgetTotals& totals);
 
     // The terms now, with the residual against the state's energy.
     EnergyBudgetTerms terms(const State& s, const ForceModel& forces) const;

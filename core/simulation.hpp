@@ -156,6 +156,8 @@ public:
     // [measure] energy_budget (physics.md 11.3): the terms since the run (or
     // the last edit of the state or scene) started; nullptr when off.
     const EnergyBudget* energy_budget() const { return budget_.get(); }
+    // The same to continue it from a checkpoint's sums (restore_checkpoint).
+    EnergyBudget* energy_budget() { return budget_.get(); }
 
 private:
     void rebuild();

@@ -391,6 +391,18 @@ RunDirectoryResult run_into(const Scene& scene, std::optional<Checkpoint> checkp
         .add("max_overlap", counters.max_overlap)
         .add("fast_steps", static_cast<long long>(counters.fast_steps))
         .add("energy_drift", out_result.energy_drift);
+    if (const EnergyBudget* budget = sim.energy_budget()) {
+        // [measure] energy_budget: the terms at the end, since the start of the
+        // run (a resume goes on with the checkpoint's sums)
+        const EnergyBudgetTerms b = budget->terms(sim.state(), sim.forces());
+        summary.add("budget_w_walls", b.w_walls)
+            .add("budget_w_fluid", b.w_fluid)
+            .add("budget_d_fluid", b.d_fluid)
+            .add("budget_d_impacts", b.d_impacts)
+            .add("budget_e_numerical", b.e_numerical)
+            .add("budget_e_boundary", b.e_boundary)
+            .add("budget_residual", b.residual);
+    }
     if (columns.flow) {
         // the flow (physics.md 10.4): rates averaged from the first outflow to the end
         const OpenBoundaryState& flow = sim.open_boundaries().state();

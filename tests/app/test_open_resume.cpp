@@ -2,7 +2,8 @@
 // that recirculates, a feed inlet), interrupted by a real SIGINT and resumed
 // with --resume: the checkpoint carries the open boundaries' whole state
 // (counts, queue, the inlets' random stream, the next id), so the resumed run
-// writes the same bytes as an uninterrupted one.
+// writes the same bytes as an uninterrupted one -- the energy budget's
+// columns included (inlets and outlets: its e_boundary term).
 //
 // Written against the scene-file contract keys ([box.right] kind, [[inlet]],
 // [[outlet]]); tests/CMakeLists.txt builds it only once core/scene_keys.cpp
@@ -53,15 +54,18 @@ velocity = [0.3, 0.0]
 a = [0.0, 0.1]
 b = [0.3, 0.1]
 reinsert = "top"
+[measure]
+energy_budget = true
 )";
     const std::string args = "run " + scene.string() + " ";
     REQUIRE(run_particlebox(args + "--threads 1 -q --out " + (dir / "whole").string()).exit_code == 0);
-    CHECK(read_text(dir / "whole" / "timeseries.csv").find(",n,outflow,inflow\n") != std::string::npos);
+    CHECK(read_text(dir / "whole" / "timeseries.csv").find(",n,outflow,inflow,w_walls,w_fluid,d_fluid,d_impacts,e_numerical,e_boundary,budget_residual\n") != std::string::npos);
     CHECK(read_text(dir / "whole" / "summary.json").find("\"discharge_rate\"") != std::string::npos);
 
     // 130: interrupted and checkpointed (0 would mean the run ended before the signal)
     REQUIRE(interrupt_after_first_checkpoint(args + "--threads 1 -q", dir / "cut", 1.0, dir / "cut.err") == 130);
     REQUIRE(read_text(dir / "cut" / "checkpoint.txt").find("\nopen ") != std::string::npos);
+    CHECK(read_text(dir / "cut" / "checkpoint.txt").find("\nbudget 0x") != std::string::npos);
 
     const auto resumed = run_particlebox("run --resume " + (dir / "cut").string() + " -q");
     INFO(resumed.err);
