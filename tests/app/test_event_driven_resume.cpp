@@ -14,12 +14,15 @@ using namespace pbtest;
 namespace fs = std::filesystem;
 
 namespace {
-// summary.json without the lines that time the run (wall and stepping seconds, the rate)
+// summary.json without the lines that say how the run ran rather than what it
+// computed: its timings (wall and stepping seconds, the rate) and the thread
+// count (the resume takes the default; results are the same for any)
 std::string summary_without_timings(const fs::path& file) {
     std::istringstream in(read_text(file));
     std::string out, line;
     while (std::getline(in, line))
-        if (line.find("_seconds\"") == std::string::npos && line.find("\"particle_steps_per_second\"") == std::string::npos)
+        if (line.find("_seconds\"") == std::string::npos && line.find("\"particle_steps_per_second\"") == std::string::npos &&
+            line.find("\"threads\"") == std::string::npos)
             out += line + "\n";
     return out;
 }
