@@ -383,7 +383,7 @@ const std::vector<KeySpec>& key_table() {
                         "volume 2 pi r^3, I = 1/2 m r^2"),
         enum_key<Layout>("particles.layout", PB_MEMBER(particles.layout),
                          "grid: the report's grid, at least one diameter from the walls; random: uniform "
-                         "positions without overlaps"),
+                         "positions without overlaps (both clear of [[wall]] obstacles)"),
         enum_key<VelocityDistribution>("particles.velocity_distribution",
                                        PB_MEMBER(particles.velocity_distribution),
                                        "uniform: speed uniform in [0, max_speed] at a uniform random angle "
@@ -769,7 +769,8 @@ const std::vector<EntryKey<GroupParams>>& group_keys() {
     static const std::vector<EntryKey<G>> keys = [] {
         EntryKey<G> region{"region", Kind::Region, "m", Range{}, "the box",
                            "[x0, y0, x1, y1]: the group is placed in this rectangle (inside the box, x0 < x1, y0 < "
-                           "y1), after [particles] and the groups before it, never overlapping them",
+                           "y1), after [particles] and the groups before it, never overlapping them nor a [[wall]] "
+                           "obstacle",
                            {}, {}, {}, {}};
         region.get = [](const Scene& s, const G& g) {
             const Vec2 lo = g.has_region() ? g.region_lo : Vec2(0.0, 0.0);
