@@ -158,6 +158,7 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
     for (const auto& q : state_.queue) r_max = std::max(r_max, q.radius);
     Occupancy occupied(scene_.box, r_max, s.size() + 16);
     occupied.add_all(s);
+    occupied.avoid_obstacles(scene_, s.time);  // where the obstacles are now (they may move)
     const double kappa = scene_.inertia_factor();
     std::vector<char> full(inlets.size(), 0);  // an inlet that found no room waits for the next step
 

@@ -95,6 +95,7 @@ CountChange set_particle_count(Simulation& sim, std::size_t target, Rng& rng) {
         for (double r : s.radius) max_r = std::max(max_r, r);
         Occupancy occupied(scene.box, max_r, target);
         occupied.add_all(s);
+        occupied.avoid_obstacles(scene, s.time);
         // fewer tries than a scene start: the window must not stall on a full box
         constexpr long kTries = 4000;
         const auto placed = generator.place_particles(whole_box(scene.box), target - s.size(), occupied, kTries);
