@@ -5,8 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace pb {
 
@@ -160,6 +166,10 @@ double contact_time(const Vec2& d, const Vec2& w, const Vec2& A, double sigma) {
     return quartic_contact_time(d, w, A, target);
 }
 
+// Bit for bit equal (0.0 and -0.0 differ).
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+inline bool same_bits(const Vec2& a, const Vec2& b) { return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()); }
+
 // Where a free flight x + v t + a t^2/2 is at time t.
 inline Vec2 flight(const Vec2& x, const Vec2& v, const Vec2& a, double t) { return x + t * (v + (0.5 * t) * a); }
 
@@ -252,6 +262,15 @@ EventDrivenStepper::EventDrivenStepper(const Scene& scene, State& s, Options opt
     base_accel_.resize(n_);
     for (std::size_t i = 0; i < n_; ++i) base_accel_[i] = forces.other_acceleration(s, i, s.velocity[i]);
     accel_ = base_accel_;
+    a0_ = n_ > 0 ? base_accel_[0] : Vec2::Zero();
+    accel_odd_ = 0;
+    for (const Vec2& a : accel_) accel_odd_ += !same_bits(a, a0_);
+    r0_ = n_ > 0 ? s.radius[0] : 0.0;
+    uniform_radius_ = true;
+    for (double r : s.radius) uniform_radius_ = uniform_radius_ && same_bits(r, r0_);
+    turning_.assign(n_, 0);
+    turning_count_ = 0;
+    for (std::size_t i = 0; i < n_; ++i) note_turning(s, i);
     st_.rest.assign(n_, 0);
     st_.last_collision.assign(n_, -kInf);
     st_.count.assign(n_, 0);
@@ -402,6 +421,8 @@ void EventDrivenStepper::set_acceleration(std::size_t i) {
     const auto& walls = boundary_.walls();
     for (std::size_t k = 0; k < box_sides_; ++k)
         if (st_.rest[i] >> k & 1u) a[side_axis(walls[k].side)] = 0.0;
+    const bool was_odd = !same_bits(accel_[i], a0_), odd = !same_bits(a, a0_);
+    accel_odd_ += static_cast<std::ptrdiff_t>(odd) - static_cast<std::ptrdiff_t>(was_odd);
     accel_[i] = a;
 }
 
@@ -501,6 +522,7 @@ void EventDrivenStepper::process_obstacle(State& s, std::size_t i, std::size_t k
             log_->push_back({EventRecord::Wall, false, elastic, st_.now, static_cast<std::int32_t>(i),
                              static_cast<std::int32_t>(k), vn});
     }
+    note_turning(s, i);
     ++st_.count[i];
     after_velocity_change(s, i);
     predict(s, i);
@@ -667,6 +689,8 @@ void EventDrivenStepper::process_pair(State& s, std::size_t i, std::size_t j) {
             log_->push_back({EventRecord::Pair, false, elastic, st_.now, static_cast<std::int32_t>(i),
                              static_cast<std::int32_t>(j), gn});
     }
+    note_turning(s, i);
+    note_turning(s, j);
     ++st_.count[i];
     ++st_.count[j];
     after_velocity_change(s, i);
@@ -709,6 +733,7 @@ void EventDrivenStepper::process_wall(State& s, std::size_t i, std::size_t wall)
         v[side_axis(element.side)] = 0.0;
         ++st_.stats.rests;
     }
+    note_turning(s, i);
     ++st_.count[i];
     after_velocity_change(s, i);
     if (settle) {
@@ -770,42 +795,118 @@ void EventDrivenStepper::advance_to(State& s, double t_target) {
 void EventDrivenStepper::synchronise(State& s) {
     // the loop over every particle at the end of each advance_to: update()
     // and the boundary's clamps written out so that nothing is re-evaluated
-    // per particle (the same operations in the same order, hence the same bits)
+    // per particle (the same operations in the same order, hence the same
+    // bits). It reads as little as it can: the angles only if some particle's
+    // angle can change (turning_count_), one acceleration and one radius for
+    // all when they are all the same, the velocities only where they change.
     const double now = st_.now;
-    const bool plain_box = !boundary_.moving() && !boundary_.open_sides();
-    const bool px = boundary_.periodic_x(), py = boundary_.periodic_y();
-    const double width = boundary_.width(), height = boundary_.height();
-    const double top_x = std::nextafter(width, 0.0), top_y = std::nextafter(height, 0.0);
     double* __restrict t_local = st_.t_local.data();
     Vec2* __restrict position = s.position.data();
     Vec2* __restrict velocity = s.velocity.data();
     double* __restrict angle = s.angle.data();
     const double* __restrict omega = s.omega.data();
-    const double* __restrict radius = s.radius.data();
-    const Vec2* __restrict accel = accel_.data();
-    for (std::size_t i = 0; i < n_; ++i) {
-        const double dt = now - t_local[i];
-        Vec2& x = position[i];
-        if (dt != 0.0) {
-            const Vec2& a = accel[i];
-            Vec2& v = velocity[i];
-            x += dt * (v + (0.5 * dt) * a);
-            v += dt * a;
-            angle[i] += omega[i] * dt;
-            t_local[i] = now;
+    const bool turning = turning_count_ > 0;
+    const bool plain_box = !boundary_.moving() && !boundary_.open_sides();
+    const bool px = boundary_.periodic_x(), py = boundary_.periodic_y();
+    const double width = boundary_.width(), height = boundary_.height();
+    const double top_x = std::nextafter(width, 0.0), top_y = std::nextafter(height, 0.0);
+    if (!plain_box || accel_odd_ > 0 || !uniform_radius_) {
+        if (turning)
+            for (std::size_t i = 0; i < n_; ++i) {
+                const double dt = now - t_local[i];
+                if (dt != 0.0) angle[i] += omega[i] * dt;
+            }
+        const double* __restrict radius = s.radius.data();
+        const Vec2* __restrict accel = accel_.data();
+        for (std::size_t i = 0; i < n_; ++i) {
+            const double dt = now - t_local[i];
+            Vec2& x = position[i];
+            if (dt != 0.0) {
+                const Vec2& a = accel[i];
+                Vec2& v = velocity[i];
+                x += dt * (v + (0.5 * dt) * a);
+                v += dt * a;
+                t_local[i] = now;
+            }
+            // round-off may leave a centre a hair outside its range
+            if (!plain_box) {
+                boundary_.clamp_periodic(x);
+                boundary_.clamp_to_walls(x, radius[i]);
+                continue;
+            }
+            const double r = radius[i];
+            if (px) x.x() = std::clamp(x.x(), 0.0, top_x);
+            else if (width >= 2.0 * r) x.x() = std::clamp(x.x(), r, width - r);
+            if (py) x.y() = std::clamp(x.y(), 0.0, top_y);
+            else if (height >= 2.0 * r) x.y() = std::clamp(x.y(), r, height - r);
         }
-        // round-off may leave a centre a hair outside its range
-        if (!plain_box) {
-            boundary_.clamp_periodic(x);
-            boundary_.clamp_to_walls(x, radius[i]);
-            continue;
-        }
-        const double r = radius[i];
-        if (px) x.x() = std::clamp(x.x(), 0.0, top_x);
-        else if (width >= 2.0 * r) x.x() = std::clamp(x.x(), r, width - r);
-        if (py) x.y() = std::clamp(x.y(), 0.0, top_y);
-        else if (height >= 2.0 * r) x.y() = std::clamp(x.y(), r, height - r);
+        return;
     }
+    // a plain box, every particle with the same acceleration and radius: the
+    // ranges once for all
+    const Vec2 a = a0_;
+    const double r = r0_;
+    const bool clamp_x = px || width >= 2.0 * r, clamp_y = py || height >= 2.0 * r;
+    const double lo_x = px ? 0.0 : r, hi_x = px ? top_x : width - r;
+    const double lo_y = py ? 0.0 : r, hi_y = py ? top_y : height - r;
+    // adding dt a = +-0 changes a velocity component only if it is a zero
+    const bool still = a.x() == 0.0 && a.y() == 0.0;
+#if defined(__SSE2__)
+    // both components at once: IEEE operations lane by lane, so the same bits
+    // as the scalar loop below. std::clamp(x, lo, hi) = x < lo ? lo : (hi < x ?
+    // hi : x) is max_pd(lo, x) then min_pd(hi, .) (each returns its second
+    // operand on a tie, as clamp keeps x); an axis without a clamp gets the
+    // range (-inf, inf).
+    const __m128d lo = _mm_set_pd(clamp_y ? lo_y : -kInf, clamp_x ? lo_x : -kInf);
+    const __m128d hi = _mm_set_pd(clamp_y ? hi_y : kInf, clamp_x ? hi_x : kInf);
+    const __m128d av = _mm_set_pd(a.y(), a.x());
+    double* __restrict xp = position->data();
+    double* __restrict vp = velocity->data();
+    auto sweep = [&](auto turns) {
+        for (std::size_t i = 0; i < n_; ++i) {
+            const double dt = now - t_local[i];
+            __m128d x = _mm_loadu_pd(xp + 2 * i);
+            if (dt != 0.0) {
+                const __m128d v = _mm_loadu_pd(vp + 2 * i);
+                const __m128d d = _mm_set1_pd(dt), h = _mm_set1_pd(0.5 * dt);
+                x = _mm_add_pd(x, _mm_mul_pd(d, _mm_add_pd(v, _mm_mul_pd(h, av))));
+                if (!still || _mm_movemask_pd(_mm_cmpeq_pd(v, _mm_setzero_pd())) != 0)
+                    _mm_storeu_pd(vp + 2 * i, _mm_add_pd(v, _mm_mul_pd(d, av)));
+                if (decltype(turns)::value) angle[i] += omega[i] * dt;
+                t_local[i] = now;
+            }
+            _mm_storeu_pd(xp + 2 * i, _mm_min_pd(hi, _mm_max_pd(lo, x)));
+        }
+    };
+#else
+    auto sweep = [&](auto turns) {
+        for (std::size_t i = 0; i < n_; ++i) {
+            const double dt = now - t_local[i];
+            Vec2& x = position[i];
+            if (dt != 0.0) {
+                Vec2& v = velocity[i];
+                x += dt * (v + (0.5 * dt) * a);
+                if (!still || v.x() == 0.0 || v.y() == 0.0) v += dt * a;
+                if (decltype(turns)::value) angle[i] += omega[i] * dt;
+                t_local[i] = now;
+            }
+            if (clamp_x) x.x() = std::clamp(x.x(), lo_x, hi_x);
+            if (clamp_y) x.y() = std::clamp(x.y(), lo_y, hi_y);
+        }
+    };
+#endif
+    if (turning) sweep(std::true_type{});
+    else sweep(std::false_type{});
+}
+
+void EventDrivenStepper::note_turning(const State& s, std::size_t i) {
+    // an angle changes in free flight if the spin is not zero; a zero spin
+    // still turns an angle of -0 into +0
+    const bool turning = s.omega[i] != 0.0 || (s.angle[i] == 0.0 && std::signbit(s.angle[i]));
+    if (turning == (turning_[i] != 0)) return;
+    turning_[i] = turning;
+    if (turning) ++turning_count_;
+    else --turning_count_;
 }
 
 }  // namespace pb

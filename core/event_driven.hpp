@@ -103,6 +103,7 @@
 #include "scene.hpp"
 #include "state.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -214,6 +215,8 @@ private:
     void update(State& s, std::size_t i, double t);
     // every particle to st_.now, as update() does, and back into its range
     void synchronise(State& s);
+    // keeps turning_ and turning_count_ up to date after particle i's spin or angle changed
+    void note_turning(const State& s, std::size_t i);
     Vec2 position_at(const State& s, std::size_t j, double t) const;
     Vec2 velocity_at(const State& s, std::size_t j, double t) const;
     void predict(State& s, std::size_t i);
@@ -250,6 +253,15 @@ private:
     std::size_t n_ = 0;
     std::vector<Vec2> base_accel_;         // acceleration in free flight
     std::vector<Vec2> accel_;              // the same with the components normal to rested walls removed
+    // what synchronise() can skip reading: particles whose accel_ differs (in
+    // its bits) from a0_; whether every radius is r0_; particles whose angle
+    // can change in free flight (turning_[i] != 0)
+    Vec2 a0_ = Vec2::Zero();
+    std::ptrdiff_t accel_odd_ = 0;
+    double r0_ = 0.0;
+    bool uniform_radius_ = true;
+    std::vector<unsigned char> turning_;
+    std::ptrdiff_t turning_count_ = 0;
 
     // grid
     int ncx_ = 1, ncy_ = 1;
