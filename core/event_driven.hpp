@@ -94,7 +94,8 @@
 //
 // Speed (one core, Release, a loaded 2-core machine): elastic gases of
 // 200-20000 particles run at 0.26-0.6 million impacts/s, 0.8-1.6 million
-// events/s counting cell crossings.
+// events/s counting cell crossings; the gas of 10^4 at area fraction 0.1 at
+// 3.3e5 impacts/s (docs/performance.md, event-driven stepping).
 #pragma once
 
 #include "boundary.hpp"
