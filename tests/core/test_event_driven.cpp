@@ -603,6 +603,62 @@ TEST_CASE("event-driven: through Simulation, steps, counters, angles and scene c
     CHECK(pbtest::max_pair_overlap(sim.state(), scene.box) < 1e-9);
 }
 
+TEST_CASE("event-driven: the end-of-step synchronisation does update()'s arithmetic, signed zeros included") {
+    // The sweep at the end of advance_to skips what cannot change (angles of
+    // particles that do not turn, velocities under a zero acceleration) and
+    // takes one acceleration and radius for all when they agree. Whatever it
+    // skips, every particle must come out with the bits of x + dt (v + (dt/2) a),
+    // v + dt a, angle + omega dt -- a -0 angle or velocity component plus a +0
+    // increment is +0. Two free particles that meet nothing, with and without
+    // gravity, equal and unequal radii (the general and the shortcut sweeps),
+    // the second particle spinning or not (the -0 angle is then the only turn).
+    for (const bool gravity : {false, true}) {
+        for (const bool equal_radii : {true, false}) {
+            for (const double spin : {2.0, 0.0}) {
+                CAPTURE(gravity);
+                CAPTURE(equal_radii);
+                CAPTURE(spin);
+                pb::Scene scene =
+                    explicit_scene(1.0, 1.0, {particle_at(0.3, 0.6, 0.3, -0.0), particle_at(0.7, 0.6, 0.0, 0.1, spin)});
+                if (gravity) scene.forces.gravity = Vec2(0.0, -9.81);
+                pb::State s = pb::make_initial_state(scene);
+                s.angle[0] = -0.0;  // omega 0: still a turn, to +0
+                s.angle[1] = 0.25;
+                if (!equal_radii) s.radius[1] = 0.03;
+                const pb::State s0 = s;
+                const Vec2 a = gravity ? Vec2(0.0, -9.81) : Vec2::Zero();
+                pb::EventDrivenStepper ed(scene, s);
+                for (const double T : {0.01, 0.02}) {
+                    const pb::State before = s;
+                    const double dt = T - before.time;
+                    ed.advance_to(s, T);
+                    REQUIRE(ed.collisions() + ed.wall_hits() == 0);
+                    for (std::size_t i = 0; i < 2; ++i) {
+                        CAPTURE(i);
+                        const Vec2 x = before.position[i] + dt * (before.velocity[i] + (0.5 * dt) * a);
+                        const Vec2 v = before.velocity[i] + dt * a;
+                        const double angle = before.angle[i] + before.omega[i] * dt;
+                        CHECK(s.position[i].x() == x.x());
+                        CHECK(s.position[i].y() == x.y());
+                        CHECK(s.velocity[i].x() == v.x());
+                        CHECK(s.velocity[i].y() == v.y());
+                        CHECK(std::signbit(s.velocity[i].y()) == std::signbit(v.y()));
+                        CHECK(s.angle[i] == angle);
+                        CHECK(std::signbit(s.angle[i]) == std::signbit(angle));
+                    }
+                }
+                // the -0 of the start became +0 at the first step
+                CHECK(std::signbit(s0.angle[0]));
+                CHECK(!std::signbit(s.angle[0]));
+                if (!gravity) {
+                    CHECK(std::signbit(s0.velocity[0].y()));
+                    CHECK(!std::signbit(s.velocity[0].y()));
+                }
+            }
+        }
+    }
+}
+
 TEST_CASE("event-driven: velocity-dependent forces are refused") {
     pb::Scene scene = gas_scene(10, 0.01, 1.0, pb::Boundary::Walls, 1);
     pbtest::set_fluid(scene, "water", pb::DragModel::Quadratic);
