@@ -84,6 +84,7 @@ void PairFinder::find(const State& s, const BoxParams& box, std::vector<PairCont
         last_method_ = PairSearch::NeighborList;
         return;
     }
+    displacement_provided_ = false;
     if (method == PairSearch::Grid && grid(s, box, 0.0, out)) {
         std::sort(out.begin(), out.end(), by_pair);
         last_method_ = PairSearch::Grid;
@@ -115,20 +116,25 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     const double drift = std::abs(minimum_image(shear_offset_ - built_offset_, box.width));
     rebuild = rebuild || drift >= skin_;
     ++steps_since_build_;
+    const bool provided = displacement_provided_ && shear_offset_ == 0.0 && !box.periodic_x() && !box.periodic_y();
+    displacement_provided_ = false;
     if (!rebuild) {
         const double limit2 = 0.25 * (skin_ - drift) * (skin_ - drift);
-        per_worker_.resize(std::max(1, threads_));
-        std::vector<double> worker_max(per_worker_.size(), 0.0);
-        with_images(box, shear_offset_, [&](auto images) {
-            parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
-                double max2 = 0.0;
-                for (std::size_t i = begin; i < end; ++i)
-                    max2 = std::max(max2, separation_through<images.value>(built_at_[i], s.position[i], box,
-                                                                           shear_offset_).squaredNorm());
-                worker_max[w] = max2;
+        double max2 = provided_max2_;
+        if (!provided) {
+            std::vector<double> worker_max(std::max(1, threads_), 0.0);
+            with_images(box, shear_offset_, [&](auto images) {
+                parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+                    double worker_max2 = 0.0;
+                    for (std::size_t i = begin; i < end; ++i)
+                        worker_max2 = std::max(worker_max2, separation_through<images.value>(
+                                                                built_at_[i], s.position[i], box, shear_offset_)
+                                                                .squaredNorm());
+                    worker_max[w] = worker_max2;
+                });
             });
-        });
-        const double max2 = *std::max_element(worker_max.begin(), worker_max.end());
+            max2 = *std::max_element(worker_max.begin(), worker_max.end());
+        }
         if (max2 > limit2) {
             rebuild = true;
             displacement_per_step_ = std::sqrt(max2) / double(steps_since_build_);

@@ -43,6 +43,21 @@ public:
     void set_threads(int threads) { threads_ = threads; }
     std::int64_t list_builds() const { return list_builds_; }
     std::size_t memory_bytes() const;
+    // Fusing the list's check into the caller's last sweep over the particles
+    // (the drift): the positions the list was built at, while a list for n
+    // particles is held in a box without images (nullptr otherwise); the
+    // caller then hands the largest squared displacement |x_i - built_i|^2 of
+    // the positions the next find() sees to provide_displacement(), and that
+    // find() skips its own sweep. The same figure as its own, so the same
+    // rebuild decisions.
+    const Vec2* list_origin(std::size_t n, const BoxParams& box) const {
+        return list_valid_ && built_at_.size() == n && !box.periodic_x() && !box.periodic_y() ? built_at_.data()
+                                                                                            : nullptr;
+    }
+    void provide_displacement(double max2) {
+        provided_max2_ = max2;
+        displacement_provided_ = true;
+    }
 
 private:
     void brute_force(const State& s, const BoxParams& box, std::vector<PairContact>& out);
@@ -90,6 +105,8 @@ private:
     std::vector<Vec2> built_at_;              // (N x 2) m, positions at the build
     double built_offset_ = 0.0;               // m, the sheared images' offset at the build
     std::int64_t list_builds_ = 0;
+    bool displacement_provided_ = false;      // provide_displacement() since the last find()
+    double provided_max2_ = 0.0;              // m^2
 };
 
 // Cells of a uniform grid over a box: cells at least min_cell wide, and not

@@ -84,6 +84,8 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
 
 void Simulation::rebuild() {
     forces_.build(scene_, state_);
+    ++contact_set_;  // (the colouring and the support order are built again)
+    contact_keys_.clear();
     boundary_.build(scene_, state_.time);
     counters_.wall_work.resize(boundary_.wall_count(), 0.0);
     if (!boundary_.has_obstacles()) step_start_.clear();
@@ -304,23 +306,56 @@ void Simulation::reorder_by_cell() {
     if (s.group.size() == n) permute(s.group);
     forces_.build(scene_, state_);
     finder_.invalidate();
+    ++contact_set_;
+    contact_keys_.clear();
 }
 
 void Simulation::drift(double h) {
     auto& s = state_;
     const std::size_t n = s.size();
     std::vector<double> worker_max(std::max(1, threads_), 0.0);
+    // In a walled box whose walls stand still (no images, no obstacles, no
+    // vibrating sides) nothing moves a particle between the drift and the
+    // contact search: the drift's sweep also does the neighbour list's
+    // displacement check and finds the wall contacts, one pass over the
+    // particles instead of three (the same figures, so the same results).
+    const bool fused = pair_search_ != PairSearch::BruteForce && pair_search_ != PairSearch::Grid &&
+                       !boundary_.periodic() && !boundary_.lees_edwards() && !boundary_.moving() &&
+                       !boundary_.has_obstacles() && !boundary_.report_walls();
+    const Vec2* origin = fused ? finder_.list_origin(n, scene_.box) : nullptr;
+    std::vector<double> worker_moved(origin ? worker_max.size() : 0, 0.0);
+    walls_found_in_drift_ = fused && boundary_.wall_count() > 0;
+    if (walls_found_in_drift_) worker_walls_.resize(worker_max.size());
+    auto sweep = [&](auto rotate, auto check, auto walls) {
+        parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+            double max_speed2 = 0.0, moved2 = 0.0;
+            auto* found = walls.value ? &worker_walls_[w] : nullptr;
+            if constexpr (walls.value) found->clear();
+            for (std::size_t i = begin; i < end; ++i) {
+                Vec2& x = s.position[i];
+                x += s.velocity[i] * h;
+                max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
+                if constexpr (rotate.value) s.angle[i] += s.omega[i] * h;
+                if constexpr (check.value) moved2 = std::max(moved2, (x - origin[i]).squaredNorm());
+                if constexpr (walls.value)
+                    boundary_.for_each_penetration(x, s.radius[i], [&](std::size_t k, double gap) {
+                        found->push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
+                                          boundary_.normal(k, x), -gap});
+                    });
+            }
+            worker_max[w] = max_speed2;
+            if constexpr (check.value) worker_moved[w] = moved2;
+        });
+    };
+    using T = std::true_type;
+    using F = std::false_type;
     const bool rotate = rotation_active_;
-    parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
-        double max_speed2 = 0.0;
-        for (std::size_t i = begin; i < end; ++i) {
-            s.position[i] += s.velocity[i] * h;
-            max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
-        }
-        if (rotate)
-            for (std::size_t i = begin; i < end; ++i) s.angle[i] += s.omega[i] * h;
-        worker_max[w] = max_speed2;
-    });
+    if (!fused) rotate ? sweep(T{}, F{}, F{}) : sweep(F{}, F{}, F{});
+    else if (origin && walls_found_in_drift_) rotate ? sweep(T{}, T{}, T{}) : sweep(F{}, T{}, T{});
+    else if (origin) rotate ? sweep(T{}, T{}, F{}) : sweep(F{}, T{}, F{});
+    else if (walls_found_in_drift_) rotate ? sweep(T{}, F{}, T{}) : sweep(F{}, F{}, T{});
+    else rotate ? sweep(T{}, F{}, F{}) : sweep(F{}, F{}, F{});
+    if (origin) finder_.provide_displacement(*std::max_element(worker_moved.begin(), worker_moved.end()));
     const double max_speed2 = *std::max_element(worker_max.begin(), worker_max.end());
     // a particle that moves more than the smallest radius in one step can pass
     // through another unseen (tunnelling): count such steps
@@ -342,9 +377,11 @@ void Simulation::find_contacts() {
         worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
     if (boundary_.wall_count() > 0) {
         // each worker finds the wall contacts of its range; joined in range order
-        worker_walls_.resize(std::max(1, threads_));
+        // (found by the drift's sweep already in a box whose walls stand still)
         const bool obstacles = boundary_.has_obstacles();
-        parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
+        if (!walls_found_in_drift_) {
+          worker_walls_.resize(std::max(1, threads_));
+          parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
             auto& found = worker_walls_[w];
             found.clear();
             for (std::size_t i = begin; i < end; ++i) {
@@ -359,7 +396,8 @@ void Simulation::find_contacts() {
                         found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k), c.normal, -c.gap});
                     });
             }
-        });
+          });
+        }
         for (auto& found : worker_walls_) {
             walls_.insert(walls_.end(), found.begin(), found.end());
             found.clear();
@@ -368,8 +406,30 @@ void Simulation::find_contacts() {
         // as deep as it went)
         for (const auto& w : walls_) worst = std::max(worst, w.overlap / s.radius[w.i]);
     }
+    walls_found_in_drift_ = false;
     counters_.max_overlap = std::max(counters_.max_overlap, worst);
     counters_.interval_max_overlap = std::max(counters_.interval_max_overlap, worst);
+    note_contact_set();
+}
+
+void Simulation::note_contact_set() {
+    // The contacts as keys, pairs (i, j) then walls (i, element): compared
+    // with last step's from the front, rewritten from the first difference.
+    const std::size_t total = pairs_.size() + walls_.size();
+    auto key_of = [&](std::size_t k) {
+        return k < pairs_.size()
+                   ? (std::uint64_t(std::uint32_t(pairs_[k].i)) << 32) | std::uint32_t(pairs_[k].j)
+                   : (std::uint64_t(std::uint32_t(walls_[k - pairs_.size()].i)) << 32) |
+                         std::uint32_t(walls_[k - pairs_.size()].wall);
+    };
+    std::size_t k = 0;
+    if (contact_key_pairs_ == pairs_.size() && contact_keys_.size() == total)
+        while (k < total && contact_keys_[k] == key_of(k)) ++k;
+    if (k == total && contact_key_pairs_ == pairs_.size() && contact_keys_.size() == total) return;
+    contact_keys_.resize(total);
+    for (; k < total; ++k) contact_keys_[k] = key_of(k);
+    contact_key_pairs_ = pairs_.size();
+    ++contact_set_;
 }
 
 
@@ -561,6 +621,14 @@ void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
     colours_active_ = false;
     const std::size_t contacts = n_pairs + n_walls;
     if (!colouring_ || contacts < colour_min_contacts_ || boundary_.lees_edwards()) return;
+    // The colouring is a function of the contact list alone: while the list is
+    // the one last coloured (a bed at rest keeps its contacts for many steps),
+    // last colouring is this one.
+    if (colours_valid_ && coloured_set_ == contact_set_ && coloured_pairs_ == n_pairs && coloured_walls_ == n_walls) {
+        colours_active_ = true;
+        return;
+    }
+    colours_valid_ = false;
     auto& s = state_;
     colour_mask_.assign(s.size(), 0);
     std::vector<std::int8_t>& colour = colour_scratch_;
@@ -599,6 +667,10 @@ void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
         if (k < n_pairs) pair_colour_order_[pair_fill[colour[k]]++] = std::int32_t(k);
     }
     colours_active_ = true;
+    colours_valid_ = true;
+    coloured_set_ = contact_set_;
+    coloured_pairs_ = n_pairs;
+    coloured_walls_ = n_walls;
 }
 
 void Simulation::propagate_support() {
@@ -622,12 +694,40 @@ void Simulation::propagate_support() {
         if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
         if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
     }
-    support_order_.resize(pairs_.size());
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    // the pairs by (height of the lower particle, pair): a strict order, so
+    // any sort gives the same sequence. While the contacts are the ones of the
+    // last support pass, its sequence with this step's heights is nearly
+    // sorted (a bed's heights change little a step): insertion sort, unless
+    // it has to move entries far, then the full sort.
+    auto height_of = [&](std::size_t k) {
         const auto& p = pairs_[k];
-        support_order_[k] = {std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j])), static_cast<std::int32_t>(k)};
+        return std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j]));
+    };
+    const std::size_t n_pairs = pairs_.size();
+    bool sorted = false;
+    if (support_valid_ && support_set_ == contact_set_ && support_order_.size() == n_pairs) {
+        for (auto& entry : support_order_) entry.first = height_of(std::size_t(entry.second));
+        std::size_t moves = 0;
+        const std::size_t max_moves = 4 * n_pairs + 64;
+        sorted = true;
+        for (std::size_t a = 1; a < n_pairs && sorted; ++a) {
+            const auto entry = support_order_[a];
+            std::size_t b = a;
+            while (b > 0 && entry < support_order_[b - 1]) {
+                support_order_[b] = support_order_[b - 1];
+                --b;
+                if (++moves > max_moves) break;
+            }
+            support_order_[b] = entry;
+            if (moves > max_moves) sorted = false;  // (the entries are all there, in some order)
+        }
+    } else {
+        support_order_.resize(n_pairs);
+        for (std::size_t k = 0; k < n_pairs; ++k) support_order_[k] = {height_of(k), static_cast<std::int32_t>(k)};
     }
-    std::sort(support_order_.begin(), support_order_.end());
+    if (!sorted) std::sort(support_order_.begin(), support_order_.end());
+    support_valid_ = true;
+    support_set_ = contact_set_;
     for (const auto& entry : support_order_) {
         const auto& p = pairs_[entry.second];
         const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);

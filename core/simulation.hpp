@@ -207,6 +207,7 @@ private:
     std::vector<PairContact> pairs_;
     std::vector<WallContact> walls_;
     std::vector<std::vector<WallContact>> worker_walls_;  // wall contacts found by each worker
+    bool walls_found_in_drift_ = false;  // worker_walls_ filled by this step's drift (walls standing still)
     int threads_ = 1;
     bool auto_threads_ = false;
     ThreadPolicy policy_;
@@ -228,7 +229,21 @@ private:
     std::vector<std::int8_t> colour_scratch_;  // (contacts) scratch: each contact's colour
     // (contacts) the impulses of a coloured pass, tallied afterwards in contact order
     std::vector<double> contact_pair_push_, contact_pair_tangential_, contact_push_, contact_work_;
-    std::vector<std::pair<double, std::int32_t>> support_order_;  // (height, pair) scratch of propagate_support
+    // This step's contacts as keys (pairs (i, j), then walls (i, element)),
+    // and a count that changes whenever they change (or the particles are
+    // rebuilt or reordered): what is derived from the contact list alone --
+    // the colouring, the support pass's order -- is kept while it stands.
+    std::vector<std::uint64_t> contact_keys_;
+    std::size_t contact_key_pairs_ = 0;
+    std::uint64_t contact_set_ = 0;
+    void note_contact_set();
+    bool colours_valid_ = false;  // colour_order_ etc. are those of contact set coloured_set_
+    std::uint64_t coloured_set_ = 0;
+    std::size_t coloured_pairs_ = 0, coloured_walls_ = 0;
+    // (height, pair) of propagate_support, last in the order of contact set support_set_
+    std::vector<std::pair<double, std::int32_t>> support_order_;
+    bool support_valid_ = false;
+    std::uint64_t support_set_ = 0;
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     // with obstacles: the centres at the start of the step, for the swept
     // contact test (BoundaryModel::segment_contact), and the particles the

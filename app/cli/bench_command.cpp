@@ -41,6 +41,7 @@ std::string machine_description() {
 struct BenchCase {
     std::string label;
     Scene scene;
+    std::optional<State> start;  // every thread count starts from this state (else the scene's initial one)
     long warmup_steps = 0;
     bool samples = false;  // take a timeseries sample every output interval, as a run does
 };
@@ -81,6 +82,23 @@ BenchCase pile_case(long n) {
     return c;
 }
 
+// The same pile settled first (once, for every thread count alike): a bed at
+// rest, whose work per step does not change with the bench's length -- the
+// pile above times a bed while it settles. The state is taken after `settle`
+// seconds and every thread count starts from it.
+BenchCase settled_pile_case(long n, double settle = 1.0) {
+    BenchCase c = pile_case(n);
+    c.label = format("pile-settled N=%ld", n);
+    Simulation sim(c.scene);
+    sim.set_threads(hardware_threads());  // (the same state on any number)
+    const long steps = std::lround(settle / c.scene.integrator.dt);
+    for (long k = 0; k < steps; ++k) sim.step();
+    sim.advance_angles();
+    c.start = sim.state();
+    c.warmup_steps = 10;
+    return c;
+}
+
 // The cost of a flowing fluid: the settling-cells scene scaled to N at the
 // same area fraction (cells of the same size), and the same scene in still
 // water. The particles settle in both, so both move and evaluate the same
@@ -111,6 +129,30 @@ BenchCase silo_case() {
     c.label = "silo N=2000";
     c.scene = load_scene("silo");
     c.warmup_steps = std::lround(1.0 / c.scene.integrator.dt);  // filled at 0.5 s, flowing by 1 s
+    return c;
+}
+
+// The silo made wider to hold n grains (2000 in the scene's 0.4 m): the same
+// fill height, the same 6 cm orifice in the middle of the floor, the outlet
+// and the inlet across the whole width, the inlet's rate in proportion (the
+// silo fills in the same 0.5 s). Timed once it discharges, as above.
+BenchCase silo_case(long n) {
+    BenchCase c;
+    c.label = format("silo N=%ld", n);
+    c.scene = load_scene("silo");
+    const double base_width = c.scene.box.width, k = double(n) / double(c.scene.inlets.at(0).count);
+    const double width = base_width * k, centre = 0.5 * width;
+    const double half_orifice = 0.5 * (c.scene.walls.at(1).points.at(0).x() - c.scene.walls.at(0).points.at(1).x());
+    c.scene.box.width = width;
+    c.scene.walls[0].points[1].x() = centre - half_orifice;
+    c.scene.walls[1].points[0].x() = centre + half_orifice;
+    c.scene.walls[1].points[1].x() = width;
+    c.scene.outlets.at(0).b.x() = width;
+    InletParams& inlet = c.scene.inlets[0];
+    inlet.region_hi.x() = width - (base_width - inlet.region_hi.x());
+    inlet.rate *= k;
+    inlet.count = n;
+    c.warmup_steps = std::lround(1.0 / c.scene.integrator.dt);
     return c;
 }
 
@@ -245,7 +287,9 @@ int bench_command(const BenchOptions& options) {
     for (long n : options.sizes) cases.push_back(gas_case(n));
     for (long n : options.fast_sizes) cases.push_back(gas_case(n, true));
     if (options.pile_size > 0) cases.push_back(pile_case(options.pile_size));
+    if (options.settled_pile_size > 0) cases.push_back(settled_pile_case(options.settled_pile_size));
     if (options.silo) cases.push_back(silo_case());
+    if (options.silo_size > 0) cases.push_back(silo_case(options.silo_size));
     if (options.vibrated_size > 0) cases.push_back(vibrated_case(options.vibrated_size));
     if (options.event_driven_size > 0) cases.push_back(event_driven_case(options.event_driven_size));
     if (options.flow_size > 0)
@@ -267,7 +311,7 @@ int bench_command(const BenchOptions& options) {
     for (auto& c : cases) {
         for (bool busy : competitor) {
             for (int threads : options.threads) {
-                Simulation sim(c.scene);
+                Simulation sim = c.start ? Simulation(c.scene, *c.start) : Simulation(c.scene);
                 sim.set_threads(threads);  // 0: kAutoThreads
                 for (long k = 0; k < c.warmup_steps; ++k) sim.step();
                 std::optional<BusyCompetitor> other;

@@ -41,7 +41,9 @@ struct BenchOptions {
     std::vector<long> sizes = {35, 1000, 10000, 100000, 1000000};
     std::vector<long> fast_sizes = {1000, 10000, 100000, 1000000};  // the gas at dt = 1e-3, speeds to 1 m/s
     long pile_size = 10000;
+    long settled_pile_size = 0;         // the pile settled once, then timed from that state (0: skip)
     bool silo = false;                  // the silo scene discharging (2000 grains)
+    long silo_size = 0;                 // the silo widened to hold this many grains (0: skip)
     long vibrated_size = 0;             // grains in the vibrated bed, widened to fit (0: skip)
     long event_driven_size = 0;         // the elastic gas stepped event-driven (0: skip)
     bool contention = false;            // each case again beside a busy competing process

@@ -253,7 +253,13 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--pile", bench.pile_size, "particles in the settling pile (0: skip)")
         ->check(CLI::Range(0L, 100000000L))
         ->capture_default_str();
+    bench_cmd->add_option("--pile-settled", bench.settled_pile_size,
+                          "particles in the settled pile, timed from one fixed settled state (0: skip)")
+        ->check(CLI::Range(0L, 100000000L));
     bench_cmd->add_flag("--silo", bench.silo, "the silo discharging in steady state (2000 grains)");
+    bench_cmd->add_option("--silo-size", bench.silo_size,
+                          "grains of a silo widened to hold them (same fill height and orifice; 0: skip)")
+        ->check(CLI::Range(0L, 100000000L));
     bench_cmd->add_option("--vibrated", bench.vibrated_size, "grains in the vibrated bed, Gamma = 3 (0: skip)")
         ->check(CLI::Range(0L, 100000000L));
     bench_cmd->add_option("--event-driven", bench.event_driven_size,
