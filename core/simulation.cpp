@@ -512,8 +512,10 @@ void Simulation::resolve_velocities() {
     for (char impact : wall_impact_) counters_.wall_hits += impact;
 }
 
+// (flatten: the contact solve and its helpers inlined into the body of the
+// passes, the hottest code of a dense bed; inlining changes no arithmetic)
 template <bool kMaterials>
-bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance,
+__attribute__((flatten)) bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance,
                                       double& push, double& tangential) {
     auto& s = state_;
     const auto& c = scene_.collision;
@@ -539,7 +541,7 @@ bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, doubl
 }
 
 template <bool kMaterials>
-bool Simulation::collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
+__attribute__((flatten)) bool Simulation::collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
                                       double& work) {
     auto& s = state_;
     const auto& w = walls_[k];
@@ -808,7 +810,7 @@ void Simulation::remove_overlaps() {
     wrap_periodic();
 }
 
-bool Simulation::overlap_pass_pair(std::size_t k, bool obstacles) {
+__attribute__((flatten)) bool Simulation::overlap_pass_pair(std::size_t k, bool obstacles) {
     // the overlap beyond the allowance goes, the pair moved apart along n
     // (mass-weighted) and each kept inside the walls
     auto& s = state_;
@@ -873,10 +875,5 @@ void Simulation::add_wall_work(std::int32_t wall, const Vec2& normal, const Cont
     if (!std::isnan(work)) counters_.wall_work[wall] += work;
 }
 
-void Simulation::clamp_to_walls(std::size_t i) {
-    // Crowe walls: back to contact. The report's rule let centres sit within r
-    // of the wall; it still never leaves the box.
-    boundary_.clamp_to_walls(state_.position[i], boundary_.report_walls() ? 0.0 : state_.radius[i]);
-}
 
 }  // namespace pb

@@ -192,7 +192,12 @@ private:
     void propagate_support();
     void resolve_report_original_pairs();
     void remove_overlaps();
-    void clamp_to_walls(std::size_t i);
+    void clamp_to_walls(std::size_t i) {
+        // Crowe walls: back to contact. The report's rule let centres sit within r
+        // of the wall; it still never leaves the box. (Inline: twice per pair and
+        // overlap pass.)
+        boundary_.clamp_to_walls(state_.position[i], boundary_.report_walls() ? 0.0 : state_.radius[i]);
+    }
     void keep_off_obstacles(std::size_t i);
     void add_wall_work(std::int32_t wall, const Vec2& normal, const ContactAccumulator& collision,
                        const Vec2& wall_velocity);
