@@ -696,40 +696,74 @@ void Simulation::propagate_support() {
         if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
         if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
     }
-    // the pairs by (height of the lower particle, pair): a strict order, so
-    // any sort gives the same sequence. While the contacts are the ones of the
-    // last support pass, its sequence with this step's heights is nearly
-    // sorted (a bed's heights change little a step): insertion sort, unless
-    // it has to move entries far, then the full sort.
+    // The pairs by (height of the lower particle, pair): a strict order, so
+    // any sort gives the same sequence. Last support pass's sequence, with this
+    // step's heights, is nearly sorted (a bed's heights change little a step):
+    // it is taken over -- mapped onto this step's contacts by their keys when
+    // the contacts changed, the new ones sorted apart and merged in -- and
+    // insertion-sorted, unless that has to move entries far (then the full sort).
     auto height_of = [&](std::size_t k) {
         const auto& p = pairs_[k];
         return std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j]));
     };
     const std::size_t n_pairs = pairs_.size();
-    bool sorted = false;
-    if (support_valid_ && support_set_ == contact_set_ && support_order_.size() == n_pairs) {
-        for (auto& entry : support_order_) entry.first = height_of(std::size_t(entry.second));
+    auto insertion_sort = [&](std::vector<std::pair<double, std::int32_t>>& v) {
+        const std::size_t max_moves = 4 * v.size() + 64;
         std::size_t moves = 0;
-        const std::size_t max_moves = 4 * n_pairs + 64;
-        sorted = true;
-        for (std::size_t a = 1; a < n_pairs && sorted; ++a) {
-            const auto entry = support_order_[a];
+        for (std::size_t a = 1; a < v.size(); ++a) {
+            const auto entry = v[a];
             std::size_t b = a;
-            while (b > 0 && entry < support_order_[b - 1]) {
-                support_order_[b] = support_order_[b - 1];
+            while (b > 0 && entry < v[b - 1]) {
+                v[b] = v[b - 1];
                 --b;
                 if (++moves > max_moves) break;
             }
-            support_order_[b] = entry;
-            if (moves > max_moves) sorted = false;  // (the entries are all there, in some order)
+            v[b] = entry;  // (the entries are all there, in some order)
+            if (moves > max_moves) return std::sort(v.begin(), v.end());
         }
+    };
+    const bool keyed = contact_key_pairs_ == n_pairs && contact_keys_.size() >= n_pairs;
+    if (support_valid_ && support_set_ == contact_set_ && support_order_.size() == n_pairs) {
+        for (auto& entry : support_order_) entry.first = height_of(std::size_t(entry.second));
+        insertion_sort(support_order_);
+    } else if (support_valid_ && keyed && support_keys_.size() == support_order_.size()) {
+        // both key lists are ascending (pairs in (i, j) order)
+        const std::uint64_t* keys = contact_keys_.data();
+        support_map_.assign(support_keys_.size(), -1);
+        support_seen_.assign(n_pairs, 0);
+        for (std::size_t a = 0, b = 0; a < support_keys_.size() && b < n_pairs;) {
+            if (support_keys_[a] < keys[b]) ++a;
+            else if (keys[b] < support_keys_[a]) ++b;
+            else {
+                support_map_[a] = std::int32_t(b);
+                support_seen_[b] = 1;
+                ++a;
+                ++b;
+            }
+        }
+        std::size_t kept = 0;
+        for (const auto& entry : support_order_) {
+            const std::int32_t k = support_map_[std::size_t(entry.second)];
+            if (k >= 0) support_order_[kept++] = {height_of(std::size_t(k)), k};
+        }
+        support_order_.resize(kept);
+        insertion_sort(support_order_);
+        support_fresh_.clear();
+        for (std::size_t k = 0; k < n_pairs; ++k)
+            if (!support_seen_[k]) support_fresh_.push_back({height_of(k), static_cast<std::int32_t>(k)});
+        std::sort(support_fresh_.begin(), support_fresh_.end());
+        support_merged_.resize(n_pairs);
+        std::merge(support_order_.begin(), support_order_.end(), support_fresh_.begin(), support_fresh_.end(),
+                   support_merged_.begin());
+        support_order_.swap(support_merged_);
     } else {
         support_order_.resize(n_pairs);
         for (std::size_t k = 0; k < n_pairs; ++k) support_order_[k] = {height_of(k), static_cast<std::int32_t>(k)};
+        std::sort(support_order_.begin(), support_order_.end());
     }
-    if (!sorted) std::sort(support_order_.begin(), support_order_.end());
-    support_valid_ = true;
+    support_valid_ = keyed;
     support_set_ = contact_set_;
+    if (keyed) support_keys_.assign(contact_keys_.begin(), contact_keys_.begin() + std::ptrdiff_t(n_pairs));
     for (const auto& entry : support_order_) {
         const auto& p = pairs_[entry.second];
         const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
