@@ -169,3 +169,34 @@ TEST_CASE("determinism: a dense bed's coloured contact passes give the same resu
     CHECK(one.counters().collisions == two.counters().collisions);
     CHECK(pbtest::identical(one.state(), two.state()));
 }
+
+TEST_CASE("determinism: what a step keeps from the last (colouring, support order, the drift's checks) changes nothing") {
+    // The same falling bed as above, once stepped on (the colouring and the
+    // support pass's order kept or taken over while the contacts stand, the
+    // drift's sweep doing the neighbour list's check and the wall contacts),
+    // once rebuilt from its state before every step with the per-step grid
+    // (nothing kept: coloured and sorted from scratch, walls found apart).
+    const double r = 0.01, side = 4.0 * r + 2.1 * r * 30;
+    const pb::Scene s = pb::load_scene(
+        "pile", {"particles.count=900", "box.width=" + std::to_string(side), "box.height=" + std::to_string(side),
+                 "particles.layout=\"grid\"", "particles.max_speed=0.0", "particles.max_omega=0.0"});
+    pb::Simulation kept(s);
+    kept.set_colouring(true, 256);
+    pb::State state = kept.state();
+    long coloured_steps = 0;
+    for (int k = 0; k < 1200; ++k) {
+        pb::Simulation fresh(s, state);
+        fresh.set_colouring(true, 256);
+        fresh.set_pair_search(pb::PairSearch::Grid);
+        fresh.step();
+        fresh.advance_angles();
+        state = fresh.state();
+        kept.step();
+        coloured_steps += kept.colours_active();
+    }
+    kept.advance_angles();
+    MESSAGE("coloured steps " << coloured_steps << ", contacts " << kept.pair_contacts().size());
+    CHECK(coloured_steps > 300);
+    CHECK(kept.last_pair_search() == pb::PairSearch::NeighborList);
+    CHECK(pbtest::identical(kept.state(), state));
+}
