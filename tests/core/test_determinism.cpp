@@ -171,20 +171,19 @@ TEST_CASE("determinism: a dense bed's coloured contact passes give the same resu
 }
 
 TEST_CASE("determinism: what a step keeps from the last (colouring, support order, the drift's checks) changes nothing") {
-    // The same falling bed as above, once stepped on (the colouring and the
-    // support pass's order kept or taken over while the contacts stand, the
-    // drift's sweep doing the neighbour list's check and the wall contacts),
-    // once rebuilt from its state before every step with the per-step grid
-    // (nothing kept: coloured and sorted from scratch, walls found apart).
-    const double r = 0.01, side = 4.0 * r + 2.1 * r * 30;
-    const pb::Scene s = pb::load_scene(
-        "pile", {"particles.count=900", "box.width=" + std::to_string(side), "box.height=" + std::to_string(side),
-                 "particles.layout=\"grid\"", "particles.max_speed=0.0", "particles.max_omega=0.0"});
+    // 900 grains thrown at random (area fraction 0.28, speeds to 0.5 m/s) fall
+    // into a bed, once stepped on (the colouring and the support pass's order
+    // kept or taken over while the contacts stand, the drift's sweep doing the
+    // neighbour list's check and the wall contacts), once rebuilt from its
+    // state before every step with the per-step grid (nothing kept: coloured
+    // and sorted from scratch, walls found apart).
+    const pb::Scene s = pb::load_scene("pile", {"particles.count=900", "particles.layout=\"random\"",
+                                                "particles.max_speed=0.5"});
     pb::Simulation kept(s);
     kept.set_colouring(true, 256);
     pb::State state = kept.state();
     long coloured_steps = 0;
-    for (int k = 0; k < 1200; ++k) {
+    for (int k = 0; k < 4000; ++k) {
         pb::Simulation fresh(s, state);
         fresh.set_colouring(true, 256);
         fresh.set_pair_search(pb::PairSearch::Grid);
