@@ -258,8 +258,15 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0L, 100000000L));
     bench_cmd->add_flag("--silo", bench.silo, "the silo discharging in steady state (2000 grains)");
     bench_cmd->add_option("--silo-size", bench.silo_size,
-                          "grains of a silo widened to hold them (same fill height and orifice; 0: skip)")
-        ->check(CLI::Range(0L, 100000000L));
+                          "grains of a silo widened to hold them, at least the scene's 2000 (same fill height and "
+                          "orifice; 0: skip)")
+        ->check(CLI::Range(0L, 100000000L) &
+                CLI::Validator([](std::string& v) {
+                    char* end = nullptr;
+                    const long n = std::strtol(v.c_str(), &end, 10);
+                    return end != v.c_str() && *end == '\0' && (n == 0 || n >= 2000) ? std::string()
+                                                                                      : std::string("at least 2000, or 0");
+                }, "", "silo size"));
     bench_cmd->add_option("--vibrated", bench.vibrated_size, "grains in the vibrated bed, Gamma = 3 (0: skip)")
         ->check(CLI::Range(0L, 100000000L));
     bench_cmd->add_option("--event-driven", bench.event_driven_size,
