@@ -84,6 +84,8 @@ void Simulation::restore(State state, const Counters& counters, std::vector<std:
 
 void Simulation::rebuild() {
     forces_.build(scene_, state_);
+    ++contact_set_;  // (the colouring and the support order are built again)
+    contact_keys_.clear();
     boundary_.build(scene_, state_.time);
     counters_.wall_work.resize(boundary_.wall_count(), 0.0);
     if (!boundary_.has_obstacles()) step_start_.clear();
@@ -304,23 +306,56 @@ void Simulation::reorder_by_cell() {
     if (s.group.size() == n) permute(s.group);
     forces_.build(scene_, state_);
     finder_.invalidate();
+    ++contact_set_;
+    contact_keys_.clear();
 }
 
 void Simulation::drift(double h) {
     auto& s = state_;
     const std::size_t n = s.size();
     std::vector<double> worker_max(std::max(1, threads_), 0.0);
+    // In a walled box whose walls stand still (no images, no obstacles, no
+    // vibrating sides) nothing moves a particle between the drift and the
+    // contact search: the drift's sweep also does the neighbour list's
+    // displacement check and finds the wall contacts, one pass over the
+    // particles instead of three (the same figures, so the same results).
+    const bool fused = pair_search_ != PairSearch::BruteForce && pair_search_ != PairSearch::Grid &&
+                       !boundary_.periodic() && !boundary_.lees_edwards() && !boundary_.moving() &&
+                       !boundary_.has_obstacles() && !boundary_.report_walls();
+    const Vec2* origin = fused ? finder_.list_origin(n, scene_.box) : nullptr;
+    std::vector<double> worker_moved(origin ? worker_max.size() : 0, 0.0);
+    walls_found_in_drift_ = fused && boundary_.wall_count() > 0;
+    if (walls_found_in_drift_) worker_walls_.resize(worker_max.size());
+    auto sweep = [&](auto rotate, auto check, auto walls) {
+        parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+            double max_speed2 = 0.0, moved2 = 0.0;
+            auto* found = walls.value ? &worker_walls_[w] : nullptr;
+            if constexpr (walls.value) found->clear();
+            for (std::size_t i = begin; i < end; ++i) {
+                Vec2& x = s.position[i];
+                x += s.velocity[i] * h;
+                max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
+                if constexpr (rotate.value) s.angle[i] += s.omega[i] * h;
+                if constexpr (check.value) moved2 = std::max(moved2, (x - origin[i]).squaredNorm());
+                if constexpr (walls.value)
+                    boundary_.for_each_penetration(x, s.radius[i], [&](std::size_t k, double gap) {
+                        found->push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
+                                          boundary_.normal(k, x), -gap});
+                    });
+            }
+            worker_max[w] = max_speed2;
+            if constexpr (check.value) worker_moved[w] = moved2;
+        });
+    };
+    using T = std::true_type;
+    using F = std::false_type;
     const bool rotate = rotation_active_;
-    parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
-        double max_speed2 = 0.0;
-        for (std::size_t i = begin; i < end; ++i) {
-            s.position[i] += s.velocity[i] * h;
-            max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
-        }
-        if (rotate)
-            for (std::size_t i = begin; i < end; ++i) s.angle[i] += s.omega[i] * h;
-        worker_max[w] = max_speed2;
-    });
+    if (!fused) rotate ? sweep(T{}, F{}, F{}) : sweep(F{}, F{}, F{});
+    else if (origin && walls_found_in_drift_) rotate ? sweep(T{}, T{}, T{}) : sweep(F{}, T{}, T{});
+    else if (origin) rotate ? sweep(T{}, T{}, F{}) : sweep(F{}, T{}, F{});
+    else if (walls_found_in_drift_) rotate ? sweep(T{}, F{}, T{}) : sweep(F{}, F{}, T{});
+    else rotate ? sweep(T{}, F{}, F{}) : sweep(F{}, F{}, F{});
+    if (origin) finder_.provide_displacement(*std::max_element(worker_moved.begin(), worker_moved.end()));
     const double max_speed2 = *std::max_element(worker_max.begin(), worker_max.end());
     // a particle that moves more than the smallest radius in one step can pass
     // through another unseen (tunnelling): count such steps
@@ -342,9 +377,11 @@ void Simulation::find_contacts() {
         worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
     if (boundary_.wall_count() > 0) {
         // each worker finds the wall contacts of its range; joined in range order
-        worker_walls_.resize(std::max(1, threads_));
+        // (found by the drift's sweep already in a box whose walls stand still)
         const bool obstacles = boundary_.has_obstacles();
-        parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
+        if (!walls_found_in_drift_) {
+          worker_walls_.resize(std::max(1, threads_));
+          parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
             auto& found = worker_walls_[w];
             found.clear();
             for (std::size_t i = begin; i < end; ++i) {
@@ -359,7 +396,8 @@ void Simulation::find_contacts() {
                         found.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k), c.normal, -c.gap});
                     });
             }
-        });
+          });
+        }
         for (auto& found : worker_walls_) {
             walls_.insert(walls_.end(), found.begin(), found.end());
             found.clear();
@@ -368,8 +406,30 @@ void Simulation::find_contacts() {
         // as deep as it went)
         for (const auto& w : walls_) worst = std::max(worst, w.overlap / s.radius[w.i]);
     }
+    walls_found_in_drift_ = false;
     counters_.max_overlap = std::max(counters_.max_overlap, worst);
     counters_.interval_max_overlap = std::max(counters_.interval_max_overlap, worst);
+    note_contact_set();
+}
+
+void Simulation::note_contact_set() {
+    // The contacts as keys, pairs (i, j) then walls (i, element): compared
+    // with last step's from the front, rewritten from the first difference.
+    const std::size_t total = pairs_.size() + walls_.size();
+    auto key_of = [&](std::size_t k) {
+        return k < pairs_.size()
+                   ? (std::uint64_t(std::uint32_t(pairs_[k].i)) << 32) | std::uint32_t(pairs_[k].j)
+                   : (std::uint64_t(std::uint32_t(walls_[k - pairs_.size()].i)) << 32) |
+                         std::uint32_t(walls_[k - pairs_.size()].wall);
+    };
+    std::size_t k = 0;
+    if (contact_key_pairs_ == pairs_.size() && contact_keys_.size() == total)
+        while (k < total && contact_keys_[k] == key_of(k)) ++k;
+    if (k == total && contact_key_pairs_ == pairs_.size() && contact_keys_.size() == total) return;
+    contact_keys_.resize(total);
+    for (; k < total; ++k) contact_keys_[k] = key_of(k);
+    contact_key_pairs_ = pairs_.size();
+    ++contact_set_;
 }
 
 
@@ -452,8 +512,10 @@ void Simulation::resolve_velocities() {
     for (char impact : wall_impact_) counters_.wall_hits += impact;
 }
 
+// (flatten: the contact solve and its helpers inlined into the body of the
+// passes, the hottest code of a dense bed; inlining changes no arithmetic)
 template <bool kMaterials>
-bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance,
+__attribute__((flatten)) bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, double velocity_tolerance,
                                       double& push, double& tangential) {
     auto& s = state_;
     const auto& c = scene_.collision;
@@ -479,7 +541,7 @@ bool Simulation::collide_pair_contact(std::size_t k, double rest_velocity, doubl
 }
 
 template <bool kMaterials>
-bool Simulation::collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
+__attribute__((flatten)) bool Simulation::collide_wall_contact(std::size_t k, double rest_velocity, double velocity_tolerance, double& push,
                                       double& work) {
     auto& s = state_;
     const auto& w = walls_[k];
@@ -561,6 +623,14 @@ void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
     colours_active_ = false;
     const std::size_t contacts = n_pairs + n_walls;
     if (!colouring_ || contacts < colour_min_contacts_ || boundary_.lees_edwards()) return;
+    // The colouring is a function of the contact list alone: while the list is
+    // the one last coloured (a bed at rest keeps its contacts for many steps),
+    // last colouring is this one.
+    if (colours_valid_ && coloured_set_ == contact_set_ && coloured_pairs_ == n_pairs && coloured_walls_ == n_walls) {
+        colours_active_ = true;
+        return;
+    }
+    colours_valid_ = false;
     auto& s = state_;
     colour_mask_.assign(s.size(), 0);
     std::vector<std::int8_t>& colour = colour_scratch_;
@@ -599,6 +669,10 @@ void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
         if (k < n_pairs) pair_colour_order_[pair_fill[colour[k]]++] = std::int32_t(k);
     }
     colours_active_ = true;
+    colours_valid_ = true;
+    coloured_set_ = contact_set_;
+    coloured_pairs_ = n_pairs;
+    coloured_walls_ = n_walls;
 }
 
 void Simulation::propagate_support() {
@@ -622,12 +696,74 @@ void Simulation::propagate_support() {
         if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
         if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
     }
-    support_order_.resize(pairs_.size());
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    // The pairs by (height of the lower particle, pair): a strict order, so
+    // any sort gives the same sequence. Last support pass's sequence, with this
+    // step's heights, is nearly sorted (a bed's heights change little a step):
+    // it is taken over -- mapped onto this step's contacts by their keys when
+    // the contacts changed, the new ones sorted apart and merged in -- and
+    // insertion-sorted, unless that has to move entries far (then the full sort).
+    auto height_of = [&](std::size_t k) {
         const auto& p = pairs_[k];
-        support_order_[k] = {std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j])), static_cast<std::int32_t>(k)};
+        return std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j]));
+    };
+    const std::size_t n_pairs = pairs_.size();
+    auto insertion_sort = [&](std::vector<std::pair<double, std::int32_t>>& v) {
+        const std::size_t max_moves = 4 * v.size() + 64;
+        std::size_t moves = 0;
+        for (std::size_t a = 1; a < v.size(); ++a) {
+            const auto entry = v[a];
+            std::size_t b = a;
+            while (b > 0 && entry < v[b - 1]) {
+                v[b] = v[b - 1];
+                --b;
+                if (++moves > max_moves) break;
+            }
+            v[b] = entry;  // (the entries are all there, in some order)
+            if (moves > max_moves) return std::sort(v.begin(), v.end());
+        }
+    };
+    const bool keyed = contact_key_pairs_ == n_pairs && contact_keys_.size() >= n_pairs;
+    if (support_valid_ && support_set_ == contact_set_ && support_order_.size() == n_pairs) {
+        for (auto& entry : support_order_) entry.first = height_of(std::size_t(entry.second));
+        insertion_sort(support_order_);
+    } else if (support_valid_ && keyed && support_keys_.size() == support_order_.size()) {
+        // both key lists are ascending (pairs in (i, j) order)
+        const std::uint64_t* keys = contact_keys_.data();
+        support_map_.assign(support_keys_.size(), -1);
+        support_seen_.assign(n_pairs, 0);
+        for (std::size_t a = 0, b = 0; a < support_keys_.size() && b < n_pairs;) {
+            if (support_keys_[a] < keys[b]) ++a;
+            else if (keys[b] < support_keys_[a]) ++b;
+            else {
+                support_map_[a] = std::int32_t(b);
+                support_seen_[b] = 1;
+                ++a;
+                ++b;
+            }
+        }
+        std::size_t kept = 0;
+        for (const auto& entry : support_order_) {
+            const std::int32_t k = support_map_[std::size_t(entry.second)];
+            if (k >= 0) support_order_[kept++] = {height_of(std::size_t(k)), k};
+        }
+        support_order_.resize(kept);
+        insertion_sort(support_order_);
+        support_fresh_.clear();
+        for (std::size_t k = 0; k < n_pairs; ++k)
+            if (!support_seen_[k]) support_fresh_.push_back({height_of(k), static_cast<std::int32_t>(k)});
+        std::sort(support_fresh_.begin(), support_fresh_.end());
+        support_merged_.resize(n_pairs);
+        std::merge(support_order_.begin(), support_order_.end(), support_fresh_.begin(), support_fresh_.end(),
+                   support_merged_.begin());
+        support_order_.swap(support_merged_);
+    } else {
+        support_order_.resize(n_pairs);
+        for (std::size_t k = 0; k < n_pairs; ++k) support_order_[k] = {height_of(k), static_cast<std::int32_t>(k)};
+        std::sort(support_order_.begin(), support_order_.end());
     }
-    std::sort(support_order_.begin(), support_order_.end());
+    support_valid_ = keyed;
+    support_set_ = contact_set_;
+    if (keyed) support_keys_.assign(contact_keys_.begin(), contact_keys_.begin() + std::ptrdiff_t(n_pairs));
     for (const auto& entry : support_order_) {
         const auto& p = pairs_[entry.second];
         const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
@@ -708,7 +844,7 @@ void Simulation::remove_overlaps() {
     wrap_periodic();
 }
 
-bool Simulation::overlap_pass_pair(std::size_t k, bool obstacles) {
+__attribute__((flatten)) bool Simulation::overlap_pass_pair(std::size_t k, bool obstacles) {
     // the overlap beyond the allowance goes, the pair moved apart along n
     // (mass-weighted) and each kept inside the walls
     auto& s = state_;
@@ -773,10 +909,5 @@ void Simulation::add_wall_work(std::int32_t wall, const Vec2& normal, const Cont
     if (!std::isnan(work)) counters_.wall_work[wall] += work;
 }
 
-void Simulation::clamp_to_walls(std::size_t i) {
-    // Crowe walls: back to contact. The report's rule let centres sit within r
-    // of the wall; it still never leaves the box.
-    boundary_.clamp_to_walls(state_.position[i], boundary_.report_walls() ? 0.0 : state_.radius[i]);
-}
 
 }  // namespace pb

@@ -169,3 +169,33 @@ TEST_CASE("determinism: a dense bed's coloured contact passes give the same resu
     CHECK(one.counters().collisions == two.counters().collisions);
     CHECK(pbtest::identical(one.state(), two.state()));
 }
+
+TEST_CASE("determinism: what a step keeps from the last (colouring, support order, the drift's checks) changes nothing") {
+    // 900 grains thrown at random (area fraction 0.28, speeds to 0.5 m/s) fall
+    // into a bed, once stepped on (the colouring and the support pass's order
+    // kept or taken over while the contacts stand, the drift's sweep doing the
+    // neighbour list's check and the wall contacts), once rebuilt from its
+    // state before every step with the per-step grid (nothing kept: coloured
+    // and sorted from scratch, walls found apart).
+    const pb::Scene s = pb::load_scene("pile", {"particles.count=900", "particles.layout=\"random\"",
+                                                "particles.max_speed=0.5"});
+    pb::Simulation kept(s);
+    kept.set_colouring(true, 256);
+    pb::State state = kept.state();
+    long coloured_steps = 0;
+    for (int k = 0; k < 4000; ++k) {
+        pb::Simulation fresh(s, state);
+        fresh.set_colouring(true, 256);
+        fresh.set_pair_search(pb::PairSearch::Grid);
+        fresh.step();
+        fresh.advance_angles();
+        state = fresh.state();
+        kept.step();
+        coloured_steps += kept.colours_active();
+    }
+    kept.advance_angles();
+    MESSAGE("coloured steps " << coloured_steps << ", contacts " << kept.pair_contacts().size());
+    CHECK(coloured_steps > 300);
+    CHECK(kept.last_pair_search() == pb::PairSearch::NeighborList);
+    CHECK(pbtest::identical(kept.state(), state));
+}
