@@ -1,0 +1,479 @@
+// The methods of det_math.hpp. Building blocks: the exact error of a sum
+// (two_sum) and of a product (two_prod, Dekker's splitting into 26-bit
+// halves, no FMA), so that reductions and reconstructions can carry a second
+// double ("lo") where one rounding would lose the last bit. Integers and the
+// bits of a double are used for exact steps only: rounding to an integer
+// (adding and subtracting 1.5 * 2^52), reading the exponent, building a
+// power of two. The tables and Taylor coefficients are in det_math_tables.inc
+// (scripts/det-math-tables).
+#include "det_math.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+namespace pb::dmath {
+
+namespace {
+
+#include "det_math_tables.inc"
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRound = 0x1.8p52;  // (y + kRound) - kRound: y rounded to an integer, |y| < 2^51
+constexpr std::uint64_t kMantissa = (std::uint64_t(1) << 52) - 1;
+
+inline std::uint64_t bits_of(double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+}
+inline double from_bits(std::uint64_t u) {
+    double x;
+    std::memcpy(&x, &u, sizeof x);
+    return x;
+}
+// 2^k for k in [-1022, 1023], exactly
+inline double pow2(int k) { return from_bits(std::uint64_t(k + 1023) << 52); }
+
+// s + e = a + b exactly (Knuth)
+inline void two_sum(double a, double b, double& s, double& e) {
+    s = a + b;
+    const double bb = s - a;
+    e = (a - (s - bb)) + (b - bb);
+}
+// Dekker: a = hi + lo, each with at most 26 significant bits (|a| < 2^996)
+inline void split(double a, double& hi, double& lo) {
+    const double c = 134217729.0 * a;  // 2^27 + 1
+    hi = c - (c - a);
+    lo = a - hi;
+}
+// p + e = a * b exactly (Dekker), no FMA
+inline void two_prod(double a, double b, double& p, double& e) {
+    p = a * b;
+    double ah, al, bh, bl;
+    split(a, ah, al);
+    split(b, bh, bl);
+    e = (((ah * bh - p) + ah * bl) + al * bh) + al * bl;
+}
+
+// y 2^k for y in about [0.99, 2.01): one rounding, also where the result is
+// beyond the normal range (k = 1024 near the overflow threshold; subnormal
+// results are rounded twice, within 1 ulp of the subnormal result)
+inline double scale(double y, int k) {
+    if (static_cast<unsigned>(k + 1021) <= 2044u) return y * pow2(k);  // k in [-1021, 1023]
+    if (k > 1023) return (y * pow2(k - 1)) * 2.0;
+    return (y * pow2(k + 64)) * 0x1p-64;
+}
+
+// ---- exp ------------------------------------------------------------------
+// x = (128 k + j) ln2/128 + r, |r| <= ln2/256 (Cody-Waite: ln2/128 in two
+// parts, m * the first exact), so e^x = 2^k 2^(j/128) e^r with 2^(j/128)
+// from the table as hi + lo and e^r - 1 = r + r^2/2! + ... + r^5/5! (the
+// first omitted term r^6/6! < 6e-19). Reconstruction T_hi + (T_lo + T_hi p):
+// one final rounding, every other error below 2^-60 of the result.
+constexpr double kExpMax = 0x1.62e42fefa39efp+9;  // 709.78..., the largest x with a finite e^x
+constexpr double kExpMin = -746.0;                // below, e^x < 2^-1075 rounds to 0
+
+struct ExpReduced {
+    double th, tl, p;  // 2^(j/128) = th + tl, e^r - 1 = p
+    int k;
+};
+inline ExpReduced reduce_exp(double x, double extra = 0.0) {
+    const double mf = (x * k128ByLn2 + kRound) - kRound;
+    const double r = ((x - mf * kLn2By128Hi) - mf * kLn2By128Lo) + extra;
+    const long long m = static_cast<long long>(mf);
+    const int j = static_cast<int>(m & 127);
+    const double p = r + (r * r) * (kExpPoly[0] + r * (kExpPoly[1] + r * (kExpPoly[2] + r * kExpPoly[3])));
+    return {kExpTable[j][0], kExpTable[j][1], p, static_cast<int>((m - j) / 128)};
+}
+inline double exp_of(const ExpReduced& e) { return scale(e.th + (e.tl + e.th * e.p), e.k); }
+
+// expm1 for |x| <= 1/32: x + x^2 (1/2! + x (1/3! + ... x^8/10!)), the first
+// omitted term x^11/11! below 2^-66 |x|
+inline double expm1_small(double x) {
+    double q = kExpm1Poly[8];
+    for (int i = 7; i >= 0; --i) q = kExpm1Poly[i] + x * q;
+    return x + (x * x) * q;
+}
+// expm1 from the table: 2^k th - 1 + 2^k (tl + th p), the first difference
+// with its exact error (two_sum), |x| in [1/32, 40]
+inline double expm1_of(const ExpReduced& e) {
+    const double s = pow2(e.k);
+    double h, err;
+    two_sum(s * e.th, -1.0, h, err);
+    return h + (err + s * (e.tl + e.th * e.p));
+}
+}  // namespace
+
+double exp(double x) {
+    if (!(x <= kExpMax)) return x != x ? x : kInf;
+    if (!(x >= kExpMin)) return 0.0;
+    return exp_of(reduce_exp(x));
+}
+
+double expm1(double x) {
+    if (!(x <= kExpMax)) return x != x ? x : kInf;
+    if (x == 0.0) return x;  // keeps -0
+    if (std::abs(x) <= 0.03125) return expm1_small(x);
+    if (x < -40.0) return -1.0;         // e^x < 2^-57: -1 is the nearest double
+    if (x > 40.0) return exp(x);        // e^x > 2^57: the -1 is below half an ulp
+    return expm1_of(reduce_exp(x));
+}
+
+void exp_expm1(double x, double& e, double& em1) {
+    if (std::abs(x) <= 0.03125) {  // e = 1 + em1: one more rounding, within 0.51 ulp
+        em1 = x == 0.0 ? x : expm1_small(x);
+        e = 1.0 + em1;
+        return;
+    }
+    if (!(x <= kExpMax) || x < -40.0 || x > 40.0) {
+        e = exp(x);
+        em1 = expm1(x);
+        return;
+    }
+    const ExpReduced r = reduce_exp(x);
+    e = exp_of(r);
+    em1 = expm1_of(r);
+}
+
+// ---- log ------------------------------------------------------------------
+// x = 2^e z with z in [0.70703125, 1.4140625) (the binade chosen by the top 7
+// mantissa bits j, which also pick a table row); z c^-1 = 1 + r exactly, with
+// c^-1 the row's reciprocal of the interval's centre (26 bits: z split into
+// 27 + 26 bits gives exact products, and their sum is kept as r + rl), so
+// log x = e ln2 + log c + log1p(r + rl), log1p(r) = r - r^2/2 + ... + r^9/9
+// for |r| <= 2^-7 (first omitted term below 2^-70 r), rl (1 - r) for the
+// rest. The sum is carried as hi + lo (error below 2^-68 of the result).
+namespace {
+inline void log_dd(double x, double& hi, double& lo) {  // finite x > 0
+    std::uint64_t ix = bits_of(x);
+    int e = 0;
+    if (ix < (std::uint64_t(1) << 52)) {  // subnormal
+        ix = bits_of(x * 0x1p54);
+        e = -54;
+    }
+    e += static_cast<int>(ix >> 52) - 1023;
+    const std::uint64_t mant = ix & kMantissa;
+    const int j = static_cast<int>(mant >> 45);
+    const bool lower = j >= 53;  // z in [0.70703125, 1)
+    if (lower) e += 1;
+    const std::uint64_t zbits = mant | (lower ? 0x3fe0000000000000ull : 0x3ff0000000000000ull);
+    const double z = from_bits(zbits);
+    const double zh = from_bits(zbits & ~((std::uint64_t(1) << 26) - 1));
+    const double zl = z - zh;
+    const double invc = kLogTable[j][0];
+    double r, rl;
+    two_sum(zh * invc - 1.0, zl * invc, r, rl);
+    double q = kLogPoly[7];
+    for (int i = 6; i >= 0; --i) q = kLogPoly[i] + r * q;
+    const double poly = (r * r) * q;
+    const double ef = static_cast<double>(e);
+    double s1, e1, s2, e2;
+    two_sum(ef * kLn2Hi, kLogTable[j][1], s1, e1);
+    two_sum(s1, r, s2, e2);
+    const double low = (e1 + e2) + (((ef * kLn2Lo + kLogTable[j][2]) + (rl - r * rl)) + poly);
+    two_sum(s2, low, hi, lo);
+}
+}  // namespace
+
+double log(double x) {
+    if (!(x > 0.0)) return x == 0.0 ? -kInf : kNaN;
+    if (!(x < kInf)) return x;
+    double hi, lo;
+    log_dd(x, hi, lo);
+    return hi;
+}
+
+// ---- pow ------------------------------------------------------------------
+// x^y = e^(y log x) with log x = A + B: A = e ln2 + log c, both parts rounded
+// to multiples of 2^-16 (so A is exact with at most 26 bits), B the rest in
+// one double, r = z c^-1 - 1 from exact products rounded once (|r| <= 2^-7,
+// log1p to r^8): B's
+// absolute error stays below 2^-60. y is split into 26 + 27 bits, so y_h A
+// and y_l A are exact, and y log x = th + tl to about 2^-60; e^(th + tl) is
+// exp's reduction of th with tl added to r. So the result has exp's final
+// rounding and an error of about 2^-60 relative besides.
+namespace {
+inline void log_short(double x, double& A, double& B) {  // finite x > 0
+    std::uint64_t ix = bits_of(x);
+    int e = 0;
+    if (ix < (std::uint64_t(1) << 52)) {
+        ix = bits_of(x * 0x1p54);
+        e = -54;
+    }
+    e += static_cast<int>(ix >> 52) - 1023;
+    const std::uint64_t mant = ix & kMantissa;
+    const int j = static_cast<int>(mant >> 45);
+    const bool lower = j >= 53;
+    if (lower) e += 1;
+    const std::uint64_t zbits = mant | (lower ? 0x3fe0000000000000ull : 0x3ff0000000000000ull);
+    const double zh = from_bits(zbits & ~((std::uint64_t(1) << 26) - 1)), zl = from_bits(zbits) - zh;
+    const double r = (zh * kLogTable[j][0] - 1.0) + zl * kLogTable[j][0];  // exact terms, one rounding
+    const double r2 = r * r;
+    const double* c = kLogPolyShort;  // r^2 (c0 + c1 r + ... + c6 r^6), in Estrin's order
+    const double q = ((c[0] + c[1] * r) + r2 * (c[2] + c[3] * r)) + (r2 * r2) * ((c[4] + c[5] * r) + r2 * c[6]);
+    const double ef = static_cast<double>(e);
+    A = ef * kLn2Short + kLogShort[j][0];
+    B = ((ef * kLn2Rest + kLogShort[j][1]) + r) + r2 * q;
+}
+}  // namespace
+
+double pow(double x, double y) {
+    // the usual case: x positive and normal, y finite, nonzero and below 2^900
+    const std::uint64_t ix = bits_of(x), ay = bits_of(y) & ~(std::uint64_t(1) << 63);
+    if (ix - 0x0010000000000000ull < 0x7fe0000000000000ull - 0x0010000000000000ull && ay - 1 < 0x7830000000000000ull - 1 &&
+        x != 1.0) {
+        double A, B, yh, yl;
+        log_short(x, A, B);
+        split(y, yh, yl);
+        const double p1 = yh * A, p2 = yl * A + y * B;  // |p2| < |p1| unless A = 0, where p1 = 0
+        const double th = p1 + p2, tl = p2 - (th - p1);
+        if (!(th <= kExpMax)) return kInf;
+        if (!(th >= kExpMin)) return 0.0;
+        return exp_of(reduce_exp(th, tl));
+    }
+    if (y == 0.0 || x == 1.0) return 1.0;
+    if (y == 1.0) return x;
+    if (x != x || y != y) return kNaN;
+    double sign = 1.0;
+    if (x < 0.0 || (x == 0.0 && std::signbit(x))) {
+        if (std::abs(y) < 0x1p53) {
+            if (y != std::floor(y)) return kNaN;
+            if (std::fmod(y, 2.0) != 0.0) sign = -1.0;
+        }
+        x = -x;
+    }
+    if (x == 0.0) return y > 0.0 ? sign * 0.0 : sign * kInf;
+    if (x == kInf) return y > 0.0 ? sign * kInf : sign * 0.0;
+    if (std::abs(y) == kInf) return (x < 1.0) == (y > 0.0) ? 0.0 : kInf;
+    double A, B;
+    log_short(x, A, B);
+    const double t = y * (A + B);
+    if (!(std::abs(t) < 1000.0)) return sign * (t > 0.0 ? kInf : 0.0);
+    double yh, yl;
+    split(y, yh, yl);
+    const double p1 = yh * A, p2 = yl * A + y * B;  // |p2| < |p1| unless A = 0, where p1 = 0
+    const double th = p1 + p2, tl = p2 - (th - p1);
+    if (!(th <= kExpMax)) return sign * kInf;
+    if (!(th >= kExpMin)) return sign * 0.0;
+    return sign * exp_of(reduce_exp(th, tl));
+}
+
+// ---- sin, cos ---------------------------------------------------------------
+// x = n pi/2 + r with |r| <= pi/4, r carried as r + rl. Below |x| = 1.6e6
+// (|n| < 2^20): Cody-Waite with pi/2 in four parts (33, 33, 33 and 53 bits;
+// n times each of the first three exact, the differences with their errors).
+// Above: Payne-Hanek, x's 53-bit mantissa times a 256-bit window of 2/pi's
+// bits in integer arithmetic, the window chosen so that the bits dropped
+// above it only add multiples of 4; the fraction (126 bits) times pi/2 in
+// double-double. Then Taylor polynomials on [-pi/4, pi/4]: sin r to r^17,
+// cos r to r^16 (first omitted terms 1.2e-19 and 2e-18 relative), with
+// rl's first-order terms; cos takes r^2 exactly and 1 - r^2/2 with its
+// rounding error, so each is one final rounding and small change.
+namespace {
+inline int reduce_large(double ax, double& r, double& rl) {  // finite ax >= 1.6e6
+    using u128 = unsigned __int128;
+    const std::uint64_t ix = bits_of(ax);
+    const int E = static_cast<int>(ix >> 52) - 1075;  // ax = M 2^E
+    const std::uint64_t M = (ix & kMantissa) | (std::uint64_t(1) << 52);
+    // the words of 2/pi whose products with M have bits below 4: from k0
+    const int num = E - 2;
+    const int k0 = num >= 0 ? num / 64 : -((-num + 63) / 64);
+    const int s = E - 64 * k0;  // in [2, 65]
+    auto word = [](int k) { return k < 0 ? std::uint64_t(0) : kTwoOverPiBits[k]; };
+    std::uint64_t p[5];
+    u128 t = u128(M) * word(k0 + 3);
+    p[0] = std::uint64_t(t);
+    t = u128(M) * word(k0 + 2) + (t >> 64);
+    p[1] = std::uint64_t(t);
+    t = u128(M) * word(k0 + 1) + (t >> 64);
+    p[2] = std::uint64_t(t);
+    t = u128(M) * word(k0) + (t >> 64);
+    p[3] = std::uint64_t(t);
+    p[4] = std::uint64_t(t >> 64);
+    // x 2/pi = P 2^(s - 256): take bits [130 - s, 258 - s), (x 2/pi mod 4) 2^126
+    const int sh = 130 - s, q = sh / 64, b = sh % 64;
+    const std::uint64_t lo64 = b ? (p[q] >> b) | (p[q + 1] << (64 - b)) : p[q];
+    const std::uint64_t hi64 = b ? (p[q + 1] >> b) | (p[q + 2] << (64 - b)) : p[q + 1];
+    int n = static_cast<int>(hi64 >> 62);
+    u128 f = ((u128(hi64) << 64) | lo64) & ((u128(1) << 126) - 1);
+    double sign = 1.0;
+    if (f >> 125) {  // fraction >= 1/2: the next quadrant, from below
+        f = (u128(1) << 126) - f;
+        n += 1;
+        sign = -1.0;
+    }
+    if (f == 0) {
+        r = rl = 0.0;
+        return n & 3;
+    }
+    const std::uint64_t fh = std::uint64_t(f >> 64), fl = std::uint64_t(f);
+    const int lz = fh ? __builtin_clzll(fh) : 64 + __builtin_clzll(fl);
+    const u128 u = f << lz;  // top bit at 127; the fraction is u 2^(-126 - lz)
+    // the top 53 bits exactly, the next 63 rounded once
+    const double fa = static_cast<double>(std::uint64_t(u >> 75)) * pow2(75 - 126 - lz);
+    const double fb =
+        static_cast<double>(static_cast<std::int64_t>(std::uint64_t(u >> 12) & 0x7fffffffffffffffull)) *
+        pow2(12 - 126 - lz);
+    double ph, pl;
+    two_prod(fa, kHalfPiHi, ph, pl);
+    pl += fa * kHalfPiLo + fb * kHalfPiHi;
+    two_sum(ph, pl, r, rl);
+    r *= sign;
+    rl *= sign;
+    return n & 3;
+}
+
+// n mod 4 and r + rl with x = n pi/2 + r + rl
+inline int reduce_half_pi(double x, double& r, double& rl) {
+    const double ax = std::abs(x);
+    if (ax <= 0x1.921fb54442d18p-1) {  // |x| <= pi/4
+        r = x;
+        rl = 0.0;
+        return 0;
+    }
+    if (ax < 1.6e6) {
+        const double nf = (x * kTwoOverPi + kRound) - kRound;
+        double a, ea, b, eb;
+        two_sum(x - nf * kHalfPi1, -(nf * kHalfPi2), a, ea);
+        two_sum(a, -(nf * kHalfPi3), b, eb);
+        two_sum(b, (ea + eb) - nf * kHalfPi4, r, rl);
+        return static_cast<int>(static_cast<long long>(nf) & 3);
+    }
+    const int n = reduce_large(ax, r, rl);
+    if (x > 0.0) return n;
+    r = -r;
+    rl = -rl;
+    return (4 - n) & 3;
+}
+
+inline double sin_kernel(double r, double rl) {
+    const double r2 = r * r, r4 = r2 * r2;
+    const double* c = kSinPoly;  // r^3 (c0 + c1 r^2 + ... + c7 r^14), Estrin's order
+    const double q = ((c[0] + c[1] * r2) + r4 * (c[2] + c[3] * r2)) + (r4 * r4) * ((c[4] + c[5] * r2) + r4 * (c[6] + c[7] * r2));
+    return r + (r * (r2 * q) + (rl - (0.5 * r2) * rl));
+}
+
+inline double cos_kernel(double r, double rl) {
+    // r^2 = rh^2 + (r - rh)(r + rh) with rh = r's upper 26 bits: r^2/2 = hr + hl, hr exact
+    double rh, rt;
+    split(r, rh, rt);
+    const double hr = 0.5 * (rh * rh), hl = 0.5 * (rt * (r + rh));
+    const double w = 1.0 - hr;
+    const double r2 = r * r, r4 = r2 * r2;
+    const double* c = kCosPoly;  // r^4 (c0 + c1 r^2 + ... + c6 r^12), Estrin's order
+    const double q = ((c[0] + c[1] * r2) + r4 * (c[2] + c[3] * r2)) + (r4 * r4) * ((c[4] + c[5] * r2) + r4 * c[6]);
+    return w + (((1.0 - w) - hr) + (r4 * q - (hl + r * rl)));
+}
+}  // namespace
+
+void sin_cos(double x, double& s, double& c) {
+    if (!(std::abs(x) < kInf)) {
+        s = c = x - x;  // NaN
+        return;
+    }
+    double r, rl;
+    const int n = reduce_half_pi(x, r, rl);
+    const double sk = x == 0.0 ? x : sin_kernel(r, rl), ck = cos_kernel(r, rl);
+    switch (n) {
+        case 0: s = sk, c = ck; break;
+        case 1: s = ck, c = -sk; break;
+        case 2: s = -sk, c = -ck; break;
+        default: s = -ck, c = sk; break;
+    }
+}
+
+double sin(double x) {
+    if (x == 0.0) return x;
+    if (!(std::abs(x) < kInf)) return x - x;
+    double r, rl;
+    const int n = reduce_half_pi(x, r, rl);
+    const double v = (n & 1) ? cos_kernel(r, rl) : sin_kernel(r, rl);
+    return (n & 2) ? -v : v;
+}
+
+double cos(double x) {
+    if (!(std::abs(x) < kInf)) return x - x;
+    double r, rl;
+    const int n = reduce_half_pi(x, r, rl);
+    const double v = (n & 1) ? sin_kernel(r, rl) : cos_kernel(r, rl);
+    return ((n + 1) & 2) ? -v : v;
+}
+
+// ---- acos -------------------------------------------------------------------
+// |x| <= 1/2: pi/2 - asin x, asin x = x + x^3 (1/6 + 3/40 x^2 + ...), the
+// Taylor series to x^55 (first omitted term below 2^-60 x at 1/2), pi/2 - x
+// with its exact error. |x| > 1/2: acos |x| = 2 asin s, s = sqrt((1 - |x|)/2)
+// <= 1/2, with sqrt's rounding error carried (s + sl) and added through
+// d asin/ds = 1/sqrt(1 - s^2) ~ 1 + s^2/2 + 3 s^4/8; acos x = pi - acos |x|
+// for x < 0.
+namespace {
+inline double asin_tail(double x, double x2) {  // asin x - x
+    double q = kAsinPoly[26];
+    for (int i = 25; i >= 0; --i) q = kAsinPoly[i] + x2 * q;
+    return x * (x2 * q);
+}
+}  // namespace
+
+double acos(double x) {
+    const double ax = std::abs(x);
+    if (!(ax <= 1.0)) return kNaN;
+    if (ax <= 0.5) {
+        double h, e;
+        two_sum(kHalfPiHi, -x, h, e);
+        return h + ((e + kHalfPiLo) - asin_tail(x, x * x));
+    }
+    if (ax == 1.0) return x > 0.0 ? 0.0 : kPiHi;
+    const double w = (1.0 - ax) * 0.5;
+    const double s = std::sqrt(w);
+    double ss, sse;
+    two_prod(s, s, ss, sse);
+    const double sl = ((w - ss) - sse) / (2.0 * s);
+    const double rest = asin_tail(s, ss) + sl * (1.0 + ss * (0.5 + 0.375 * ss));  // asin(s + sl) - s
+    if (x > 0.0) return 2.0 * (s + rest);
+    double h, e;
+    two_sum(kPiHi, -2.0 * s, h, e);
+    return h + ((e + kPiLo) - 2.0 * rest);
+}
+
+// ---- cbrt -------------------------------------------------------------------
+// |x| = 2^(3q) c with c in [1, 8) (exact: exponent arithmetic); c^(1/3) from a
+// quadratic on [1, 2), [2, 4) or [4, 8) (interpolating c^(1/3) at the three
+// Chebyshev nodes, relative error below 9e-4), two Halley steps
+// y (y^3 + 2c) / (2 y^3 + c) (cubic convergence: 1e-9, then the double's
+// limit), and a last Newton step on the exact residual c - y^3 (y^3 by
+// two_prod), so the result is y's rounding: cubes of doubles come out exact.
+double cbrt(double x) {
+    if (x == 0.0 || !(std::abs(x) < kInf)) return x + x;  // +-0, +-inf, NaN
+    double ax = std::abs(x);
+    int e = 0;
+    if (ax < 0x1p-1022) {
+        ax *= 0x1p54;
+        e = -54;
+    }
+    const std::uint64_t ix = bits_of(ax);
+    e += static_cast<int>(ix >> 52) - 1023;
+    const int q = e >= 0 ? e / 3 : -((-e + 2) / 3);
+    const int rem = e - 3 * q;
+    const double m = from_bits((ix & kMantissa) | 0x3ff0000000000000ull);
+    const double c = rem == 0 ? m : (rem == 1 ? 2.0 * m : 4.0 * m);
+    static constexpr double kGuess[3][3] = {{0.625687, 0.433561, -0.0583617},
+                                            {0.788317, 0.273126, -0.0183828},
+                                            {0.993217, 0.172059, -0.00579022}};
+    double y = kGuess[rem][0] + c * (kGuess[rem][1] + c * kGuess[rem][2]);
+    for (int it = 0; it < 2; ++it) {
+        const double y3 = y * y * y;
+        y = y * (y3 + 2.0 * c) / (2.0 * y3 + c);
+    }
+    double a, al, b, bl;
+    two_prod(y, y, a, al);
+    two_prod(a, y, b, bl);
+    const double d = (c - b) - (bl + al * y);
+    y = y + d / (3.0 * (y * y));
+    const double r = y * pow2(q);
+    return x < 0.0 ? -r : r;
+}
+
+}  // namespace pb::dmath

@@ -1,0 +1,37 @@
+// The elementary functions of the simulation, the same bits on every
+// platform (docs/web.md, "Bit for bit"). The C library's exp, sin, pow, ...
+// differ between glibc (the native build) and musl (the WebAssembly build) in
+// the last bit for a few per cent of arguments, and neither is correctly
+// rounded everywhere. These are written with IEEE-754 basic operations only
+// (+ - * /, sqrt, conversions between integers and doubles, and exact
+// operations on the representation: reading and setting the exponent), in a
+// fixed order, with no fused multiply-add (the build passes
+// -ffp-contract=off), so g++ on x86-64 and clang for WebAssembly give
+// identical results. Each is within about 1 ulp of the true value (measured
+// maxima in tests/core/test_det_math.cpp and docs/architecture.md). The
+// methods are in det_math.cpp; the tables and coefficients are computed by
+// scripts/det-math-tables.
+//
+// Every function of core/ that can change a result calls these, never
+// <cmath>'s transcendental functions (sqrt, floor, fmod, ... are exact IEEE
+// operations and stay std::).
+#pragma once
+
+namespace pb::dmath {
+
+double exp(double x);
+double expm1(double x);  // e^x - 1, accurate for small x
+// exp(x) and expm1(x) together, sharing the argument reduction: the same
+// values as the two functions.
+void exp_expm1(double x, double& e, double& em1);
+double log(double x);
+// x^y for x >= 0 (and x < 0 with an integer y); exp(y log x) with log x
+// carried to about 2^-65 so that the result keeps its last bit.
+double pow(double x, double y);
+double sin(double x);
+double cos(double x);
+void sin_cos(double x, double& s, double& c);
+double acos(double x);
+double cbrt(double x);
+
+}  // namespace pb::dmath
