@@ -51,14 +51,14 @@ int cubic_roots(double a, double b, double c, double out[3]) {
     const double R = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
     int n = 0;
     if (R * R < Q * Q * Q) {
-        const double theta = std::acos(std::clamp(R / std::sqrt(Q * Q * Q), -1.0, 1.0));
+        const double theta = dmath::acos(std::clamp(R / std::sqrt(Q * Q * Q), -1.0, 1.0));
         const double m = -2.0 * std::sqrt(Q);
-        out[0] = m * std::cos(theta / 3.0) - a / 3.0;
-        out[1] = m * std::cos((theta + 2.0 * kPi) / 3.0) - a / 3.0;
-        out[2] = m * std::cos((theta - 2.0 * kPi) / 3.0) - a / 3.0;
+        out[0] = m * dmath::cos(theta / 3.0) - a / 3.0;
+        out[1] = m * dmath::cos((theta + 2.0 * kPi) / 3.0) - a / 3.0;
+        out[2] = m * dmath::cos((theta - 2.0 * kPi) / 3.0) - a / 3.0;
         n = 3;
     } else {
-        const double A = -std::copysign(std::cbrt(std::abs(R) + std::sqrt(R * R - Q * Q * Q)), R);
+        const double A = -std::copysign(dmath::cbrt(std::abs(R) + std::sqrt(R * R - Q * Q * Q)), R);
         const double B = A != 0.0 ? Q / A : 0.0;
         out[0] = (A + B) - a / 3.0;
         n = 1;

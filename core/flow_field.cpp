@@ -1,5 +1,6 @@
 #include "flow_field.hpp"
 
+#include "det_math.hpp"
 #include "format.hpp"
 #include "forces.hpp"
 #include "scene_keys.hpp"
@@ -15,38 +16,6 @@ namespace pb {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-// sin x and cos x together, for the Taylor-Green field (every particle, every
-// kick: the library's sincos was a sixth of a step). x is reduced to r in
-// [-pi/4, pi/4] by x - n pi/2, with pi/2 in two parts (the first to 33 bits,
-// so n times it is exact for |n| < 2^20), then Taylor polynomials whose first
-// omitted terms, r^17/17! and r^18/18! at pi/4, are below 5e-17: an absolute
-// error of a few 1e-16. Beyond |x| = 1e6 the library's functions.
-inline void sin_cos(double x, double& s, double& c) {
-    if (!(std::abs(x) < 1e6)) {
-        s = std::sin(x);
-        c = std::cos(x);
-        return;
-    }
-    constexpr double kTwoOverPi = 0.636619772367581343076;
-    constexpr double kHalfPiHigh = 1.57079632673412561417;   // pi/2 to 33 significant bits
-    constexpr double kHalfPiLow = 6.07710050650619224932e-11;  // pi/2 - kHalfPiHigh
-    constexpr double kRound = 6755399441055744.0;              // 1.5 * 2^52: adding it rounds to an integer
-    const double n = (x * kTwoOverPi + kRound) - kRound;
-    const double r = (x - n * kHalfPiHigh) - n * kHalfPiLow;
-    const double r2 = r * r;
-    const double sr =
-        r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0 +
-             r2 * (-1.0 / 39916800.0 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0))))))));
-    const double cr =
-        1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0 + r2 * (-1.0 / 3628800.0 +
-              r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))));
-    // the quadrant n mod 4: sin(r + q pi/2) is sin r, cos r, -sin r, -cos r
-    const long long q = static_cast<long long>(n);
-    const double a = (q & 1) ? cr : sr, b = (q & 1) ? sr : cr;
-    s = (q & 2) ? -a : a;
-    c = ((q + 1) & 2) ? -b : b;
-}
 
 std::vector<std::string> split_fields(const std::string& line) {
     std::vector<std::string> out;
@@ -230,8 +199,8 @@ FlowPoint FlowField::at(const Vec2& x, double t) const {
         case FlowKind::TaylorGreen: {
             // u = U0 (sin kx x cos ky y, -(kx/ky) cos kx x sin ky y): divergence-free
             double sx, cx, sy, cy;
-            sin_cos(kx_ * x.x(), sx, cx);
-            sin_cos(ky_ * x.y(), sy, cy);
+            dmath::sin_cos(kx_ * x.x(), sx, cx);
+            dmath::sin_cos(ky_ * x.y(), sy, cy);
             const double ratio = kx_ / ky_;
             p.u = Vec2(speed_ * sx * cy, -speed_ * ratio * cx * sy);
             p.du_dx = Vec2(speed_ * kx_ * cx * cy, speed_ * ratio * kx_ * sx * sy);

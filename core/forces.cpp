@@ -1,5 +1,6 @@
 #include "forces.hpp"
 
+#include "det_math.hpp"
 #include "parallel.hpp"
 
 #include <algorithm>
@@ -11,17 +12,19 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // v(h) for dv/dt = a - beta v with a and beta held fixed: exact, and equal to
-// v + a h when beta = 0. (1 - e^-z)/z is written with expm1 so small z loses nothing.
+// v + a h when beta = 0. (1 - e^-z)/z is written with expm1 so small z loses
+// nothing; e^-z and expm1(-z) share one argument reduction (det_math).
 inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double h) {
     const double z = beta * h;
-    const double decay = std::exp(-z);
-    const double phi1 = z > 0.0 ? -std::expm1(-z) / z : 1.0;
+    double decay, em1;
+    dmath::exp_expm1(-z, decay, em1);
+    const double phi1 = z > 0.0 ? -em1 / z : 1.0;
     return v * decay + a * (h * phi1);
 }
 }  // namespace
 
 double schiller_naumann_phi(double reynolds) {
-    return reynolds <= 1000.0 ? 1.0 + 0.15 * std::pow(reynolds, 0.687) : 0.44 * reynolds / 24.0;
+    return reynolds <= 1000.0 ? 1.0 + 0.15 * dmath::pow(reynolds, 0.687) : 0.44 * reynolds / 24.0;
 }
 
 void ForceModel::build(const Scene& scene, const State& s) {
@@ -124,7 +127,7 @@ void ForceModel::kick_one_in_flow(State& s, std::size_t i, double h, bool midpoi
     // Verlet's two half kicks make it a symmetric splitting)
     if (has_spin_drag_) {
         const double spin_fluid = 0.5 * f.vorticity();
-        s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * std::exp(-spin_decay_rate_[i] * h);
+        s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * dmath::exp(-spin_decay_rate_[i] * h);
     }
 }
 
@@ -172,7 +175,7 @@ void ForceModel::kick_midpoint(State& s, double h, double t) const {
 void ForceModel::spin_decay(State& s, double h) const {
     // in a flowing fluid the kicks relax the spin (kick_one_in_flow)
     if (!has_spin_drag_ || has_flow_) return;
-    parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= std::exp(-spin_decay_rate_[i] * h); });
+    parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= dmath::exp(-spin_decay_rate_[i] * h); });
 }
 
 std::size_t ForceModel::memory_bytes() const {

@@ -162,7 +162,7 @@ double ParticleGenerator::draw_radius(const ParticleParams& pp) {
             // validation keeps at least 1e-3 of the distribution inside the truncation
             const double lo = pp.lognormal_min(), hi = pp.lognormal_max();
             for (;;) {
-                const double r = pp.radius_median * std::exp(pp.radius_sigma * rng_.normal());
+                const double r = pp.radius_median * dmath::exp(pp.radius_sigma * rng_.normal());
                 if (lo <= r && r <= hi) return r;
             }
         }
@@ -256,7 +256,7 @@ std::vector<Motion> ParticleGenerator::draw_motions(const std::vector<double>& m
         for (auto& m : out) {
             const double speed = rng_.uniform(0.0, pp.max_speed);
             const double theta = rng_.uniform(0.0, kTwoPi);
-            m.velocity = speed * Vec2(std::cos(theta), std::sin(theta));
+            m.velocity = speed * Vec2(dmath::cos(theta), dmath::sin(theta));
             m.omega = rng_.uniform(-pp.max_omega, pp.max_omega);
         }
         return out;

@@ -111,7 +111,7 @@ SpeedHistogram speed_histogram(const std::vector<double>& speeds, double kT, dou
         h.upper.push_back(hi);
         h.centre.push_back(v);
         h.density.push_back(total > 0.0 ? double(h.count[k]) / (total * width) : 0.0);
-        h.maxwell_boltzmann.push_back(kT > 0.0 ? mass * v / kT * std::exp(-mass * v * v / (2.0 * kT)) : 0.0);
+        h.maxwell_boltzmann.push_back(kT > 0.0 ? mass * v / kT * dmath::exp(-mass * v * v / (2.0 * kT)) : 0.0);
     }
     return h;
 }

@@ -3,6 +3,8 @@
 // or std::normal_distribution make of it, so those are written out here.
 #pragma once
 
+#include "det_math.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -30,11 +32,13 @@ public:
         double u1 = uniform();
         while (u1 <= 0.0) u1 = uniform();
         const double u2 = uniform();
-        const double radius = std::sqrt(-2.0 * std::log(u1));
+        const double radius = std::sqrt(-2.0 * dmath::log(u1));
         const double angle = 6.283185307179586 * u2;
-        spare_ = radius * std::sin(angle);
+        double s, c;
+        dmath::sin_cos(angle, s, c);
+        spare_ = radius * s;
         has_spare_ = true;
-        return radius * std::cos(angle);
+        return radius * c;
     }
 
     std::mt19937_64& engine() { return engine_; }

@@ -3,6 +3,7 @@
 // the field names (see assets/scenes/README.md for the full list).
 #pragma once
 
+#include "det_math.hpp"
 #include "state.hpp"
 
 #include <cmath>
@@ -131,20 +132,20 @@ struct WallParams {
 // Displacement from the wall's scene position at time t (m), and its velocity (m/s).
 inline Vec2 wall_displacement(const WallParams& w, double t) {
     const double phase = 2.0 * 3.14159265358979323846 * w.frequency * t;
-    return w.velocity * t + w.amplitude * std::sin(phase);
+    return w.velocity * t + w.amplitude * dmath::sin(phase);
 }
 inline Vec2 wall_velocity(const WallParams& w, double t) {
     const double omega = 2.0 * 3.14159265358979323846 * w.frequency;
-    return w.velocity + w.amplitude * (omega * std::cos(omega * t));
+    return w.velocity + w.amplitude * (omega * dmath::cos(omega * t));
 }
 // A box side oscillates along its own normal: the displacement of the side
 // towards the inside of the box is amplitude * sin(2 pi f t) (m), and its rate (m/s).
 inline double side_displacement(const SideParams& s, double t) {
-    return s.amplitude * std::sin(2.0 * 3.14159265358979323846 * s.frequency * t);
+    return s.amplitude * dmath::sin(2.0 * 3.14159265358979323846 * s.frequency * t);
 }
 inline double side_velocity(const SideParams& s, double t) {
     const double omega = 2.0 * 3.14159265358979323846 * s.frequency;
-    return s.amplitude * omega * std::cos(omega * t);
+    return s.amplitude * omega * dmath::cos(omega * t);
 }
 // Peak acceleration of an oscillation in units of g: Gamma = A (2 pi f)^2 / g.
 inline double vibration_gamma(double amplitude, double frequency, double g) {
@@ -199,8 +200,8 @@ struct ParticleParams {
     }
     // The interval a lognormal is truncated to: radius_min / radius_max where
     // given (> 0), else median exp(-/+ 3 sigma).
-    double lognormal_min() const { return radius_min > 0.0 ? radius_min : radius_median * std::exp(-3.0 * radius_sigma); }
-    double lognormal_max() const { return radius_max > 0.0 ? radius_max : radius_median * std::exp(3.0 * radius_sigma); }
+    double lognormal_min() const { return radius_min > 0.0 ? radius_min : radius_median * dmath::exp(-3.0 * radius_sigma); }
+    double lognormal_max() const { return radius_max > 0.0 ? radius_max : radius_median * dmath::exp(3.0 * radius_sigma); }
     // Number fractions of a discrete mixture (physics.md 11.1): the fractions
     // as given, or from mass fractions w_k as n_k proportional to w_k / r_k^3
     // (one density, and a sphere's and a disk's volume both go as r^3);

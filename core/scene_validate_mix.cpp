@@ -72,8 +72,8 @@ void check_size_distribution(const Scene& s, const ParticleParams& p, const Popu
                                                    "] m: accepted radius_min < radius_max");
             // the truncation must keep a fair share of the distribution, or
             // drawing by rejection would take forever
-            const double zl = (std::log(lo) - std::log(p.radius_median)) / p.radius_sigma;
-            const double zh = (std::log(hi) - std::log(p.radius_median)) / p.radius_sigma;
+            const double zl = (dmath::log(lo) - dmath::log(p.radius_median)) / p.radius_sigma;
+            const double zh = (dmath::log(hi) - dmath::log(p.radius_median)) / p.radius_sigma;
             const double mass = p.radius_sigma > 0.0 ? 0.5 * (std::erfc(zl / std::sqrt(2.0)) - std::erfc(zh / std::sqrt(2.0)))
                                                      : (lo <= p.radius_median && p.radius_median <= hi ? 1.0 : 0.0);
             if (!(mass >= 1e-3))
