@@ -336,10 +336,11 @@ inline int reduce_half_pi(double x, double& r, double& rl) {
     }
     if (ax < 1.6e6) {
         const double nf = (x * kTwoOverPi + kRound) - kRound;
-        double a, ea, b, eb;
+        double a, ea;
         two_sum(x - nf * kHalfPi1, -(nf * kHalfPi2), a, ea);
-        two_sum(a, -(nf * kHalfPi3), b, eb);
-        two_sum(b, (ea + eb) - nf * kHalfPi4, r, rl);
+        const double tail = ea - (nf * kHalfPi3 + nf * kHalfPi4);
+        r = a + tail;
+        rl = tail - (r - a);
         return static_cast<int>(static_cast<long long>(nf) & 3);
     }
     const int n = reduce_large(ax, r, rl);
@@ -376,13 +377,13 @@ void sin_cos(double x, double& s, double& c) {
     }
     double r, rl;
     const int n = reduce_half_pi(x, r, rl);
-    const double sk = x == 0.0 ? x : sin_kernel(r, rl), ck = cos_kernel(r, rl);
-    switch (n) {
-        case 0: s = sk, c = ck; break;
-        case 1: s = ck, c = -sk; break;
-        case 2: s = -sk, c = -ck; break;
-        default: s = -ck, c = sk; break;
-    }
+    const std::uint64_t sk = bits_of(sin_kernel(r, rl)), ck = bits_of(cos_kernel(r, rl));
+    // the quadrant without branches (n is as good as random from one particle to the next):
+    // odd n swaps sin and cos, n = 2, 3 negate sin, n = 1, 2 negate cos
+    const std::uint64_t odd = std::uint64_t(0) - std::uint64_t(n & 1);
+    const std::uint64_t sign_s = std::uint64_t(n & 2) << 62, sign_c = std::uint64_t((n + 1) & 2) << 62;
+    s = x == 0.0 ? x : from_bits(((ck & odd) | (sk & ~odd)) ^ sign_s);
+    c = from_bits(((sk & odd) | (ck & ~odd)) ^ sign_c);
 }
 
 double sin(double x) {
