@@ -17,41 +17,35 @@ const [site, bin, work] = process.argv.slice(2).map((p) => path.resolve(p));
 const createParticlebox = require(path.join(site, "particlebox.js"));
 
 // Short runs of scenes that between them reach every part of a step the page
-// can run. run.stop_at_ubar = 0: both run to t_max, so the stepping path ends
-// there too. Three kinds (docs/web.md, "Bit for bit"):
-//
-// "scene": the same bits from the scene itself: nothing in them calls a libm
-//   function whose last bit differs between glibc and Emscripten's musl.
-// "start": from the same initial state. The generator draws velocity
-//   directions through cos and sin, which differ in the last bit for about 3 %
-//   of arguments, so these start the native and the WASM run from the native
-//   initial state (written as [[particle]] entries); from there every step is
-//   the same bits: e and f, gravity and resting contacts, drag and buoyancy
-//   with exp(), lift, periodic boxes, moving walls, Lees-Edwards images, the
-//   event-driven stepper.
-// "close": even from the same start, each step calls sin (a vibrating floor),
-//   sin and cos (a Taylor-Green flow) or pow (Schiller-Naumann drag), so the
-//   runs part in the last bits; the test bounds the difference instead.
+// can run: e and f, gravity and resting contacts, drag and buoyancy (exp,
+// expm1), Schiller-Naumann drag (pow), lift, vibrating floors (sin), a
+// Taylor-Green flow (sin and cos at every particle and step), periodic boxes,
+// moving walls, Lees-Edwards images, initial states drawn with sin, cos and
+// log (the generator, Box-Muller). run.stop_at_ubar = 0: both run to t_max,
+// so the stepping path ends there too. Every case must give the native bits
+// from the scene itself: core/ calls no C-library function whose last bit
+// could differ between glibc and Emscripten's musl, only core/det_math
+// (docs/web.md, "Bit for bit").
 const cases = [
-  ["scene", "bounce", ["run.t_max=0.5"]],
-  ["scene", "silo", ["run.t_max=0.2"]],
-  ["scene", "hopper", ["run.t_max=0.2"]],
-  ["scene", "bidisperse", ["run.t_max=0.2"]],
-  ["start", "friction", ["run.t_max=3"]],
-  ["start", "friction", ["run.t_max=3", "collision.restitution=0.3", "particles.count=300"]],  // reaches tau
-  ["start", "friction", ["run.t_max=1", "particles.seed=7", "collision.restitution=0.5", "particles.count=200"]],
-  ["start", "restitution", ["run.t_max=1"]],
-  ["start", "report-original", ["run.t_max=0.5"]],
-  ["start", "passive-forces", ["run.t_max=1"]],
-  ["start", "fluid", ["run.t_max=1", "fluid.preset=water"]],
-  ["start", "haff", ["run.t_max=0.5", "particles.count=300"]],
-  ["start", "gas", ["run.t_max=0.3"]],
-  ["start", "pile", ["run.t_max=0.2", "particles.count=300"]],
-  ["start", "couette", ["run.t_max=0.2"]],
-  ["start", "simple-shear", ["run.t_max=0.2"]],
-  ["close", "vibrated-bed", ["run.t_max=0.2"]],
-  ["close", "taylor-green", ["run.t_max=0.5"]],
-  ["close", "channel", ["run.t_max=0.3"]],
+  ["bounce", ["run.t_max=0.5"]],
+  ["silo", ["run.t_max=0.2"]],
+  ["hopper", ["run.t_max=0.2"]],
+  ["bidisperse", ["run.t_max=0.2"]],
+  ["friction", ["run.t_max=3"]],
+  ["friction", ["run.t_max=3", "collision.restitution=0.3", "particles.count=300"]],  // reaches tau
+  ["friction", ["run.t_max=1", "particles.seed=7", "collision.restitution=0.5", "particles.count=200"]],
+  ["restitution", ["run.t_max=1"]],
+  ["report-original", ["run.t_max=0.5"]],
+  ["passive-forces", ["run.t_max=1"]],
+  ["fluid", ["run.t_max=1", "fluid.preset=water"]],
+  ["haff", ["run.t_max=0.5", "particles.count=300"]],
+  ["gas", ["run.t_max=0.3"]],
+  ["pile", ["run.t_max=0.2", "particles.count=300"]],
+  ["couette", ["run.t_max=0.2"]],
+  ["simple-shear", ["run.t_max=0.2"]],
+  ["vibrated-bed", ["run.t_max=0.2"]],
+  ["taylor-green", ["run.t_max=0.5"]],
+  ["channel", ["run.t_max=0.3"]],
 ];
 
 let failures = 0, passed = 0, tausReached = 0;
@@ -66,37 +60,6 @@ function firstDifference(a, b) {
   for (let i = 0; i < Math.max(la.length, lb.length); ++i)
     if (la[i] !== lb[i]) return `line ${i + 1}:\n  native ${la[i]}\n  wasm   ${lb[i]}`;
   return "";
-}
-
-// A scene.toml with the particles of a final_state.csv as [[particle]]
-// entries (every value printed with 17 digits, so read back exactly).
-function withParticles(toml, csv) {
-  const rows = csv.trim().split("\n").slice(1);
-  let out = toml;
-  for (const row of rows) {
-    const [, x, y, vx, vy, angle, omega, radius, mass] = row.split(",");
-    out += `\n[[particle]]\nx = ${x}\ny = ${y}\nvx = ${vx}\nvy = ${vy}\nangle = ${angle}\n` +
-           `omega = ${omega}\nradius = ${radius}\nmass = ${mass}\n`;
-  }
-  return out;
-}
-
-// The largest difference between two final_state.csv texts, per column
-// relative to that column's largest magnitude (Infinity if they do not match
-// row for row).
-function largestDifference(a, b) {
-  const ra = a.trim().split("\n").slice(1).map((r) => r.split(",").map(Number));
-  const rb = b.trim().split("\n").slice(1).map((r) => r.split(",").map(Number));
-  if (ra.length !== rb.length) return Infinity;
-  let worst = 0;
-  for (let c = 1; c < (ra[0] || []).length; ++c) {
-    const scale = Math.max(...ra.map((r) => Math.abs(r[c]))) || 1;
-    for (let i = 0; i < ra.length; ++i) {
-      if (ra[i][0] !== rb[i][0]) return Infinity;
-      worst = Math.max(worst, Math.abs(ra[i][c] - rb[i][c]) / scale);
-    }
-  }
-  return worst;
 }
 
 function runNative(scene, overrides, out) {
@@ -116,22 +79,12 @@ createParticlebox().then((M) => {
 
 function compare(M) {
   fs.mkdirSync(work, { recursive: true });
-  cases.forEach(([kind, scene, given], k) => {
+  cases.forEach(([scene, given], k) => {
     const overrides = [...given, "run.stop_at_ubar=0"];
     const label = `${scene} ${given.join(" ")}`;
     const out = path.join(work, `case${k}`);
-    // the scene itself, or its native initial state as [[particle]] entries
-    let source = scene, sourceOverrides = overrides;
-    if (kind !== "scene") {
-      const start = path.join(work, `case${k}-start`);
-      runNative(scene, [...overrides, "run.t_max=0.00001"], start);
-      source = withParticles(fs.readFileSync(path.join(start, "scene.toml"), "utf8"),
-                             fs.readFileSync(path.join(start, "final_state.csv"), "utf8"));
-      sourceOverrides = given.filter((o) => o.startsWith("run.t_max="));
-      fs.writeFileSync(path.join(work, `case${k}.toml`), source);
-    }
     const t0 = Date.now();
-    runNative(kind === "scene" ? scene : path.join(work, `case${k}.toml`), sourceOverrides, out);
+    runNative(scene, overrides, out);
     const nativeMs = Date.now() - t0;
     const nativeState = fs.readFileSync(path.join(out, "final_state.csv"), "utf8");
     const nativeRows = fs.readFileSync(path.join(out, "timeseries.csv"), "utf8").split("\n").slice(1)
@@ -140,7 +93,7 @@ function compare(M) {
     if (nativeTau !== null) tausReached++;
 
     const lab = new M.Lab();
-    const error = lab.load(source, sourceOverrides.join("\n"));
+    const error = lab.load(scene, overrides.join("\n"));
     check(error === "", `${label}: load: ${error}`);
     const t1 = Date.now();
     const failure = lab.run();
@@ -148,33 +101,22 @@ function compare(M) {
     check(failure === "", `${label}: the run failed: ${failure}`);
     const wasmState = lab.finalStateCsv();
     const wasmRows = lab.timeseries().split("\n").filter(Boolean);
-    let note = "";
-    if (kind === "close") {
-      const d = largestDifference(nativeState, wasmState);
-      // measured: 1e-13 of the largest value of a column after these short
-      // runs; a wrong force or a missed collision moves values by far more
-      check(d < 1e-9, `${label}: the runs part by ${d} of a column's scale (bound 1e-9)`);
-      check(wasmRows.length === nativeRows.length, `${label}: ${wasmRows.length} timeseries rows, native ${nativeRows.length}`);
-      note = `, largest difference ${d.toExponential(1)} of a column's scale`;
-    } else {
-      check(wasmState === nativeState, `${label}: final_state.csv differs at ${firstDifference(nativeState, wasmState)}`);
-      check(wasmRows.join("\n") === nativeRows.join("\n"),
-            `${label}: timeseries.csv differs at ${firstDifference(nativeRows.join("\n"), wasmRows.join("\n"))}`);
-      const wasmTau = JSON.parse(lab.runTau());
-      check(wasmTau === nativeTau, `${label}: tau native ${nativeTau}, wasm ${wasmTau}`);
-      // the page's path: the same scene stepped as the page steps it
-      const page = new M.Lab();
-      page.load(source, sourceOverrides.join("\n"));
-      while (page.step(1000) > 0) {}
-      check(page.finalStateCsv() === nativeState,
-            `${label}: stepped as the page steps, final_state.csv differs at ${firstDifference(nativeState, page.finalStateCsv())}`);
-      const tauStepped = Number.isFinite(page.tau()) ? page.tau() : null;
-      check(tauStepped === nativeTau, `${label}: tau stepped ${tauStepped}, native ${nativeTau}`);
-      page.delete();
-      note = ", bit for bit";
-    }
-    console.log(`${failures ? "...." : "ok  "} [${kind}] ${label}: N = ${lab.count()}, ${wasmRows.length} rows, ` +
-                `tau ${nativeTau}${note} (native ${nativeMs} ms, wasm ${wasmMs} ms)`);
+    check(wasmState === nativeState, `${label}: final_state.csv differs at ${firstDifference(nativeState, wasmState)}`);
+    check(wasmRows.join("\n") === nativeRows.join("\n"),
+          `${label}: timeseries.csv differs at ${firstDifference(nativeRows.join("\n"), wasmRows.join("\n"))}`);
+    const wasmTau = JSON.parse(lab.runTau());
+    check(wasmTau === nativeTau, `${label}: tau native ${nativeTau}, wasm ${wasmTau}`);
+    // the page's path: the same scene stepped as the page steps it
+    const page = new M.Lab();
+    page.load(scene, overrides.join("\n"));
+    while (page.step(1000) > 0) {}
+    check(page.finalStateCsv() === nativeState,
+          `${label}: stepped as the page steps, final_state.csv differs at ${firstDifference(nativeState, page.finalStateCsv())}`);
+    const tauStepped = Number.isFinite(page.tau()) ? page.tau() : null;
+    check(tauStepped === nativeTau, `${label}: tau stepped ${tauStepped}, native ${nativeTau}`);
+    page.delete();
+    console.log(`${failures ? "...." : "ok  "} ${label}: N = ${lab.count()}, ${wasmRows.length} rows, ` +
+                `tau ${nativeTau}, bit for bit (native ${nativeMs} ms, wasm ${wasmMs} ms)`);
     lab.delete();
   });
 
