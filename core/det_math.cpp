@@ -92,10 +92,16 @@ inline double exp_of(const ExpReduced& e) { return scale(e.th + (e.tl + e.th * e
 
 // expm1 for |x| <= 1/32: x + x^2 (1/2! + x (1/3! + ... x^8/10!)), the first
 // omitted term x^11/11! below 2^-66 |x|
+// (for |x| <= 2^-7, the drag's usual case, to x^7 only: x^8/8! < 2^-64 |x|),
+// in Estrin's order: the terms' products are independent
 inline double expm1_small(double x) {
-    double q = kExpm1Poly[8];
-    for (int i = 7; i >= 0; --i) q = kExpm1Poly[i] + x * q;
-    return x + (x * x) * q;
+    const double* c = kExpm1Poly;  // 1/2!, 1/3!, ...
+    const double x2 = x * x, x4 = x2 * x2;
+    if (std::abs(x) <= 0x1p-7)
+        return x + x2 * (((c[0] + c[1] * x) + x2 * (c[2] + c[3] * x)) + x4 * (c[4] + c[5] * x));
+    const double q = ((c[0] + c[1] * x) + x2 * (c[2] + c[3] * x)) +
+                     x4 * (((c[4] + c[5] * x) + x2 * (c[6] + c[7] * x)) + x4 * c[8]);
+    return x + x2 * q;
 }
 // expm1 from the table: 2^k th - 1 + 2^k (tl + th p), the first difference
 // with its exact error (two_sum), |x| in [1/32, 40]
