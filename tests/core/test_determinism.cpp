@@ -79,11 +79,11 @@ TEST_CASE("determinism: pinned hash of the friction scene after 20000 steps") {
     // floating-point operations) changed. That may be intended -- then check
     // the other tests, and update the value deliberately, saying why in the
     // commit -- but never just to make the test pass. The build uses
-    // -ffp-contract=off and no -ffast-math, so the value is the same on any
-    // x86-64 or ARM64 compiler that honours IEEE double arithmetic (std::cos,
-    // std::sin and std::log of the initial velocities aside: a different libm
-    // could change it too).
-    constexpr std::uint64_t kPinned = 0x72c0d7e210bb7543ull;  // pinned 2026-12 (fresh binary collisions per pass + support pass)
+    // -ffp-contract=off and no -ffast-math, and the initial velocities' cos,
+    // sin and log are core/det_math's, not the C library's, so the value is
+    // the same on any compiler that honours IEEE double arithmetic (the
+    // WebAssembly build included).
+    constexpr std::uint64_t kPinned = 0xff8201d972b8b272ull;  // re-pinned 2026-12: det_math's cos/sin/log in the generator
     const pb::Scene s = pb::load_scene("friction");
     REQUIRE(s.integrator.dt == 1e-4);
     REQUIRE(s.particles.count == 35);
@@ -103,7 +103,7 @@ TEST_CASE("determinism: pinned hash of a dense friction run (300 particles, 1 m/
     // variant pins the contact solver under load: ~10 impacts per particle,
     // many simultaneous contacts, friction and walls. Same rules as above for
     // changing the value.
-    constexpr std::uint64_t kPinned = 0x296a9c8a690dd4e0ull;  // pinned 2026-12, with the one above
+    constexpr std::uint64_t kPinned = 0xd757a0dbe1013005ull;  // re-pinned 2026-12, with the one above
     const pb::Scene s = pb::load_scene("friction", {"particles.count=300", "particles.max_speed=1"});
     pb::Simulation sim(s);
     for (int k = 0; k < 3000; ++k) sim.step();
