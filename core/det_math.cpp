@@ -270,7 +270,8 @@ double pow(double x, double y) {
 // ---- sin, cos ---------------------------------------------------------------
 // x = n pi/2 + r with |r| <= pi/4, r carried as r + rl. Below |x| = 1.6e6
 // (|n| < 2^20): Cody-Waite with pi/2 in four parts (33, 33, 33 and 53 bits;
-// n times each of the first three exact, the differences with their errors).
+// n times each of the first three exact; x - n p1 exact, its difference with
+// n p2 with the exact error, n p3 + n p4 added to that error, r + rl renormalised).
 // Above: Payne-Hanek, x's 53-bit mantissa times a 256-bit window of 2/pi's
 // bits in integer arithmetic, the window chosen so that the bits dropped
 // above it only add multiples of 4; the fraction (126 bits) times pi/2 in

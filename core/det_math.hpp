@@ -21,8 +21,9 @@ namespace pb::dmath {
 
 double exp(double x);
 double expm1(double x);  // e^x - 1, accurate for small x
-// exp(x) and expm1(x) together, sharing the argument reduction: the same
-// values as the two functions.
+// exp(x) and expm1(x) together, sharing the argument reduction: em1 is
+// expm1(x); e is exp(x), except for |x| <= 1/32 where it is 1 + expm1(x)
+// (also within 1 ulp, one polynomial for both).
 void exp_expm1(double x, double& e, double& em1);
 double log(double x);
 // x^y for x >= 0 (and x < 0 with an integer y); exp(y log x) with log x

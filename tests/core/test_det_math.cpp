@@ -70,8 +70,8 @@ void check_accuracy(const char* name, const std::function<double(double)>& f,
 }  // namespace
 
 // The bound: 1 ulp. Measured maxima (200 000 arguments per range, docs/architecture.md):
-// exp 0.51 (0.75 for subnormal results, rounded twice), expm1 0.69, log 0.51,
-// pow 0.52, sin and cos 0.86, acos 0.64, cbrt 0.50.
+// exp 0.51 (0.73 for subnormal results, rounded twice), expm1 0.66, log 0.50,
+// pow 0.59 (0.74 subnormal), sin 0.85, cos 0.82, acos 0.61, cbrt 0.50.
 TEST_CASE("det_math: exp and expm1 within 1 ulp of the true value") {
     auto ref_exp = [](long double x) { return expl(x); };
     check_accuracy("exp", [](double x) { return dm::exp(x); }, ref_exp, {-745.0, 709.78, false}, 1.0);
