@@ -470,7 +470,7 @@ TEST_CASE("flow: heavy particles gather on the strain lines of Taylor-Green cell
     CHECK(std::abs(t - 0.5) <= 0.1);
 }
 
-TEST_CASE("flow: the Taylor-Green field's own sin and cos agree with the library's to a few 1e-16") {
+TEST_CASE("flow: the Taylor-Green field (its sin and cos from det_math) agrees with glibc's to a few 1e-16") {
     // the field at (x, 0.25 / ky) and (0.25 / kx, y) gives U0 sin(kx x) cos(0.25) and
     // friends; compared over many turns of the argument, both signs
     pb::Scene scene;
