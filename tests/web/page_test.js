@@ -200,7 +200,7 @@ async function rect(page, selector) {
             else frames++;
             if (now - start < seconds * 1000) requestAnimationFrame(tick);
             else resolve({ fps: (1000 * frames) / (now - start), rate: (pb.lab.time() - sim0) / ((now - start) / 1000),
-                           n: pb.lab.count(), slow: !document.getElementById("slow").hidden, webgl: pb.webgl,
+                           n: pb.lab.count(), slow: !document.getElementById("slow").hidden, webgl: pb.webgl, software: pb.software,
                            ms: pb.stats.ms, shown: pb.stats.rate });
           }
           requestAnimationFrame(tick);
@@ -208,7 +208,7 @@ async function rect(page, selector) {
         check(result.n === 2000, `the benchmark has ${result.n} particles`);
         const ms = result.ms;
         console.log(`bench${flags.length ? " (no frame-rate limit)" : " (60 Hz frame clock)"}: ${result.n} particles ` +
-                    `(gas, dt = ${dt} s, ${result.webgl ? "WebGL2" : "2D canvas"}), ` +
+                    `(gas, dt = ${dt} s, ${result.webgl ? "WebGL2" : result.software ? "pixels into a 2D canvas: the GL is software" : "2D canvas"}), ` +
                     `${result.fps.toFixed(1)} fps over ${benchSeconds} s, ${result.rate.toPrecision(3)} simulated s per ` +
                     `wall s, "slower than real time" ${result.slow ? "shown" : "not shown"}; a frame's own work: ` +
                     `stepping ${ms.step.toFixed(1)} ms, drawing ${ms.draw.toFixed(1)} ms, plots ${ms.plots.toFixed(1)} ms ` +
