@@ -34,40 +34,46 @@ std::string read_run_file(const fs::path& dir, const char* name, const char* why
     return *text;
 }
 
-// final_state.csv back into a State (its columns: id,x,y,vx,vy,angle,omega,radius,mass[,group]).
-State read_final_state(const std::string& text, const std::string& source, const Scene& scene, double t) {
+// final_state.csv back into columns (its columns: id,x,y,vx,vy,angle,omega,radius,mass[,group]).
+VtpParticles read_final_state(const std::string& text, const std::string& source) {
     std::istringstream lines(text);
     std::string line;
     std::getline(lines, line);
     if (line.rfind("id,x,y,vx,vy,angle,omega,radius,mass", 0) != 0)
         throw SceneError(source + ": not a particlebox final_state.csv (its header is '" + line + "')");
-    State s;
+    VtpParticles p;
     long row = 1;
     while (std::getline(lines, line)) {
         ++row;
         if (line.empty()) continue;
         double v[10] = {0};
         int k = 0;
-        const char* p = line.c_str();
-        for (; k < 10 && *p; ++k) {
+        const char* c = line.c_str();
+        for (; k < 10 && *c; ++k) {
             char* end = nullptr;
-            v[k] = std::strtod(p, &end);
-            if (end == p) break;
-            p = *end == ',' ? end + 1 : end;
+            v[k] = std::strtod(c, &end);
+            if (end == c) break;
+            c = *end == ',' ? end + 1 : end;
         }
         if (k < 9) throw SceneError(source + ": line " + std::to_string(row) + " has fewer than 9 numbers");
-        s.add({v[1], v[2]}, {v[3], v[4]}, v[7], v[8], scene.inertia_factor(), v[5], v[6],
-              k > 9 ? static_cast<std::int32_t>(v[9]) : 0);
-        s.id.back() = static_cast<std::int32_t>(v[0]);
-        s.next_id = std::max(s.next_id, s.id.back() + 1);
+        p.id.push_back(v[0]);
+        p.x.push_back(v[1]);
+        p.y.push_back(v[2]);
+        p.vx.push_back(v[3]);
+        p.vy.push_back(v[4]);
+        p.angle.push_back(v[5]);
+        p.omega.push_back(v[6]);
+        p.radius.push_back(v[7]);
+        p.mass.push_back(v[8]);
+        p.group.push_back(k > 9 ? v[9] : 0.0);
     }
-    s.time = s.angle_time = t;
-    return s;
+    return p;
 }
 
-// A state of the --vtk series (vtk_writer.hpp) at time t. Files written
-// before the mass array was added: the mass from the population's density.
-State state_of_vtp(const VtpParticles& p, const Scene& scene, double t) {
+// The state of such columns (a --vtk file, vtk_writer.hpp, or
+// final_state.csv) at time t. Files written before .vtp had the mass array:
+// the mass from the population's density.
+State state_of_columns(const VtpParticles& p, const Scene& scene, double t) {
     State s;
     for (std::size_t i = 0; i < p.x.size(); ++i) {
         const auto group = static_cast<std::int32_t>(p.group.empty() ? 0.0 : p.group[i]);
@@ -99,7 +105,7 @@ long frames_of_vtk_series(const fs::path& dir, const Scene& scene, Exporter& exp
         const fs::path vtp = dir / "vtk" / name;
         const auto vtp_text = read_text_file(vtp.string());
         if (!vtp_text) throw SceneError("plot " + dir.string() + ": " + pvd.string() + " lists " + name + ", which is missing");
-        Simulation sim(scene, state_of_vtp(read_vtp_particles(*vtp_text, vtp.string()), scene, t));
+        Simulation sim(scene, state_of_columns(read_vtp_particles(*vtp_text, vtp.string()), scene, t));
         char file[32];
         std::snprintf(file, sizeof file, "frame_%05ld.png", k++);
         exporter.frame_of_state(sim, dir / "frames" / file);
@@ -131,9 +137,9 @@ int plot_command(const PlotOptions& options) {
     if (options.frames) {
         // the --vtk series first: the colour scale follows the run as it did
         series_frames = frames_of_vtk_series(dir, scene, exporter);
-        const State state = read_final_state(read_run_file(dir, "final_state.csv", "the state a run ends with"),
-                                             (dir / "final_state.csv").string(), scene, series.t.back());
-        Simulation sim(scene, state);
+        const VtpParticles last = read_final_state(read_run_file(dir, "final_state.csv", "the state a run ends with"),
+                                                   (dir / "final_state.csv").string());
+        Simulation sim(scene, state_of_columns(last, scene, series.t.back()));
         exporter.frame_of_state(sim, dir / "final_frame.png");
     }
     if (!options.quiet) {

@@ -17,7 +17,8 @@ namespace pb {
 // (scenes with [[group]]) group.
 std::string vtp_text(const State& s, bool with_groups = false);
 
-// A particle .vtp of vtp_text read back (plot DIR --frames): each array by
+// A particle .vtp of vtp_text read back (plot DIR --frames; final_state.csv
+// is read into the same columns): each array by
 // name, in the file's order (id order). mass is empty in files written before
 // it was added (the caller takes it from the density then), group when the
 // scene has no groups. Throws SceneError naming `source` on a malformed file.
