@@ -5,10 +5,57 @@
 #include "core/scene_file.hpp"
 #include "core/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+
+namespace {
+
+constexpr int kSteps = 20;
+
+// The particles an input can hold within its kSteps steps: the generated or
+// listed ones, every group's, and what the inlets can insert by then.
+double particle_bound(const pb::Scene& scene) {
+    double n = scene.explicit_particles.empty() ? double(scene.particles.count) : double(scene.explicit_particles.size());
+    for (const auto& g : scene.groups) n += g.particles.count;
+    const double t = kSteps * scene.integrator.dt;
+    for (const auto& inlet : scene.inlets) {
+        const double by_rate = inlet.rate * t + 1.0;
+        n += inlet.count > 0 ? std::min(double(inlet.count), by_rate) : by_rate;
+    }
+    return n;
+}
+
+// Keep each input cheap, so that a "timeout" is a hang and not a scene that
+// asked for a great deal of work (a scene may ask for 1e9 substeps or
+// velocity passes: that is slow, not wrong). The work of a time step grows as
+// particles x substeps x passes; an event-driven step's as the impacts, which
+// grow as the distance a particle can cover in radii.
+bool cheap_enough(const pb::Scene& scene) {
+    const double n = particle_bound(scene);
+    if (n > 200.0) return false;
+    const double passes = double(scene.integrator.substeps) *
+                          (double(scene.collision.iterations) + double(scene.collision.position_iterations) + 2.0);
+    if (n * passes > 2e5) return false;
+    if (scene.integrator.method == pb::Integrator::EventDriven) {
+        const double t = kSteps * scene.integrator.dt;
+        double speed = 4.0 * scene.particles.max_speed + scene.forces.gravity.norm() * t;
+        for (const auto& g : scene.groups) speed = std::max(speed, 4.0 * g.particles.max_speed);
+        for (const auto& inlet : scene.inlets) speed = std::max(speed, inlet.velocity.norm());
+        double radius = scene.particles.smallest_radius();
+        for (const auto& p : scene.explicit_particles) {
+            speed = std::max(speed, std::hypot(p.vx, p.vy));
+            if (p.radius > 0.0) radius = std::min(radius, p.radius);
+        }
+        const double radii = speed * t / std::max(radius, 1e-12);
+        if (n * std::max(radii, 1.0) > 1e6) return false;
+    }
+    return true;
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
@@ -18,12 +65,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const pb::SceneError&) {
         return 0;  // a clear error is a correct answer
     }
-    // keep each input cheap: few particles, few steps
-    if (scene.particles.count > 200 && scene.explicit_particles.empty()) return 0;
-    if (scene.explicit_particles.size() > 200) return 0;
+    if (!cheap_enough(scene)) return 0;
     try {
         pb::Simulation sim(scene);
-        for (int k = 0; k < 20; ++k) sim.step();
+        for (int k = 0; k < kSteps; ++k) sim.step();
         for (std::size_t i = 0; i < sim.state().size(); ++i)
             if (!std::isfinite(sim.state().position[i].x()) || !std::isfinite(sim.state().velocity[i].y()))
                 __builtin_trap();  // an accepted scene must not blow up
