@@ -393,6 +393,31 @@ void sin_cos(double x, double& s, double& c) {
     c = from_bits(((sk & odd) | (ck & ~odd)) ^ sign_c);
 }
 
+// sin and cos of 2 pi t: t = j/64 + f exactly (64 t and its nearest integer
+// are exact for |64 t| < 2^51, and so is their difference), theta = 2 pi f/64
+// with |theta| <= pi/64, and the angle-sum formulas with sin, cos of
+// 2 pi j/64 from the table: sin theta to theta^9, cos theta - 1 to theta^8
+// (first omitted terms below 1e-21). Each result is the table entry plus a
+// correction below 0.05, so the error is about an ulp of 1 (2.2e-16) at
+// most, and the quarter turns are exact.
+void sin_cos_turns(double t, double& s, double& c) {
+    const double u = 64.0 * t;
+    if (!(std::abs(u) < 0x1p50)) {  // huge, infinite or NaN: in radians (the phase has no fraction left)
+        sin_cos(t * (64.0 * kTwoPiBy64Hi), s, c);
+        return;
+    }
+    const double ju = (u + kRound) - kRound;
+    const double f = u - ju;
+    const int j = static_cast<int>(static_cast<long long>(ju) & 63);
+    const double theta = f * kTwoPiBy64Hi + f * kTwoPiBy64Lo;
+    const double t2 = theta * theta;
+    const double sn = theta + theta * t2 * (kSinPoly[0] + t2 * (kSinPoly[1] + t2 * (kSinPoly[2] + t2 * kSinPoly[3])));
+    const double cm1 = t2 * (-0.5 + t2 * (kCosPoly[0] + t2 * (kCosPoly[1] + t2 * kCosPoly[2])));
+    const double S = kTurnTable[j][0], C = kTurnTable[j][1];
+    s = S + (S * cm1 + C * sn);
+    c = C + (C * cm1 - S * sn);
+}
+
 double sin(double x) {
     if (x == 0.0) return x;
     if (!(std::abs(x) < kInf)) return x - x;

@@ -32,6 +32,11 @@ double pow(double x, double y);
 double sin(double x);
 double cos(double x);
 void sin_cos(double x, double& s, double& c);
+// sin(2 pi t) and cos(2 pi t) of a phase t in turns, as a periodic field
+// (a flow's cells) has it: the reduction is exact, so this is cheaper than
+// sin_cos, within about 2e-16 of the true values (an ulp of 1, not of a
+// small result) and exact at the quarter turns.
+void sin_cos_turns(double t, double& s, double& c);
 double acos(double x);
 double cbrt(double x);
 

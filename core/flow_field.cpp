@@ -173,8 +173,10 @@ FlowField::FlowField(const Scene& scene) {
         case FlowKind::TaylorGreen:
             // a whole number of vortex pairs across the box: the sides are streamlines
             speed_ = fl.flow_speed;
-            kx_ = 2.0 * kPi * fl.flow_cells.x() / w;
-            ky_ = 2.0 * kPi * fl.flow_cells.y() / h;
+            turns_x_ = fl.flow_cells.x() / w;
+            turns_y_ = fl.flow_cells.y() / h;
+            kx_ = 2.0 * kPi * turns_x_;
+            ky_ = 2.0 * kPi * turns_y_;
             break;
         case FlowKind::Poiseuille:
             speed_ = fl.flow_speed;
@@ -197,10 +199,11 @@ FlowPoint FlowField::at(const Vec2& x, double t) const {
             p.du_dy = Vec2(shear_rate_, 0.0);
             break;
         case FlowKind::TaylorGreen: {
-            // u = U0 (sin kx x cos ky y, -(kx/ky) cos kx x sin ky y): divergence-free
+            // u = U0 (sin kx x cos ky y, -(kx/ky) cos kx x sin ky y): divergence-free;
+            // the phases in turns (cells crossed), whose reduction is exact
             double sx, cx, sy, cy;
-            dmath::sin_cos(kx_ * x.x(), sx, cx);
-            dmath::sin_cos(ky_ * x.y(), sy, cy);
+            dmath::sin_cos_turns(turns_x_ * x.x(), sx, cx);
+            dmath::sin_cos_turns(turns_y_ * x.y(), sy, cy);
             const double ratio = kx_ / ky_;
             p.u = Vec2(speed_ * sx * cy, -speed_ * ratio * cx * sy);
             p.du_dx = Vec2(speed_ * kx_ * cx * cy, speed_ * ratio * kx_ * sx * sy);

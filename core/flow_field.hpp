@@ -73,6 +73,7 @@ private:
     Vec2 uniform_ = Vec2::Zero();
     double shear_rate_ = 0.0, mid_height_ = 0.0;
     double speed_ = 0.0, kx_ = 0.0, ky_ = 0.0, height_ = 1.0;
+    double turns_x_ = 0.0, turns_y_ = 0.0;  // Taylor-Green: cells per metre, k / (2 pi)
     std::shared_ptr<const FlowGrid> grid_;
 };
 

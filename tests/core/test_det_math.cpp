@@ -140,6 +140,46 @@ TEST_CASE("det_math: sin, cos and sin_cos within 1 ulp, also for huge arguments"
     }
 }
 
+TEST_CASE("det_math: sin_cos_turns within 2.5e-16 of sin and cos of 2 pi t, exact at the quarter turns") {
+    // the reference: 2 pi t in long double (t is exact; the product and sinl
+    // add below 1e-18 at |t| <= 100)
+    const long double two_pi = 6.283185307179586476925286766559L;
+    pb::Rng rng(5);
+    double worst = 0.0, worst_t = 0.0;
+    auto check_at = [&](double t) {
+        double s, c;
+        dm::sin_cos_turns(t, s, c);
+        const long double a = two_pi * static_cast<long double>(t);
+        const double e = static_cast<double>(std::max(std::fabs(s - sinl(a)), std::fabs(c - cosl(a))));
+        if (e > worst) {
+            worst = e;
+            worst_t = t;
+        }
+    };
+    for (int i = 0; i < 200000; ++i) check_at((rng.uniform() - 0.5) * (i % 2 ? 2.0 : 200.0));
+    for (int i = 0; i < 20000; ++i) check_at(std::ldexp(rng.uniform(), -int(i % 60)));  // small phases
+    for (int j = -256; j <= 256; ++j)  // next to the table's points, both sides of each
+        for (double d : {-1e-9, -1e-15, 1e-15, 1e-9}) check_at(j / 64.0 + d);
+    MESSAGE("sin_cos_turns: largest error " << worst << " at t = " << worst_t);
+    CHECK(worst <= 2.5e-16);
+    // a small phase keeps its relative accuracy (the table's first entry is 0, 1)
+    double s, c;
+    dm::sin_cos_turns(1e-10, s, c);
+    CHECK(ulps(s, sinl(two_pi * 1e-10L)) <= 1.0);
+    for (int q = -8; q <= 8; ++q) {  // quarter turns: 0, +-1 exactly
+        dm::sin_cos_turns(0.25 * q, s, c);
+        const int m = ((q % 4) + 4) % 4;
+        CHECK(s == (m == 1 ? 1.0 : m == 3 ? -1.0 : 0.0));
+        CHECK(c == (m == 0 ? 1.0 : m == 2 ? -1.0 : 0.0));
+    }
+    dm::sin_cos_turns(std::numeric_limits<double>::quiet_NaN(), s, c);
+    CHECK((std::isnan(s) && std::isnan(c)));
+    dm::sin_cos_turns(kInf, s, c);
+    CHECK((std::isnan(s) && std::isnan(c)));
+    dm::sin_cos_turns(1e300, s, c);  // no fraction left: finite, on the circle
+    CHECK(std::abs(s * s + c * c - 1.0) < 1e-15);
+}
+
 TEST_CASE("det_math: acos and cbrt within 1 ulp of the true value") {
     check_accuracy("acos", [](double x) { return dm::acos(x); }, [](long double x) { return acosl(x); },
                    {-1.0, 1.0, false}, 1.0);

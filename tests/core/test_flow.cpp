@@ -470,27 +470,29 @@ TEST_CASE("flow: heavy particles gather on the strain lines of Taylor-Green cell
     CHECK(std::abs(t - 0.5) <= 0.1);
 }
 
-TEST_CASE("flow: the Taylor-Green field (its sin and cos from det_math) agrees with glibc's to a few 1e-16") {
-    // the field at (x, 0.25 / ky) and (0.25 / kx, y) gives U0 sin(kx x) cos(0.25) and
-    // friends; compared over many turns of the argument, both signs
+TEST_CASE("flow: the Taylor-Green field (its sin and cos from det_math's phase in turns) is exact to a few 1e-16") {
+    // against the field in long double at the same (double) position: over
+    // many cells, both signs; the phase cells * x / L in turns carries the
+    // rounding of one product (2^-53 of it), the rest about an ulp of 1
     pb::Scene scene;
     scene.box.width = scene.box.height = 1.0;
     scene.fluid.flow = pb::FlowKind::TaylorGreen;
     scene.fluid.flow_speed = 1.0;
-    scene.fluid.flow_cells = Vec2(1000.0, 1.0);  // kx = 2000 pi: arguments up to 6e3
-    const pb::FlowField field(scene);
-    const double kx = 2000.0 * kPi, ky = 2.0 * kPi;
-    pb::Rng rng(3);
-    double worst = 0.0;
-    for (int i = 0; i < 200000; ++i) {
-        const Vec2 x(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
-        const pb::FlowPoint p = field.at(x, 0.0);
-        const double ux = std::sin(kx * x.x()) * std::cos(ky * x.y());
-        const double uy = -(kx / ky) * std::cos(kx * x.x()) * std::sin(ky * x.y());
-        worst = std::max({worst, std::abs(p.u.x() - ux), std::abs(p.u.y() - uy) / (kx / ky)});
+    for (const double cells : {2.0, 16.0, 1000.0}) {
+        scene.fluid.flow_cells = Vec2(cells, 1.0);
+        const pb::FlowField field(scene);
+        const long double two_pi = 6.283185307179586476925286766559L;
+        pb::Rng rng(3);
+        double worst = 0.0;
+        for (int i = 0; i < 100000; ++i) {
+            const Vec2 x(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+            const pb::FlowPoint p = field.at(x, 0.0);
+            const long double ax = two_pi * static_cast<long double>(cells) * x.x(), ay = two_pi * x.y();
+            const long double ux = sinl(ax) * cosl(ay), uy = -static_cast<long double>(cells) * cosl(ax) * sinl(ay);
+            worst = std::max({worst, double(std::fabs(p.u.x() - ux)), double(std::fabs(p.u.y() - uy) / cells)});
+        }
+        MESSAGE(cells << " cells: largest difference " << worst);
+        // the phase's rounding, 2 pi |phase| 2^-53, plus ten ulps of 1
+        CHECK(worst <= 2.0 * kPi * cells * 0x1p-53 + 2.2e-15);
     }
-    MESSAGE("largest difference " << worst);
-    // each side is within about an ulp of the exact value of the rounded
-    // argument k x: accepted 2e-15 (ten ulps of 1)
-    CHECK(worst <= 2e-15);
 }
