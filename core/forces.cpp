@@ -105,11 +105,10 @@ Vec2 ForceModel::other_acceleration(const State& s, std::size_t i, const Vec2& v
     return a;
 }
 
-void ForceModel::kick_one_in_flow(State& s, std::size_t i, double h, bool midpoint, double t) const {
+void ForceModel::kick_one_in_flow(State& s, std::size_t i, const FlowPoint& f, double h, bool midpoint) const {
     // physics.md 12: the same update on the velocity relative to the fluid,
     // w = v - u(x, t), with u held over the kick (exact for Stokes drag in a
     // flow steady at the particle's position)
-    const FlowPoint f = flow_.at(s.position[i], t);
     const double spin = s.omega[i] - 0.5 * f.vorticity();
     Vec2 base = gravity_accel_.empty() ? gravity_ : gravity_accel_[i];
     if (!fluid_accel_k_.empty()) base += fluid_accel_k_[i] * f.material_acceleration();
@@ -131,6 +130,22 @@ void ForceModel::kick_one_in_flow(State& s, std::size_t i, double h, bool midpoi
     }
 }
 
+void ForceModel::kick_in_flow(State& s, double h, bool midpoint, double t) const {
+    // In blocks: the flow at a block's particles first, then their updates,
+    // so that the processor overlaps the independent evaluations of one kind
+    // instead of waiting on each particle's chain of flow, drag law and
+    // exponential (the same operations per particle: the same bits)
+    constexpr std::size_t kBlock = 16;
+    parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int) {
+        FlowPoint flow[kBlock];
+        for (std::size_t first = begin; first < end; first += kBlock) {
+            const std::size_t count = std::min(kBlock, end - first);
+            for (std::size_t k = 0; k < count; ++k) flow[k] = flow_.at(s.position[first + k], t);
+            for (std::size_t k = 0; k < count; ++k) kick_one_in_flow(s, first + k, flow[k], h, midpoint);
+        }
+    });
+}
+
 void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) const {
     const Vec2 v = s.velocity[i];
     Vec2 a = other_acceleration(s, i, v);
@@ -145,10 +160,7 @@ void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) cons
 
 void ForceModel::kick(State& s, double h, double t) const {
     const std::size_t n = s.size();
-    if (has_flow_) {
-        parallel_for(n, threads_, [&](std::size_t i) { kick_one_in_flow(s, i, h, false, t); });
-        return;
-    }
+    if (has_flow_) return kick_in_flow(s, h, false, t);
     if (!has_drag_ && !has_lift_) {
         if (!has_gravity_) return;
         if (uniform_gravity_) {
@@ -163,10 +175,7 @@ void ForceModel::kick(State& s, double h, double t) const {
 }
 
 void ForceModel::kick_midpoint(State& s, double h, double t) const {
-    if (has_flow_) {
-        parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one_in_flow(s, i, h, true, t); });
-        return;
-    }
+    if (has_flow_) return kick_in_flow(s, h, true, t);
     // constant accelerations: the midpoint rule is the plain kick
     if (!has_drag_ && !has_lift_) return kick(s, h, t);
     parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one(s, i, h, true); });

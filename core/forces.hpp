@@ -65,7 +65,8 @@ public:
 
 private:
     void kick_one(State& s, std::size_t i, double h, bool midpoint) const;
-    void kick_one_in_flow(State& s, std::size_t i, double h, bool midpoint, double t) const;
+    void kick_in_flow(State& s, double h, bool midpoint, double t) const;
+    void kick_one_in_flow(State& s, std::size_t i, const FlowPoint& f, double h, bool midpoint) const;
     // Magnus lift acceleration for spin (relative to the fluid) and relative velocity w.
     Vec2 lift_acceleration(std::size_t i, double spin, const Vec2& w) const;
 
