@@ -171,7 +171,21 @@ void ForceModel::kick(State& s, double h, double t) const {
         }
         return;
     }
-    parallel_for(n, threads_, [&](std::size_t i) { kick_one(s, i, h, false); });
+    // in blocks, the drag rates first (see kick_in_flow): the same bits
+    constexpr std::size_t kBlock = 16;
+    parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int) {
+        double beta[kBlock];
+        for (std::size_t first = begin; first < end; first += kBlock) {
+            const std::size_t count = std::min(kBlock, end - first);
+            for (std::size_t k = 0; k < count; ++k)
+                beta[k] = has_drag_ ? drag_rate(first + k, s.velocity[first + k]) : 0.0;
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t i = first + k;
+                const Vec2 v = s.velocity[i];
+                s.velocity[i] = exponential_update(v, other_acceleration(s, i, v), beta[k], h);
+            }
+        }
+    });
 }
 
 void ForceModel::kick_midpoint(State& s, double h, double t) const {
