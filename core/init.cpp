@@ -37,10 +37,17 @@ std::vector<Vec2> grid_layout(const Scene& scene, long n, double r) {
     obstacles.avoid_obstacles(scene);
     auto free = [&](const Vec2& x) { return !obstacles.obstacle_overlap(x, r); };
     if (std::all_of(sites.begin(), sites.end(), free)) return sites;
-    sites = grid_positions(scene.box, capacity, r);
+    // the densest grid, and the free sites on it; a grid of tiny particles
+    // can have more sites than memory holds (radius 1e-300: found by the
+    // fuzzer), so above kMaxSites the grid is refined by doubling from there
+    constexpr long kMaxSites = 1L << 20;
     std::vector<Vec2> out;
-    for (const Vec2& x : sites)
-        if (free(x)) out.push_back(x);
+    for (long m = std::min(capacity, kMaxSites);; m = std::min(capacity, 2 * m)) {
+        out.clear();
+        for (const Vec2& x : grid_positions(scene.box, m, r))
+            if (free(x)) out.push_back(x);
+        if (static_cast<long>(out.size()) >= n || m == capacity || m >= 8 * kMaxSites) break;
+    }
     if (static_cast<long>(out.size()) < n) does_not_fit(static_cast<long>(out.size()));
     out.resize(static_cast<std::size_t>(n));
     return out;
