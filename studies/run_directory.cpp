@@ -182,6 +182,12 @@ SavedRun load_saved_run(const fs::path& dir, std::optional<double> t_max) {
     return saved;
 }
 
+std::string resume_warning(const SavedRun& saved) {
+    if (!saved.scene.measure.energy_budget || saved.checkpoint.energy_budget) return "";
+    return "its checkpoint has no energy-budget sums (written by an older particlebox): the budget's terms start "
+           "again from zero at t = " + format("%.6g", saved.checkpoint.state.time) + " s";
+}
+
 namespace {
 
 // Both entry points: a fresh run (no checkpoint) or a resumed one.

@@ -82,6 +82,10 @@ struct SavedRun {
 // checkpoint, a complete one from its final_checkpoint.txt (t_max beyond its
 // end; refused for a run that stopped at run.stop_at_ubar).
 SavedRun load_saved_run(const std::filesystem::path& dir, std::optional<double> t_max = std::nullopt);
+// What a resume of `saved` should warn about ("" for nothing): a checkpoint
+// written before checkpoints carried the energy budget's sums, of a run that
+// measures the budget, restarts the budget's terms at the checkpoint.
+std::string resume_warning(const SavedRun& saved);
 
 // Where a run goes when no directory is given: out/<scene name>.
 std::filesystem::path default_run_dir(const Scene& scene);

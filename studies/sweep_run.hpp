@@ -28,6 +28,7 @@ struct SweepRecord {
     long long steps = 0;
     double wall_seconds = std::numeric_limits<double>::quiet_NaN();
     Series ubar;                // Ubar(t), kept by an in-memory run (a directory has it in timeseries.csv)
+    std::string warning;        // what resuming the run's checkpoint warned about ("": nothing)
 };
 
 // The record of a run directory (incomplete if its summary.json is missing,

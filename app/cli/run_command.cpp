@@ -54,11 +54,8 @@ int run_command(const RunOptions& options) {
         out = options.resume_dir;
         saved = studies::load_saved_run(out, t_max);
         scene = saved->scene;
-        if (scene.measure.energy_budget && !saved->checkpoint.energy_budget)
-            std::fprintf(stderr,
-                         "particlebox: warning: --resume %s: its checkpoint has no energy-budget sums (written by an "
-                         "older particlebox): the budget's terms start again from zero at t = %.6g s\n",
-                         options.resume_dir.c_str(), saved->checkpoint.state.time);
+        if (const std::string warning = studies::resume_warning(*saved); !warning.empty())
+            std::fprintf(stderr, "particlebox: warning: --resume %s: %s\n", options.resume_dir.c_str(), warning.c_str());
         if (options.exports.plot) {
             // the plots are of the whole run: the rows up to the checkpoint come from the file
             const fs::path ts = fs::exists(out / "timeseries.csv") ? out / "timeseries.csv" : out / "timeseries.csv.tmp";

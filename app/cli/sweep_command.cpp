@@ -131,6 +131,9 @@ public:
         ++done_;
         const double secs = now() - last_;
         last_ = now();
+        if (!rec.warning.empty())
+            std::fprintf(stderr, "%sparticlebox: warning: sweep: run %s: %s\n", tty_ ? "\r\033[K" : "", r.id.c_str(),
+                         rec.warning.c_str());
         if (!error.empty()) {
             ++failed_;
             std::fprintf(stderr, "%sparticlebox sweep: run %s (%s, seed %d) failed: %s\n", tty_ ? "\r\033[K" : "",

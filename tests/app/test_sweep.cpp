@@ -201,7 +201,7 @@ TEST_CASE("sweep: SIGINT stops the runs in flight (exit 130), --resume completes
     // nearly all its time inside a run, so the signal finds runs in flight on a quiet or a busy machine
     const std::string big = "sweep friction --vary collision.restitution=0.5:0.8:0.1 --vary collision.friction=0,0.25,0.5 "
                             "--seeds 4 --tmax 3 --set particles.count=20 --set particles.max_speed=5 --jobs 2 "
-                            "--set run.stop_at_ubar=0 --set integrator.dt=1e-5";
+                            "--set run.stop_at_ubar=0 --set integrator.dt=1e-5 --set measure.energy_budget=true";
     const std::string cmd = "exec " + binary() + " " + big + " --out " + q(a / "sw") + " >" + q(a / "stdout") + " 2>" +
                             q(a / "stderr") + " </dev/null";
     const pid_t pid = ::fork();
@@ -248,7 +248,30 @@ TEST_CASE("sweep: SIGINT stops the runs in flight (exit 130), --resume completes
     CHECK(stopped <= 2);  // at most one per job
     CHECK(err.find("stopping the runs in flight") != std::string::npos);
 
+    // the same sweep with its checkpoints as an older particlebox wrote them
+    // (no energy-budget sums): resumed with one warning per resumed run
+    fs::copy(a / "sw", a / "old", fs::copy_options::recursive);
+    int stripped = 0;
+    for (const auto& run : fs::directory_iterator(a / "old" / "runs")) {
+        if (!fs::exists(run.path() / "checkpoint.txt")) continue;
+        std::string text = read_text(run.path() / "checkpoint.txt");
+        const auto at = text.find("\nbudget ");
+        REQUIRE(at != std::string::npos);
+        text.erase(at + 1, text.find('\n', at + 1) - at);
+        std::ofstream(run.path() / "checkpoint.txt", std::ios::trunc) << text;
+        ++stripped;
+    }
+    CHECK(stripped == stopped);
+    const auto old = run_particlebox(big + " --resume --out " + q(a / "old"), "sweep_old_resume");
+    REQUIRE_MESSAGE(old.exit_code == 0, old.err);
+    std::size_t warnings = 0;
+    for (std::size_t at = 0; (at = old.err.find("particlebox: warning: sweep: run ", at)) != std::string::npos; ++at)
+        ++warnings;
+    CHECK(warnings == std::size_t(stripped));
+    CHECK(old.err.find("no energy-budget sums") != std::string::npos);
+
     const auto res = run_particlebox(big + " --resume --out " + q(a / "sw"), "sweep_int_resume");
+    CHECK(res.err.find("warning") == std::string::npos);
     REQUIRE_MESSAGE(res.exit_code == 0, res.err);
     CHECK(res.out.find("(" + std::to_string(finished) + " finished before)") != std::string::npos);
     const auto plain = run_particlebox(big + " --out " + q(b / "sw"), "sweep_plain");
