@@ -153,7 +153,13 @@ void exp_expm1(double x, double& e, double& em1) {
 // for |r| <= 2^-7 (first omitted term below 2^-70 r), rl (1 - r) for the
 // rest. The sum is carried as hi + lo (error below 2^-68 of the result).
 namespace {
-inline void log_dd(double x, double& hi, double& lo) {  // finite x > 0
+// x = 2^e z (finite x > 0), the table row j of z's top 7 mantissa bits, and z
+// split exactly into zh (its upper 27 bits) + zl: log's and pow's reduction
+struct LogArgument {
+    int e, j;
+    double zh, zl;
+};
+inline LogArgument log_argument(double x) {
     std::uint64_t ix = bits_of(x);
     int e = 0;
     if (ix < (std::uint64_t(1) << 52)) {  // subnormal
@@ -166,9 +172,12 @@ inline void log_dd(double x, double& hi, double& lo) {  // finite x > 0
     const bool lower = j >= 53;  // z in [0.70703125, 1)
     if (lower) e += 1;
     const std::uint64_t zbits = mant | (lower ? 0x3fe0000000000000ull : 0x3ff0000000000000ull);
-    const double z = from_bits(zbits);
     const double zh = from_bits(zbits & ~((std::uint64_t(1) << 26) - 1));
-    const double zl = z - zh;
+    return {e, j, zh, from_bits(zbits) - zh};
+}
+
+inline void log_dd(double x, double& hi, double& lo) {  // finite x > 0
+    const auto [e, j, zh, zl] = log_argument(x);
     const double invc = kLogTable[j][0];
     double r, rl;
     two_sum(zh * invc - 1.0, zl * invc, r, rl);
@@ -203,19 +212,7 @@ double log(double x) {
 // rounding and an error of about 2^-60 relative besides.
 namespace {
 inline void log_short(double x, double& A, double& B) {  // finite x > 0
-    std::uint64_t ix = bits_of(x);
-    int e = 0;
-    if (ix < (std::uint64_t(1) << 52)) {
-        ix = bits_of(x * 0x1p54);
-        e = -54;
-    }
-    e += static_cast<int>(ix >> 52) - 1023;
-    const std::uint64_t mant = ix & kMantissa;
-    const int j = static_cast<int>(mant >> 45);
-    const bool lower = j >= 53;
-    if (lower) e += 1;
-    const std::uint64_t zbits = mant | (lower ? 0x3fe0000000000000ull : 0x3ff0000000000000ull);
-    const double zh = from_bits(zbits & ~((std::uint64_t(1) << 26) - 1)), zl = from_bits(zbits) - zh;
+    const auto [e, j, zh, zl] = log_argument(x);
     const double r = (zh * kLogTable[j][0] - 1.0) + zl * kLogTable[j][0];  // exact terms, one rounding
     const double r2 = r * r;
     const double* c = kLogPolyShort;  // r^2 (c0 + c1 r + ... + c6 r^6), in Estrin's order
@@ -224,6 +221,17 @@ inline void log_short(double x, double& A, double& B) {  // finite x > 0
     A = ef * kLn2Short + kLogShort[j][0];
     B = ((ef * kLn2Rest + kLogShort[j][1]) + r) + r2 * q;
 }
+// e^(y (A + B)): y split so that y_h A and y_l A are exact, the exponent
+// carried as th + tl
+inline double exp_of_product(double y, double A, double B) {
+    double yh, yl;
+    split(y, yh, yl);
+    const double p1 = yh * A, p2 = yl * A + y * B;  // |p2| < |p1| unless A = 0, where p1 = 0
+    const double th = p1 + p2, tl = p2 - (th - p1);
+    if (!(th <= kExpMax)) return kInf;
+    if (!(th >= kExpMin)) return 0.0;
+    return exp_of(reduce_exp(th, tl));
+}
 }  // namespace
 
 double pow(double x, double y) {
@@ -231,14 +239,9 @@ double pow(double x, double y) {
     const std::uint64_t ix = bits_of(x), ay = bits_of(y) & ~(std::uint64_t(1) << 63);
     if (ix - 0x0010000000000000ull < 0x7fe0000000000000ull - 0x0010000000000000ull && ay - 1 < 0x7830000000000000ull - 1 &&
         x != 1.0) {
-        double A, B, yh, yl;
+        double A, B;
         log_short(x, A, B);
-        split(y, yh, yl);
-        const double p1 = yh * A, p2 = yl * A + y * B;  // |p2| < |p1| unless A = 0, where p1 = 0
-        const double th = p1 + p2, tl = p2 - (th - p1);
-        if (!(th <= kExpMax)) return kInf;
-        if (!(th >= kExpMin)) return 0.0;
-        return exp_of(reduce_exp(th, tl));
+        return exp_of_product(y, A, B);
     }
     if (y == 0.0 || x == 1.0) return 1.0;
     if (y == 1.0) return x;
@@ -258,13 +261,7 @@ double pow(double x, double y) {
     log_short(x, A, B);
     const double t = y * (A + B);
     if (!(std::abs(t) < 1000.0)) return sign * (t > 0.0 ? kInf : 0.0);
-    double yh, yl;
-    split(y, yh, yl);
-    const double p1 = yh * A, p2 = yl * A + y * B;  // |p2| < |p1| unless A = 0, where p1 = 0
-    const double th = p1 + p2, tl = p2 - (th - p1);
-    if (!(th <= kExpMax)) return sign * kInf;
-    if (!(th >= kExpMin)) return sign * 0.0;
-    return sign * exp_of(reduce_exp(th, tl));
+    return sign * exp_of_product(y, A, B);
 }
 
 // ---- sin, cos ---------------------------------------------------------------
