@@ -21,6 +21,25 @@ inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double
     const double phi1 = z > 0.0 ? -em1 / z : 1.0;
     return v * decay + a * (h * phi1);
 }
+
+// The particles in blocks of 16: prepare(i) for a block's particles first,
+// then apply(i, prepared) for each. Each particle's update is a long chain of
+// dependent steps (the flow, the drag law's pow, the exponential); the
+// prepared values of a block are independent of one another, so the
+// processor overlaps them instead of waiting on one chain at a time. The
+// operations per particle are the same as one at a time: the same bits.
+template <class Prepared, class Prepare, class Apply>
+void in_blocks(std::size_t n, int threads, Prepare&& prepare, Apply&& apply) {
+    constexpr std::size_t kBlock = 16;
+    parallel_ranges(n, threads, [&](std::size_t begin, std::size_t end, int) {
+        Prepared prepared[kBlock];
+        for (std::size_t first = begin; first < end; first += kBlock) {
+            const std::size_t count = std::min(kBlock, end - first);
+            for (std::size_t k = 0; k < count; ++k) prepared[k] = prepare(first + k);
+            for (std::size_t k = 0; k < count; ++k) apply(first + k, prepared[k]);
+        }
+    });
+}
 }  // namespace
 
 double schiller_naumann_phi(double reynolds) {
@@ -131,31 +150,28 @@ void ForceModel::kick_one_in_flow(State& s, std::size_t i, const FlowPoint& f, d
 }
 
 void ForceModel::kick_in_flow(State& s, double h, bool midpoint, double t) const {
-    // In blocks: the flow at a block's particles first, then their updates,
-    // so that the processor overlaps the independent evaluations of one kind
-    // instead of waiting on each particle's chain of flow, drag law and
-    // exponential (the same operations per particle: the same bits)
-    constexpr std::size_t kBlock = 16;
-    parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int) {
-        FlowPoint flow[kBlock];
-        for (std::size_t first = begin; first < end; first += kBlock) {
-            const std::size_t count = std::min(kBlock, end - first);
-            for (std::size_t k = 0; k < count; ++k) flow[k] = flow_.at(s.position[first + k], t);
-            for (std::size_t k = 0; k < count; ++k) kick_one_in_flow(s, first + k, flow[k], h, midpoint);
-        }
-    });
+    in_blocks<FlowPoint>(
+        s.size(), threads_, [&](std::size_t i) { return flow_.at(s.position[i], t); },
+        [&](std::size_t i, const FlowPoint& f) { kick_one_in_flow(s, i, f, h, midpoint); });
 }
 
-void ForceModel::kick_one(State& s, std::size_t i, double h, bool midpoint) const {
+__attribute__((always_inline)) inline void ForceModel::kick_one(State& s, std::size_t i, double beta, double h,
+                                                               bool midpoint) const {
+    // beta: the drag rate at the particle's velocity (kick_with_drag computes it)
     const Vec2 v = s.velocity[i];
     Vec2 a = other_acceleration(s, i, v);
-    double beta = has_drag_ ? drag_rate(i, v) : 0.0;
     if (midpoint) {
         const Vec2 v_mid = exponential_update(v, a, beta, 0.5 * h);
         a = other_acceleration(s, i, v_mid);
         beta = has_drag_ ? drag_rate(i, v_mid) : 0.0;
     }
     s.velocity[i] = exponential_update(v, a, beta, h);
+}
+
+void ForceModel::kick_with_drag(State& s, double h, bool midpoint) const {
+    in_blocks<double>(
+        s.size(), threads_, [&](std::size_t i) { return has_drag_ ? drag_rate(i, s.velocity[i]) : 0.0; },
+        [&](std::size_t i, double beta) { kick_one(s, i, beta, h, midpoint); });
 }
 
 void ForceModel::kick(State& s, double h, double t) const {
@@ -171,28 +187,14 @@ void ForceModel::kick(State& s, double h, double t) const {
         }
         return;
     }
-    // in blocks, the drag rates first (see kick_in_flow): the same bits
-    constexpr std::size_t kBlock = 16;
-    parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int) {
-        double beta[kBlock];
-        for (std::size_t first = begin; first < end; first += kBlock) {
-            const std::size_t count = std::min(kBlock, end - first);
-            for (std::size_t k = 0; k < count; ++k)
-                beta[k] = has_drag_ ? drag_rate(first + k, s.velocity[first + k]) : 0.0;
-            for (std::size_t k = 0; k < count; ++k) {
-                const std::size_t i = first + k;
-                const Vec2 v = s.velocity[i];
-                s.velocity[i] = exponential_update(v, other_acceleration(s, i, v), beta[k], h);
-            }
-        }
-    });
+    kick_with_drag(s, h, false);
 }
 
 void ForceModel::kick_midpoint(State& s, double h, double t) const {
     if (has_flow_) return kick_in_flow(s, h, true, t);
     // constant accelerations: the midpoint rule is the plain kick
     if (!has_drag_ && !has_lift_) return kick(s, h, t);
-    parallel_for(s.size(), threads_, [&](std::size_t i) { kick_one(s, i, h, true); });
+    kick_with_drag(s, h, true);
 }
 
 void ForceModel::spin_decay(State& s, double h) const {

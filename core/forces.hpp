@@ -64,7 +64,9 @@ public:
     double potential_energy(const State& s) const;
 
 private:
-    void kick_one(State& s, std::size_t i, double h, bool midpoint) const;
+    // the kicks with drag or lift (still fluid), and one particle's given its drag rate beta at v
+    void kick_with_drag(State& s, double h, bool midpoint) const;
+    void kick_one(State& s, std::size_t i, double beta, double h, bool midpoint) const;
     void kick_in_flow(State& s, double h, bool midpoint, double t) const;
     void kick_one_in_flow(State& s, std::size_t i, const FlowPoint& f, double h, bool midpoint) const;
     // Magnus lift acceleration for spin (relative to the fluid) and relative velocity w.
