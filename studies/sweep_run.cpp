@@ -73,20 +73,18 @@ SweepRecord run_in_directory(const Scene& scene, const fs::path& run_dir, const 
     options.threads = 1;
     options.cancel = cancel;
     std::optional<RunDirectoryResult> done;
-    std::string warning;
+    SweepRecord r;
     if (fs::exists(run_dir / kCheckpointFile)) {
         try {
             SavedRun saved = load_saved_run(run_dir);
-            warning = resume_warning(saved);
+            const std::string warning = resume_warning(saved);
             done = resume_run_directory(std::move(saved), run_dir, options);
+            r.warning = warning;  // (a damaged checkpoint starts afresh and warns of nothing)
         } catch (const SceneError&) {
             done.reset();  // a damaged checkpoint: the run starts again
-            warning.clear();
         }
     }
     if (!done) done = write_run_directory(scene, run_dir, options);
-    SweepRecord r;
-    r.warning = warning;
     if (!done->result.failure.empty()) error = "the run failed: " + done->result.failure;
     if (!done->complete) return r;
     r.complete = true;
