@@ -15,15 +15,29 @@ namespace {
 
 constexpr int kSteps = 20;
 
+// The smallest radius any particle of the input can have.
+double smallest_radius(const pb::Scene& scene) {
+    double r = scene.particles.smallest_radius();
+    for (const auto& g : scene.groups) r = std::min(r, g.particles.smallest_radius());
+    for (const auto& p : scene.explicit_particles)
+        if (p.radius > 0.0) r = std::min(r, p.radius);
+    return std::max(r, 1e-300);
+}
+
 // The particles an input can hold within its kSteps steps: the generated or
-// listed ones, every group's, and what the inlets can insert by then.
+// listed ones, every group's, and what the inlets can insert by then (no
+// more than their rate and count allow, nor than fit in their regions: an
+// absurd rate into a small region is cheap, and stays fuzzed).
 double particle_bound(const pb::Scene& scene) {
     double n = scene.explicit_particles.empty() ? double(scene.particles.count) : double(scene.explicit_particles.size());
     for (const auto& g : scene.groups) n += g.particles.count;
-    const double t = kSteps * scene.integrator.dt;
+    const double t = kSteps * scene.integrator.dt, r = smallest_radius(scene);
     for (const auto& inlet : scene.inlets) {
-        const double by_rate = inlet.rate * t + 1.0;
-        n += inlet.count > 0 ? std::min(double(inlet.count), by_rate) : by_rate;
+        const pb::Vec2 size = inlet.region_hi - inlet.region_lo;
+        const double fits = std::abs(size.x() * size.y()) / (3.14159 * r * r) + 1.0;
+        double made = std::min(inlet.rate * t + 1.0, fits);
+        if (inlet.count > 0) made = std::min(made, double(inlet.count));
+        n += made;
     }
     return n;
 }
@@ -35,7 +49,7 @@ double particle_bound(const pb::Scene& scene) {
 // grow as the distance a particle can cover in radii.
 bool cheap_enough(const pb::Scene& scene) {
     const double n = particle_bound(scene);
-    if (n > 200.0) return false;
+    if (!(n <= 200.0)) return false;
     const double passes = double(scene.integrator.substeps) *
                           (double(scene.collision.iterations) + double(scene.collision.position_iterations) + 2.0);
     if (n * passes > 2e5) return false;
@@ -44,12 +58,8 @@ bool cheap_enough(const pb::Scene& scene) {
         double speed = 4.0 * scene.particles.max_speed + scene.forces.gravity.norm() * t;
         for (const auto& g : scene.groups) speed = std::max(speed, 4.0 * g.particles.max_speed);
         for (const auto& inlet : scene.inlets) speed = std::max(speed, inlet.velocity.norm());
-        double radius = scene.particles.smallest_radius();
-        for (const auto& p : scene.explicit_particles) {
-            speed = std::max(speed, std::hypot(p.vx, p.vy));
-            if (p.radius > 0.0) radius = std::min(radius, p.radius);
-        }
-        const double radii = speed * t / std::max(radius, 1e-12);
+        for (const auto& p : scene.explicit_particles) speed = std::max(speed, std::hypot(p.vx, p.vy));
+        const double radii = speed * t / smallest_radius(scene);
         if (n * std::max(radii, 1.0) > 1e6) return false;
     }
     return true;
