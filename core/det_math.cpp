@@ -397,7 +397,8 @@ void sin_cos(double x, double& s, double& c) {
 // (first omitted terms below 1e-21). Each result is the table entry plus a
 // correction below 0.05, so the error is about an ulp of 1 (2.2e-16) at
 // most, and the quarter turns are exact.
-void sin_cos_turns(double t, double& s, double& c) {
+namespace {
+inline void sin_cos_turns_kernel(double t, double& s, double& c) {
     const double u = 64.0 * t;
     if (!(std::abs(u) < 0x1p50)) {  // huge, infinite or NaN: in radians (the phase has no fraction left)
         sin_cos(t * (64.0 * kTwoPiBy64Hi), s, c);
@@ -413,6 +414,14 @@ void sin_cos_turns(double t, double& s, double& c) {
     const double S = kTurnTable[j][0], C = kTurnTable[j][1];
     s = S + (S * cm1 + C * sn);
     c = C + (C * cm1 - S * sn);
+}
+}  // namespace
+
+void sin_cos_turns(double t, double& s, double& c) { sin_cos_turns_kernel(t, s, c); }
+
+void sin_cos_turns(double tx, double ty, double& sx, double& cx, double& sy, double& cy) {
+    sin_cos_turns_kernel(tx, sx, cx);  // (inlined twice: the two are independent and overlap)
+    sin_cos_turns_kernel(ty, sy, cy);
 }
 
 double sin(double x) {

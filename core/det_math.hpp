@@ -37,6 +37,8 @@ void sin_cos(double x, double& s, double& c);
 // sin_cos, within about 2e-16 of the true values (an ulp of 1, not of a
 // small result) and exact at the quarter turns.
 void sin_cos_turns(double t, double& s, double& c);
+// the same for two phases at once (a point of a two-dimensional field)
+void sin_cos_turns(double tx, double ty, double& sx, double& cx, double& sy, double& cy);
 double acos(double x);
 double cbrt(double x);
 

@@ -177,6 +177,12 @@ FlowField::FlowField(const Scene& scene) {
             turns_y_ = fl.flow_cells.y() / h;
             kx_ = 2.0 * kPi * turns_x_;
             ky_ = 2.0 * kPi * turns_y_;
+            {
+                // each term's constant factor, multiplied in the order the formulas below state
+                const double ratio = kx_ / ky_;
+                taylor_green_ = {speed_,        -speed_ * ratio,       speed_ * kx_,
+                                 speed_ * ratio * kx_, -speed_ * ky_, -speed_ * ratio * ky_};
+            }
             break;
         case FlowKind::Poiseuille:
             speed_ = fl.flow_speed;
@@ -202,12 +208,13 @@ FlowPoint FlowField::at(const Vec2& x, double t) const {
             // u = U0 (sin kx x cos ky y, -(kx/ky) cos kx x sin ky y): divergence-free;
             // the phases in turns (cells crossed), whose reduction is exact
             double sx, cx, sy, cy;
-            dmath::sin_cos_turns(turns_x_ * x.x(), sx, cx);
-            dmath::sin_cos_turns(turns_y_ * x.y(), sy, cy);
-            const double ratio = kx_ / ky_;
-            p.u = Vec2(speed_ * sx * cy, -speed_ * ratio * cx * sy);
-            p.du_dx = Vec2(speed_ * kx_ * cx * cy, speed_ * ratio * kx_ * sx * sy);
-            p.du_dy = Vec2(-speed_ * ky_ * sx * sy, -speed_ * ratio * ky_ * cx * cy);
+            dmath::sin_cos_turns(turns_x_ * x.x(), turns_y_ * x.y(), sx, cx, sy, cy);
+            // u = (U0 sx cy, -U0 (kx/ky) cx sy), du/dx = (U0 kx cx cy, U0 (kx/ky) kx sx sy),
+            // du/dy = (-U0 ky sx sy, -U0 (kx/ky) ky cx cy)
+            const auto& c = taylor_green_;
+            p.u = Vec2(c[0] * sx * cy, c[1] * cx * sy);
+            p.du_dx = Vec2(c[2] * cx * cy, c[3] * sx * sy);
+            p.du_dy = Vec2(c[4] * sx * sy, c[5] * cx * cy);
             break;
         }
         case FlowKind::Poiseuille: {

@@ -12,6 +12,7 @@
 
 #include "scene.hpp"
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -74,6 +75,7 @@ private:
     double shear_rate_ = 0.0, mid_height_ = 0.0;
     double speed_ = 0.0, kx_ = 0.0, ky_ = 0.0, height_ = 1.0;
     double turns_x_ = 0.0, turns_y_ = 0.0;  // Taylor-Green: cells per metre, k / (2 pi)
+    std::array<double, 6> taylor_green_{};   // Taylor-Green: the six terms' constant factors (at)
     std::shared_ptr<const FlowGrid> grid_;
 };
 

@@ -11,35 +11,47 @@ namespace pb {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// v(h) for dv/dt = a - beta v with a and beta held fixed: exact, and equal to
-// v + a h when beta = 0. (1 - e^-z)/z is written with expm1 so small z loses
-// nothing; e^-z and expm1(-z) share one argument reduction (det_math).
-inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double h) {
+// v(h) for dv/dt = a - beta v with a and beta held fixed: v decay + a step,
+// exact, and v + a h when beta = 0. (1 - e^-z)/z is written with expm1 so
+// small z loses nothing; e^-z and expm1(-z) share one argument reduction
+// (det_math).
+struct ExponentialStep {
+    double decay, step;  // e^-z and h (1 - e^-z)/z, z = beta h
+    Vec2 operator()(const Vec2& v, const Vec2& a) const { return v * decay + a * step; }
+};
+inline ExponentialStep exponential_step(double beta, double h) {
     const double z = beta * h;
     double decay, em1;
     dmath::exp_expm1(-z, decay, em1);
     const double phi1 = z > 0.0 ? -em1 / z : 1.0;
-    return v * decay + a * (h * phi1);
+    return {decay, h * phi1};
+}
+inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double h) {
+    return exponential_step(beta, h)(v, a);
 }
 
-// The particles in blocks of 16: prepare(i) for a block's particles first,
-// then apply(i, prepared) for each. Each particle's update is a long chain of
-// dependent steps (the flow, the drag law's pow, the exponential); the
-// prepared values of a block are independent of one another, so the
-// processor overlaps them instead of waiting on one chain at a time. The
-// operations per particle are the same as one at a time: the same bits.
-template <class Prepared, class Prepare, class Apply>
-void in_blocks(std::size_t n, int threads, Prepare&& prepare, Apply&& apply) {
+// The particles in blocks of 16, each stage(i, prepared) run over a block's
+// particles before the next stage starts; the last stage applies the update.
+// Each particle's update is a long chain of dependent steps (the flow, the
+// drag law's pow, the exponential); the stages of a block's particles are
+// independent of one another, so the processor overlaps them instead of
+// waiting on one chain at a time. The operations per particle are the same
+// as one at a time: the same bits.
+template <class Prepared, class... Stages>
+void in_blocks(std::size_t n, int threads, Stages&&... stages) {
     constexpr std::size_t kBlock = 16;
     parallel_ranges(n, threads, [&](std::size_t begin, std::size_t end, int) {
         Prepared prepared[kBlock];
         for (std::size_t first = begin; first < end; first += kBlock) {
             const std::size_t count = std::min(kBlock, end - first);
-            for (std::size_t k = 0; k < count; ++k) prepared[k] = prepare(first + k);
-            for (std::size_t k = 0; k < count; ++k) apply(first + k, prepared[k]);
+            auto over_block = [&](auto& stage) {
+                for (std::size_t k = 0; k < count; ++k) stage(first + k, prepared[k]);
+            };
+            (over_block(stages), ...);
         }
     });
 }
+
 }  // namespace
 
 double schiller_naumann_phi(double reynolds) {
@@ -73,6 +85,7 @@ void ForceModel::build(const Scene& scene, const State& s) {
     lift_k_.assign(has_lift_ ? n : 0, 0.0);
     diameter_.assign(has_lift_ ? n : 0, 0.0);
     spin_decay_rate_.assign(has_spin_drag_ ? n : 0, 0.0);
+    spin_decay_.clear();  // rates may have changed: the factors are computed again
     // the pressure gradient (buoyancy's partner) and the added mass carry the fluid's acceleration
     const double fluid_accel_factor = (buoyancy ? 1.0 : 0.0) + (added_mass ? fl.added_mass_coefficient : 0.0);
     fluid_accel_k_.assign(has_flow_ && fluid_accel_factor > 0.0 ? n : 0, 0.0);
@@ -124,35 +137,49 @@ Vec2 ForceModel::other_acceleration(const State& s, std::size_t i, const Vec2& v
     return a;
 }
 
-void ForceModel::kick_one_in_flow(State& s, std::size_t i, const FlowPoint& f, double h, bool midpoint) const {
+__attribute__((always_inline)) inline void ForceModel::kick_one_in_flow(State& s, std::size_t i, const FlowKick& in,
+                                                                       double h, bool midpoint) const {
     // physics.md 12: the same update on the velocity relative to the fluid,
     // w = v - u(x, t), with u held over the kick (exact for Stokes drag in a
-    // flow steady at the particle's position)
+    // flow steady at the particle's position); in.beta is the drag rate at w
+    const FlowPoint& f = in.flow;
     const double spin = s.omega[i] - 0.5 * f.vorticity();
     Vec2 base = gravity_accel_.empty() ? gravity_ : gravity_accel_[i];
     if (!fluid_accel_k_.empty()) base += fluid_accel_k_[i] * f.material_acceleration();
     const Vec2 w = s.velocity[i] - f.u;
     Vec2 a = has_lift_ ? base + lift_acceleration(i, spin, w) : base;
-    double beta = has_drag_ ? drag_rate(i, w) : 0.0;
     if (midpoint && (has_drag_ || has_lift_)) {
-        const Vec2 w_mid = exponential_update(w, a, beta, 0.5 * h);
+        const Vec2 w_mid = exponential_update(w, a, in.beta, 0.5 * h);
         if (has_lift_) a = base + lift_acceleration(i, spin, w_mid);
-        beta = has_drag_ ? drag_rate(i, w_mid) : 0.0;
+        const double beta = has_drag_ ? drag_rate(i, w_mid) : 0.0;
+        s.velocity[i] = f.u + exponential_update(w, a, beta, h);
+    } else {
+        s.velocity[i] = f.u + ExponentialStep{in.decay, in.step}(w, a);
     }
-    s.velocity[i] = f.u + exponential_update(w, a, beta, h);
     // spin drag in the same pass, over the kick's duration, towards half the
     // vorticity here (one flow evaluation per particle and kick; velocity
     // Verlet's two half kicks make it a symmetric splitting)
     if (has_spin_drag_) {
         const double spin_fluid = 0.5 * f.vorticity();
-        s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * dmath::exp(-spin_decay_rate_[i] * h);
+        s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * spin_decay_[i];
     }
 }
 
 void ForceModel::kick_in_flow(State& s, double h, bool midpoint, double t) const {
-    in_blocks<FlowPoint>(
-        s.size(), threads_, [&](std::size_t i) { return flow_.at(s.position[i], t); },
-        [&](std::size_t i, const FlowPoint& f) { kick_one_in_flow(s, i, f, h, midpoint); });
+    if (has_spin_drag_) prepare_spin_decay(h);
+    const bool full_step = !(midpoint && (has_drag_ || has_lift_));
+    in_blocks<FlowKick>(
+        s.size(), threads_, [&](std::size_t i, FlowKick& in) { in.flow = flow_.at(s.position[i], t); },
+        [&](std::size_t i, FlowKick& in) {
+            in.beta = has_drag_ ? drag_rate(i, s.velocity[i] - in.flow.u) : 0.0;
+        },
+        [&](std::size_t, FlowKick& in) {
+            if (!full_step) return;
+            const ExponentialStep step = exponential_step(in.beta, h);
+            in.decay = step.decay;
+            in.step = step.step;
+        },
+        [&](std::size_t i, const FlowKick& in) { kick_one_in_flow(s, i, in, h, midpoint); });
 }
 
 __attribute__((always_inline)) inline void ForceModel::kick_one(State& s, std::size_t i, double beta, double h,
@@ -170,7 +197,7 @@ __attribute__((always_inline)) inline void ForceModel::kick_one(State& s, std::s
 
 void ForceModel::kick_with_drag(State& s, double h, bool midpoint) const {
     in_blocks<double>(
-        s.size(), threads_, [&](std::size_t i) { return has_drag_ ? drag_rate(i, s.velocity[i]) : 0.0; },
+        s.size(), threads_, [&](std::size_t i, double& beta) { beta = has_drag_ ? drag_rate(i, s.velocity[i]) : 0.0; },
         [&](std::size_t i, double beta) { kick_one(s, i, beta, h, midpoint); });
 }
 
@@ -200,13 +227,23 @@ void ForceModel::kick_midpoint(State& s, double h, double t) const {
 void ForceModel::spin_decay(State& s, double h) const {
     // in a flowing fluid the kicks relax the spin (kick_one_in_flow)
     if (!has_spin_drag_ || has_flow_) return;
-    parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= dmath::exp(-spin_decay_rate_[i] * h); });
+    prepare_spin_decay(h);
+    parallel_for(s.size(), threads_, [&](std::size_t i) { s.omega[i] *= spin_decay_[i]; });
+}
+
+void ForceModel::prepare_spin_decay(double h) const {
+    // e^(-rate h) over a kick of h, computed again only when h changes (a run
+    // kicks with the same one or two h at every step)
+    if (spin_decay_.size() == spin_decay_rate_.size() && spin_decay_h_ == h) return;
+    spin_decay_.resize(spin_decay_rate_.size());
+    for (std::size_t i = 0; i < spin_decay_.size(); ++i) spin_decay_[i] = dmath::exp(-spin_decay_rate_[i] * h);
+    spin_decay_h_ = h;
 }
 
 std::size_t ForceModel::memory_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return bytes(gravity_accel_) + bytes(gravity_mass_) + bytes(quadratic_k_) + bytes(stokes_rate_) +
-           bytes(reynolds_per_speed_) + bytes(lift_k_) + bytes(diameter_) + bytes(spin_decay_rate_) +
+           bytes(reynolds_per_speed_) + bytes(lift_k_) + bytes(diameter_) + bytes(spin_decay_rate_) + bytes(spin_decay_) +
            bytes(fluid_accel_k_);
 }
 

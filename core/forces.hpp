@@ -68,7 +68,14 @@ private:
     void kick_with_drag(State& s, double h, bool midpoint) const;
     void kick_one(State& s, std::size_t i, double beta, double h, bool midpoint) const;
     void kick_in_flow(State& s, double h, bool midpoint, double t) const;
-    void kick_one_in_flow(State& s, std::size_t i, const FlowPoint& f, double h, bool midpoint) const;
+    // What a flowing kick prepares for a particle, a block of them at a time:
+    // the flow there, the drag rate at its relative velocity and (a full kick)
+    // the exponential step over h, v(h) = v decay + a step.
+    struct FlowKick {
+        FlowPoint flow;
+        double beta, decay, step;
+    };
+    void kick_one_in_flow(State& s, std::size_t i, const FlowKick& in, double h, bool midpoint) const;
     // Magnus lift acceleration for spin (relative to the fluid) and relative velocity w.
     Vec2 lift_acceleration(std::size_t i, double spin, const Vec2& w) const;
 
@@ -89,6 +96,10 @@ private:
     std::vector<double> lift_k_;          // (N): rho_f A / (2 m_eff), with d for the spin ratio
     std::vector<double> diameter_;        // (N) m
     std::vector<double> spin_decay_rate_; // (N) 1/s: 8 pi mu r^3 / I
+    // (N) e^(-spin_decay_rate h) for the kick of h last asked for (prepare_spin_decay)
+    void prepare_spin_decay(double h) const;
+    mutable std::vector<double> spin_decay_;
+    mutable double spin_decay_h_ = 0.0;
     std::vector<double> fluid_accel_k_;   // (N): (1 [buoyancy] + C_A [added mass]) rho_f V / m_eff, flows only
 };
 
