@@ -107,8 +107,11 @@ std::size_t PairFinder::memory_bytes() const {
 
 void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector<PairContact>& out) {
     const std::size_t n = s.size();
-    // rebuild once a particle may have moved half the skin (then no pair can
-    // have closed the skin unseen)
+    // Rebuild once a particle may have moved half the skin relative to a
+    // common shift D (then no pair can have closed the skin unseen: their gap
+    // closed by |d_i - d_j| <= |d_i - D| + |d_j - D|). D is the drift of the
+    // particles as a whole over the last list, carried on (a bed settling or
+    // carried by its fluid keeps its list), or zero (list_drift).
     bool rebuild = !list_valid_ || built_at_.size() != n;
     // Sheared images move by themselves: a pair across the sheared edge closes
     // by the images' drift since the build plus both particles' displacements,
@@ -122,25 +125,25 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
         const double limit2 = 0.25 * (skin_ - drift) * (skin_ - drift);
         double max2 = provided_max2_;
         if (!provided) {
+            const Vec2 shift = drift_per_step_ * double(steps_since_build_);
             std::vector<double> worker_max(std::max(1, threads_), 0.0);
             with_images(box, shear_offset_, [&](auto images) {
                 parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
                     double worker_max2 = 0.0;
                     for (std::size_t i = begin; i < end; ++i)
-                        worker_max2 = std::max(worker_max2, separation_through<images.value>(
-                                                                built_at_[i], s.position[i], box, shear_offset_)
+                        worker_max2 = std::max(worker_max2, (separation_through<images.value>(
+                                                                 built_at_[i], s.position[i], box, shear_offset_) -
+                                                             shift)
                                                                 .squaredNorm());
                     worker_max[w] = worker_max2;
                 });
             });
             max2 = *std::max_element(worker_max.begin(), worker_max.end());
         }
-        if (max2 > limit2) {
-            rebuild = true;
-            displacement_per_step_ = std::sqrt(max2) / double(steps_since_build_);
-        }
+        if (max2 > limit2) rebuild = true;
     }
     if (rebuild) {
+        if (list_valid_ && built_at_.size() == n) list_drift(s, box);
         const double r_min = *std::min_element(s.radius.begin(), s.radius.end());
         skin_ = displacement_per_step_ < 0.0 ? kSkinPerRadius * r_min : choose_skin(s, displacement_per_step_);
         const bool sheared = shear_offset_ != 0.0;
@@ -181,6 +184,50 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     });
     for (const auto& found : per_worker_) out.insert(out.end(), found.begin(), found.end());
     for (auto& found : per_worker_) found.clear();
+}
+
+void PairFinder::list_drift(const State& s, const BoxParams& box) {
+    // The displacements d over the list now ending: their midrange (min and
+    // max do not depend on the threads' ranges) is the drift D, kept where it
+    // leaves the fastest particle clearly less to move than no shift (the box
+    // around the d's says so); the rate the skin is chosen from is the
+    // particles' largest |d - D| a step.
+    const std::size_t n = s.size();
+    const int workers = std::max(1, threads_);
+    struct Range {
+        Vec2 lo = Vec2::Constant(HUGE_VAL), hi = Vec2::Constant(-HUGE_VAL);
+        double max2 = 0.0;  // of |d - shift|^2
+    };
+    auto measure = [&](const Vec2& shift) {
+        std::vector<Range> worker(workers);
+        with_images(box, shear_offset_, [&](auto images) {
+            parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int w) {
+                Range r;
+                for (std::size_t i = begin; i < end; ++i) {
+                    const Vec2 d = separation_through<images.value>(built_at_[i], s.position[i], box, shear_offset_);
+                    r.lo = r.lo.cwiseMin(d);
+                    r.hi = r.hi.cwiseMax(d);
+                    r.max2 = std::max(r.max2, (d - shift).squaredNorm());
+                }
+                worker[w] = r;
+            });
+        });
+        for (int w = 1; w < workers; ++w) {
+            worker[0].lo = worker[0].lo.cwiseMin(worker[w].lo);
+            worker[0].hi = worker[0].hi.cwiseMax(worker[w].hi);
+            worker[0].max2 = std::max(worker[0].max2, worker[w].max2);
+        }
+        return worker[0];
+    };
+    const double steps = double(std::max<std::int64_t>(steps_since_build_, 1));
+    const Range from_zero = measure(Vec2::Zero());
+    drift_per_step_ = Vec2::Zero();
+    displacement_per_step_ = std::sqrt(from_zero.max2) / steps;
+    if (!(from_zero.lo.x() <= from_zero.hi.x())) return;
+    const Vec2 mid = 0.5 * (from_zero.lo + from_zero.hi);
+    if (!((0.5 * (from_zero.hi - from_zero.lo)).norm() < 0.75 * std::sqrt(from_zero.max2))) return;
+    drift_per_step_ = mid / steps;
+    displacement_per_step_ = std::sqrt(measure(mid).max2) / steps;
 }
 
 double PairFinder::choose_skin(const State& s, double displacement_per_step) const {

@@ -13,6 +13,7 @@
 #include "scene.hpp"
 #include "state.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -46,7 +47,7 @@ public:
     // Fusing the list's check into the caller's last sweep over the particles
     // (the drift): the positions the list was built at, while a list for n
     // particles is held in a box without images (nullptr otherwise); the
-    // caller then hands the largest squared displacement |x_i - built_i|^2 of
+    // caller then hands the largest squared displacement |x_i - built_i - D|^2 of
     // the positions the next find() sees to provide_displacement(), and that
     // find() skips its own sweep. The same figure as its own, so the same
     // rebuild decisions.
@@ -54,6 +55,8 @@ public:
         return list_valid_ && built_at_.size() == n && !box.periodic_x() && !box.periodic_y() ? built_at_.data()
                                                                                             : nullptr;
     }
+    // the common shift D the caller's check subtracts: x_i - built_i - D (with list_origin)
+    Vec2 list_shift() const { return drift_per_step_ * double(steps_since_build_ + 1); }
     void provide_displacement(double max2) {
         provided_max2_ = max2;
         displacement_provided_ = true;
@@ -107,6 +110,9 @@ private:
     std::int64_t list_builds_ = 0;
     bool displacement_provided_ = false;      // provide_displacement() since the last find()
     double provided_max2_ = 0.0;              // m^2
+    Vec2 drift_per_step_ = Vec2::Zero();      // m, the shift D of the check grows by this a step (list_drift)
+    // At a rebuild: the drift and the displacement rate of the list ending.
+    void list_drift(const State& s, const BoxParams& box);
 };
 
 // Cells of a uniform grid over a box: cells at least min_cell wide, and not

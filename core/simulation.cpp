@@ -324,6 +324,7 @@ void Simulation::drift(double h) {
                        !boundary_.has_obstacles() && !boundary_.report_walls();
     const Vec2* origin = fused ? finder_.list_origin(n, scene_.box) : nullptr;
     std::vector<double> worker_moved(origin ? worker_max.size() : 0, 0.0);
+    const Vec2 shift = origin ? finder_.list_shift() : Vec2::Zero();
     walls_found_in_drift_ = fused && boundary_.wall_count() > 0;
     if (walls_found_in_drift_) worker_walls_.resize(worker_max.size());
     auto sweep = [&](auto rotate, auto check, auto walls) {
@@ -336,7 +337,11 @@ void Simulation::drift(double h) {
                 x += s.velocity[i] * h;
                 max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
                 if constexpr (rotate.value) s.angle[i] += s.omega[i] * h;
-                if constexpr (check.value) moved2 = std::max(moved2, (x - origin[i]).squaredNorm());
+                if constexpr (check.value) {
+                    // (check 2: against the list's shift; this sweep is most of a gas's step)
+                    const Vec2 moved = check.value == 2 ? Vec2(x - origin[i] - shift) : Vec2(x - origin[i]);
+                    moved2 = std::max(moved2, moved.squaredNorm());
+                }
                 if constexpr (walls.value)
                     boundary_.for_each_penetration(x, s.radius[i], [&](std::size_t k, double gap) {
                         found->push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(k),
@@ -349,12 +354,17 @@ void Simulation::drift(double h) {
     };
     using T = std::true_type;
     using F = std::false_type;
+    using None = std::integral_constant<int, 0>;
     const bool rotate = rotation_active_;
-    if (!fused) rotate ? sweep(T{}, F{}, F{}) : sweep(F{}, F{}, F{});
-    else if (origin && walls_found_in_drift_) rotate ? sweep(T{}, T{}, T{}) : sweep(F{}, T{}, T{});
-    else if (origin) rotate ? sweep(T{}, T{}, F{}) : sweep(F{}, T{}, F{});
-    else if (walls_found_in_drift_) rotate ? sweep(T{}, F{}, T{}) : sweep(F{}, F{}, T{});
-    else rotate ? sweep(T{}, F{}, F{}) : sweep(F{}, F{}, F{});
+    auto checked = [&](auto rotate, auto walls) {
+        shift != Vec2::Zero() ? sweep(rotate, std::integral_constant<int, 2>{}, walls)
+                              : sweep(rotate, std::integral_constant<int, 1>{}, walls);
+    };
+    if (!fused) rotate ? sweep(T{}, None{}, F{}) : sweep(F{}, None{}, F{});
+    else if (origin && walls_found_in_drift_) rotate ? checked(T{}, T{}) : checked(F{}, T{});
+    else if (origin) rotate ? checked(T{}, F{}) : checked(F{}, F{});
+    else if (walls_found_in_drift_) rotate ? sweep(T{}, None{}, T{}) : sweep(F{}, None{}, T{});
+    else rotate ? sweep(T{}, None{}, F{}) : sweep(F{}, None{}, F{});
     if (origin) finder_.provide_displacement(*std::max_element(worker_moved.begin(), worker_moved.end()));
     const double max_speed2 = *std::max_element(worker_max.begin(), worker_max.end());
     // a particle that moves more than the smallest radius in one step can pass

@@ -363,6 +363,79 @@ TEST_CASE("runs: brute-force and grid pair search give identical contact lists")
     }
 }
 
+TEST_CASE("runs: the neighbour list follows a drifting suspension exactly, and keeps its list") {
+    // 600 particles (radii 5-10 mm, periodic box, area fraction ~0.45)
+    // carried at 0.5 m/s -- 2.5 mm, a third of a radius, a step -- with
+    // their own velocities to 5 % of that on top, so that gaps close and
+    // open: the list, checked against the list's drift (the midrange of the
+    // particles' displacements), finds the same contacts as brute force at
+    // every step, and rebuilds far less often than the drift alone would make
+    // it (without the shift every 4 steps at best).
+    pb::BoxParams box;
+    box.width = 0.6;
+    box.height = 0.5;
+    box.set_boundary(pb::Boundary::Periodic);
+    pb::Rng rng(53);
+    pb::State s;
+    std::vector<Vec2> velocity;
+    for (int i = 0; i < 600; ++i) {
+        const double r = rng.uniform(0.005, 0.01);
+        s.add(Vec2(rng.uniform(0.0, box.width), rng.uniform(0.0, box.height)), Vec2::Zero(), r, 1.0, 0.4);
+        velocity.push_back(Vec2(0.4, -0.3) + Vec2(rng.uniform(-0.025, 0.025), rng.uniform(-0.025, 0.025)));
+    }
+    const double dt = 5e-3;
+    pb::PairFinder list;
+    long steps = 0, contacts = 0;
+    bool same = true;
+    for (int k = 0; k < 400; ++k) {
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            Vec2& x = s.position[i];
+            x += velocity[i] * dt;
+            x.x() -= box.width * std::floor(x.x() / box.width);
+            x.y() -= box.height * std::floor(x.y() / box.height);
+        }
+        pb::PairFinder brute;
+        std::vector<pb::PairContact> a, c;
+        brute.find(s, box, a, pb::PairSearch::BruteForce);
+        list.find(s, box, c, pb::PairSearch::NeighborList);
+        REQUIRE(list.last_method() == pb::PairSearch::NeighborList);
+        same = same && a.size() == c.size();
+        for (std::size_t q = 0; same && q < a.size(); ++q)
+            same = a[q].i == c[q].i && a[q].j == c[q].j && a[q].normal == c[q].normal && a[q].overlap == c[q].overlap;
+        contacts += long(a.size());
+        ++steps;
+    }
+    MESSAGE("list builds " << list.list_builds() << " in " << steps << " steps, contacts " << contacts);
+    CHECK(same);
+    CHECK(contacts > 20000);  // the contacts did change: ~50 a step, made and broken
+    CHECK(list.list_builds() < steps / 10);  // 20 here; without the shift at least 100 (skin at most 4 r)
+}
+
+TEST_CASE("runs: a settling suspension keeps its list and runs as with a fresh grid every step") {
+    // Spheres in glycerol falling at their terminal speed in a walled box (the
+    // drift's sweep does the list's check, against the list's drift) onto a
+    // bed: the same states as a run rebuilt from its state with the per-step
+    // grid before every step, and few list builds while they fall together.
+    pb::Scene s = pb::load_scene("sediment", {"particles.count=200", "particles.layout=\"random\"",
+                                              "particles.max_speed=0.0"});
+    s.inlets.clear();
+    pb::Simulation kept(s);
+    pb::State state = kept.state();
+    for (int k = 0; k < 3000; ++k) {
+        pb::Simulation fresh(s, state);
+        fresh.set_pair_search(pb::PairSearch::Grid);
+        fresh.step();
+        fresh.advance_angles();
+        state = fresh.state();
+        kept.step();
+    }
+    kept.advance_angles();
+    MESSAGE("list builds " << kept.list_builds() << " in 3000 steps");
+    CHECK(kept.last_pair_search() == pb::PairSearch::NeighborList);
+    CHECK(kept.list_builds() < 60);
+    CHECK(pbtest::identical(kept.state(), state));
+}
+
 TEST_CASE("runs: brute-force and grid pair search give identical final states") {
     // Same contacts in the same order means the same Gauss-Seidel sweeps: two
     // runs that differ only in the pair search end bit-for-bit equal.
