@@ -5,8 +5,10 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #ifdef _OPENMP
@@ -50,6 +52,40 @@ void parallel_ranges(std::size_t n, int threads, Body&& body) {
 #endif
 }
 
+// A barrier for the workers of one parallel region, between the phases of a
+// colouring: OpenMP's costs ~1.3 us on the 2-core machine, and a dense bed's
+// step has a hundred or more of them (ten colours, ten passes), as much as
+// the passes' work. The last to arrive starts the next generation; the others
+// spin on it, and yield once they have spun for longer than a phase lasts
+// (a worker whose core is busy elsewhere then costs its partner little).
+class PhaseBarrier {
+public:
+    explicit PhaseBarrier(int workers) : workers_(workers) {}
+    void wait() {
+        const unsigned generation = generation_.load(std::memory_order_acquire);
+        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == workers_) {
+            arrived_.store(0, std::memory_order_relaxed);
+            generation_.fetch_add(1, std::memory_order_release);
+            return;
+        }
+        for (int spin = 0; generation_.load(std::memory_order_acquire) == generation; ++spin) {
+            if (spin < kSpins) pause();
+            else std::this_thread::yield();
+        }
+    }
+
+private:
+    static constexpr int kSpins = 4000;
+    static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+    }
+    const int workers_;
+    alignas(64) std::atomic<int> arrived_{0};
+    alignas(64) std::atomic<unsigned> generation_{0};
+};
+
 // body(begin, end, worker) over the phases of a colouring: phase c is the
 // range [starts[c], starts[c + 1]), split among the workers, and every worker
 // finishes phase c before any starts c + 1 (one barrier between phases, all
@@ -66,14 +102,24 @@ void parallel_phases(const std::vector<std::int32_t>& starts, std::size_t min_it
         return;
     }
 #ifdef _OPENMP
+    PhaseBarrier barrier(workers);
 #pragma omp parallel num_threads(workers)
     {
         const int w = omp_get_thread_num();
         const int count = omp_get_num_threads();
-        for (std::size_t c = 0; c < phases; ++c) {
-            const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
-            body(first + n * w / count, first + n * (w + 1) / count, w);
+        // (the region may have fewer threads than asked: the barrier counts those it has)
+        if (count != workers) {
+            for (std::size_t c = 0; c < phases; ++c) {
+                const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
+                body(first + n * w / count, first + n * (w + 1) / count, w);
 #pragma omp barrier
+            }
+        } else {
+            for (std::size_t c = 0; c < phases; ++c) {
+                const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
+                body(first + n * w / count, first + n * (w + 1) / count, w);
+                if (c + 1 < phases) barrier.wait();
+            }
         }
     }
 #else

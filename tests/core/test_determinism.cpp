@@ -5,6 +5,7 @@
 
 #include "test_helpers.hpp"
 
+#include "core/parallel.hpp"
 #include "core/scene_file.hpp"
 
 #include <doctest/doctest.h>
@@ -198,4 +199,27 @@ TEST_CASE("determinism: what a step keeps from the last (colouring, support orde
     CHECK(coloured_steps > 300);
     CHECK(kept.last_pair_search() == pb::PairSearch::NeighborList);
     CHECK(pbtest::identical(kept.state(), state));
+}
+
+TEST_CASE("determinism: parallel_phases holds every worker at each phase's end") {
+    // 2000 phases over one array of 64 values: phase c's item q reads the
+    // values the other worker wrote in phase c - 1 (the array's other half)
+    // and writes its own; a worker let through early would read stale values.
+    // Two workers and one give the same array.
+    std::vector<std::int32_t> starts;
+    for (int c = 0; c <= 2000; ++c) starts.push_back(64 * c);
+    auto run = [&](int threads) {
+        std::vector<double> a(64, 1.0), b(64, 0.0);
+        pb::parallel_phases(starts, 0, threads, [&](std::size_t begin, std::size_t end, int) {
+            const std::size_t phase = begin / 64;
+            std::vector<double>& from = phase % 2 ? b : a;
+            std::vector<double>& to = phase % 2 ? a : b;
+            for (std::size_t q = begin; q < end; ++q) {
+                const std::size_t k = q % 64;
+                to[k] = from[(k + 32) % 64] * 1.0001 + from[(k + 33) % 64] * 0.5 + double(phase % 7);
+            }
+        });
+        return a;
+    };
+    CHECK(run(2) == run(1));
 }
