@@ -54,6 +54,14 @@ void in_blocks(std::size_t n, int threads, Stages&&... stages) {
 
 }  // namespace
 
+// the flow at the particle, the drag rate at its relative velocity and (a
+// full kick) the exponential step over h
+struct ForceModel::FlowKick {
+    FlowPoint flow;
+    double beta;
+    ExponentialStep step;
+};
+
 double schiller_naumann_phi(double reynolds) {
     return reynolds <= 1000.0 ? 1.0 + 0.15 * dmath::pow(reynolds, 0.687) : 0.44 * reynolds / 24.0;
 }
@@ -154,7 +162,7 @@ __attribute__((always_inline)) inline void ForceModel::kick_one_in_flow(State& s
         const double beta = has_drag_ ? drag_rate(i, w_mid) : 0.0;
         s.velocity[i] = f.u + exponential_update(w, a, beta, h);
     } else {
-        s.velocity[i] = f.u + ExponentialStep{in.decay, in.step}(w, a);
+        s.velocity[i] = f.u + in.step(w, a);
     }
     // spin drag in the same pass, over the kick's duration, towards half the
     // vorticity here (one flow evaluation per particle and kick; velocity
@@ -174,10 +182,7 @@ void ForceModel::kick_in_flow(State& s, double h, bool midpoint, double t) const
             in.beta = has_drag_ ? drag_rate(i, s.velocity[i] - in.flow.u) : 0.0;
         },
         [&](std::size_t, FlowKick& in) {
-            if (!full_step) return;
-            const ExponentialStep step = exponential_step(in.beta, h);
-            in.decay = step.decay;
-            in.step = step.step;
+            if (full_step) in.step = exponential_step(in.beta, h);
         },
         [&](std::size_t i, const FlowKick& in) { kick_one_in_flow(s, i, in, h, midpoint); });
 }

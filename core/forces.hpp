@@ -68,13 +68,9 @@ private:
     void kick_with_drag(State& s, double h, bool midpoint) const;
     void kick_one(State& s, std::size_t i, double beta, double h, bool midpoint) const;
     void kick_in_flow(State& s, double h, bool midpoint, double t) const;
-    // What a flowing kick prepares for a particle, a block of them at a time:
-    // the flow there, the drag rate at its relative velocity and (a full kick)
-    // the exponential step over h, v(h) = v decay + a step.
-    struct FlowKick {
-        FlowPoint flow;
-        double beta, decay, step;
-    };
+    // What a flowing kick prepares for a particle, a block of them at a time
+    // (forces.cpp)
+    struct FlowKick;
     void kick_one_in_flow(State& s, std::size_t i, const FlowKick& in, double h, bool midpoint) const;
     // Magnus lift acceleration for spin (relative to the fluid) and relative velocity w.
     Vec2 lift_acceleration(std::size_t i, double spin, const Vec2& w) const;

@@ -60,10 +60,10 @@ void parallel_ranges(std::size_t n, int threads, Body&& body) {
 // (a worker whose core is busy elsewhere then costs its partner little).
 class PhaseBarrier {
 public:
-    explicit PhaseBarrier(int workers) : workers_(workers) {}
-    void wait() {
+    // workers: how many wait at this barrier (the same for every caller)
+    void wait(int workers) {
         const unsigned generation = generation_.load(std::memory_order_acquire);
-        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == workers_) {
+        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == workers) {
             arrived_.store(0, std::memory_order_relaxed);
             generation_.fetch_add(1, std::memory_order_release);
             return;
@@ -81,7 +81,6 @@ private:
         __builtin_ia32_pause();
 #endif
     }
-    const int workers_;
     alignas(64) std::atomic<int> arrived_{0};
     alignas(64) std::atomic<unsigned> generation_{0};
 };
@@ -102,24 +101,15 @@ void parallel_phases(const std::vector<std::int32_t>& starts, std::size_t min_it
         return;
     }
 #ifdef _OPENMP
-    PhaseBarrier barrier(workers);
+    PhaseBarrier barrier;
 #pragma omp parallel num_threads(workers)
     {
         const int w = omp_get_thread_num();
-        const int count = omp_get_num_threads();
-        // (the region may have fewer threads than asked: the barrier counts those it has)
-        if (count != workers) {
-            for (std::size_t c = 0; c < phases; ++c) {
-                const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
-                body(first + n * w / count, first + n * (w + 1) / count, w);
-#pragma omp barrier
-            }
-        } else {
-            for (std::size_t c = 0; c < phases; ++c) {
-                const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
-                body(first + n * w / count, first + n * (w + 1) / count, w);
-                if (c + 1 < phases) barrier.wait();
-            }
+        const int count = omp_get_num_threads();  // (the region may have fewer threads than asked)
+        for (std::size_t c = 0; c < phases; ++c) {
+            const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
+            body(first + n * w / count, first + n * (w + 1) / count, w);
+            if (c + 1 < phases) barrier.wait(count);  // (the region's end waits after the last)
         }
     }
 #else

@@ -338,7 +338,7 @@ void Simulation::drift(double h) {
                 max_speed2 = std::max(max_speed2, s.velocity[i].squaredNorm());
                 if constexpr (rotate.value) s.angle[i] += s.omega[i] * h;
                 if constexpr (check.value) {
-                    // (check 2: against the list's shift; this sweep is most of a gas's step)
+                    // (the shift only where there is one: this sweep is most of a gas's step)
                     const Vec2 moved = check.value == 2 ? Vec2(x - origin[i] - shift) : Vec2(x - origin[i]);
                     moved2 = std::max(moved2, moved.squaredNorm());
                 }
@@ -354,17 +354,20 @@ void Simulation::drift(double h) {
     };
     using T = std::true_type;
     using F = std::false_type;
+    // the list's check: none, against the built positions, or against them and the list's shift
     using None = std::integral_constant<int, 0>;
-    const bool rotate = rotation_active_;
-    auto checked = [&](auto rotate, auto walls) {
-        shift != Vec2::Zero() ? sweep(rotate, std::integral_constant<int, 2>{}, walls)
-                              : sweep(rotate, std::integral_constant<int, 1>{}, walls);
+    using Checked = std::integral_constant<int, 1>;
+    using Shifted = std::integral_constant<int, 2>;
+    // (origin and walls_found_in_drift_ are only set for the fused sweep)
+    auto with_check = [&](auto rotate, auto check) {
+        walls_found_in_drift_ ? sweep(rotate, check, T{}) : sweep(rotate, check, F{});
     };
-    if (!fused) rotate ? sweep(T{}, None{}, F{}) : sweep(F{}, None{}, F{});
-    else if (origin && walls_found_in_drift_) rotate ? checked(T{}, T{}) : checked(F{}, T{});
-    else if (origin) rotate ? checked(T{}, F{}) : checked(F{}, F{});
-    else if (walls_found_in_drift_) rotate ? sweep(T{}, None{}, T{}) : sweep(F{}, None{}, T{});
-    else rotate ? sweep(T{}, None{}, F{}) : sweep(F{}, None{}, F{});
+    auto with_rotation = [&](auto rotate) {
+        if (!origin) with_check(rotate, None{});
+        else if (shift == Vec2::Zero()) with_check(rotate, Checked{});
+        else with_check(rotate, Shifted{});
+    };
+    rotation_active_ ? with_rotation(T{}) : with_rotation(F{});
     if (origin) finder_.provide_displacement(*std::max_element(worker_moved.begin(), worker_moved.end()));
     const double max_speed2 = *std::max_element(worker_max.begin(), worker_max.end());
     // a particle that moves more than the smallest radius in one step can pass
