@@ -243,7 +243,7 @@ double PairFinder::choose_skin(const State& s, double displacement_per_step) con
     for (double r : s.radius) r_sum += r;
     const double d = 2.0 * r_sum / double(n);
     const double c_now = std::max(0.5, double(candidates_.size()) / double(n));
-    static const double kSkins[] = {0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0};
+    static const double kSkins[] = {0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
     double best = kSkinPerRadius * r_min, best_cost = HUGE_VAL;
     for (double k : kSkins) {
         const double skin = k * r_min;
@@ -301,15 +301,17 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
             PairContact c;
             for (std::size_t ii = begin; ii < end; ++ii) {
                 const auto i = static_cast<std::int32_t>(ii);
-                const long cx = cell_of_[i] % ncx, cy = cell_of_[i] / ncx;
+                const long cy = cell_of_[i] / ncx, cx = cell_of_[i] - cy * ncx;
                 const std::size_t first = found.size();
+                // (the neighbours' rows and columns wrapped by a compare, not a
+                // remainder: a division is dozens of cycles, a dozen a particle)
                 for (long dy = -1; dy <= 1; ++dy) {
                     long ny = cy + dy;
-                    if (periodic_y) ny = (ny + ncy) % ncy;
+                    if (periodic_y) ny = ny < 0 ? ny + ncy : (ny >= ncy ? ny - ncy : ny);
                     else if (ny < 0 || ny >= ncy) continue;
                     for (long dx = -1; dx <= 1; ++dx) {
                         long nx = cx + dx;
-                        if (periodic_x) nx = (nx + ncx) % ncx;
+                        if (periodic_x) nx = nx < 0 ? nx + ncx : (nx >= ncx ? nx - ncx : nx);
                         else if (nx < 0 || nx >= ncx) continue;
                         const long cell = ny * ncx + nx;
                         for (std::int32_t b = cell_start_[cell], e = cell_start_[cell + 1]; b < e; ++b) {
