@@ -43,6 +43,13 @@ struct BenchCase {
     Scene scene;
     std::optional<State> start;  // every thread count starts from this state (else the scene's initial one)
     long warmup_steps = 0;
+    // > 0: the timed steps are the span_steps after the warm-up, taken again
+    // from the warmed-up state as often as the repeat's time asks (the clock
+    // stopped while it is put back). A cooling gas is then timed in the same
+    // stretch of its evolution at every N: a small N, cheap per step, would
+    // otherwise run on for minutes of simulated time into a cold gas whose
+    // list lasts many times longer.
+    long span_steps = 0;
     bool samples = false;  // take a timeseries sample every output interval, as a run does
 };
 
@@ -64,6 +71,8 @@ BenchCase gas_case(long n, bool fast = false) {
     }
     c.scene = load_scene("gas", overrides);
     c.warmup_steps = 10;
+    // the gas's first 0.2 s: with speeds to 1 m/s its mean speed halves in 1.3 s (N = 10^3)
+    c.span_steps = std::lround(0.2 / c.scene.integrator.dt);
     return c;
 }
 
@@ -238,6 +247,13 @@ double cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+// The state a span starts from (BenchCase::span_steps), as a checkpoint has it.
+struct SpanStart {
+    State state;
+    Counters counters;
+    std::vector<std::uint64_t> report_contacts;
+};
+
 BenchResult time_case(const BenchCase& c, const BenchOptions& options, Simulation& sim) {
     using Clock = std::chrono::steady_clock;
     const bool cpu = options.clock == "cpu";
@@ -251,16 +267,29 @@ BenchResult time_case(const BenchCase& c, const BenchOptions& options, Simulatio
         fields.emplace(int(c.scene.measure.fields.x()), int(c.scene.measure.fields.y()), c.scene.box.width,
                        c.scene.box.height);
     std::vector<double> rates, impact_rates;
-    const std::int64_t builds_before = sim.list_builds(), steps_before = sim.state().steps;
+    std::optional<SpanStart> span_start;
+    if (c.span_steps > 0) span_start = SpanStart{sim.state(), sim.counters(), sim.report_contacts()};
+    auto now = [&] { return cpu ? cpu_seconds() : std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); };
+    const std::int64_t builds_before = sim.list_builds();
+    std::int64_t timed_steps = 0;
     for (int rep = 0; rep < options.repeats; ++rep) {
-        long steps = 0;
-        const std::int64_t impacts_before = sim.counters().collisions + sim.counters().wall_hits;
-        const auto start = Clock::now();
-        const double cpu_start = cpu ? cpu_seconds() : 0.0;
-        double elapsed = 0.0;
+        long steps = 0, in_span = 0;
+        std::int64_t impacts = 0;
+        std::int64_t impacts_before = sim.counters().collisions + sim.counters().wall_hits;
+        const double start = now();
+        double elapsed = 0.0, paused = 0.0;
         while (elapsed < options.seconds) {
+            if (span_start && in_span == c.span_steps) {  // back to the span's start, off the clock
+                const double stop = now();
+                impacts += sim.counters().collisions + sim.counters().wall_hits - impacts_before;
+                sim.restore(span_start->state, span_start->counters, span_start->report_contacts);
+                impacts_before = sim.counters().collisions + sim.counters().wall_hits;
+                in_span = 0;
+                paused += now() - stop;
+            }
             sim.step();
             ++steps;
+            ++in_span;
             if (c.samples && sim.state().steps % sample_every == 0) {
                 volatile double sink = take_sample(sim, tracker).pressure;
                 (void)sink;
@@ -269,15 +298,15 @@ BenchResult time_case(const BenchCase& c, const BenchOptions& options, Simulatio
                                 sim.state().time - sim.counters().interval_start);
                 sim.reset_interval();
             }
-            if (steps % 8 == 0 || n > 50000)
-                elapsed = cpu ? cpu_seconds() - cpu_start : std::chrono::duration<double>(Clock::now() - start).count();
+            if (steps % 8 == 0 || n > 50000) elapsed = now() - start - paused;
         }
+        impacts += sim.counters().collisions + sim.counters().wall_hits - impacts_before;
+        timed_steps += steps;
         rates.push_back(n * double(steps) / elapsed);
-        impact_rates.push_back(double(sim.counters().collisions + sim.counters().wall_hits - impacts_before) / elapsed);
+        impact_rates.push_back(double(impacts) / elapsed);
     }
     const double builds = double(sim.list_builds() - builds_before);
-    return {median(rates), median(impact_rates),
-            builds > 0 ? double(sim.state().steps - steps_before) / builds : 0.0};
+    return {median(rates), median(impact_rates), builds > 0 ? double(timed_steps) / builds : 0.0};
 }
 
 }  // namespace

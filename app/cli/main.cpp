@@ -243,7 +243,10 @@ int main(int argc, char** argv) {
 
     pb::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the benchmark scenes");
-    bench_cmd->add_option("--sizes", bench.sizes, "gas sizes N (area fraction 0.1), each >= 1")
+    bench_cmd
+        ->add_option("--sizes", bench.sizes,
+                     "gas sizes N (area fraction 0.1), each >= 1; every gas is timed over its first 0.2 s of "
+                     "simulated time, taken again as often as the repeat's time asks")
         ->delimiter(',')
         ->check(CLI::Range(1L, 100000000L))
         ->capture_default_str();
