@@ -8,6 +8,7 @@
 // (scripts/det-math-tables).
 #include "det_math.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -153,12 +154,23 @@ void exp_expm1(double x, double& e, double& em1) {
 // for |r| <= 2^-7 (first omitted term below 2^-70 r), rl (1 - r) for the
 // rest. The sum is carried as hi + lo (error below 2^-68 of the result).
 namespace {
-// x = 2^e z (finite x > 0), the table row j of z's top 7 mantissa bits, and z
-// split exactly into zh (its upper 27 bits) + zl: log's and pow's reduction
+// x = 2^e z (finite x > 0, z in [0.70703125, 1.41421875)), the table row j
+// of x's top 7 mantissa bits, and the reduction's multiplier c^-1 with z
+// split exactly into zh (its upper 27 bits) + zl: log's and pow's reduction.
+// zh and zl are those of 2z from row 53 on (z below 1): with c^-1 halved
+// there, the products zh c^-1 and zl c^-1 are the same numbers exactly (a
+// factor of 2 changes no rounding), and z needs no choice of exponent, whose
+// branch would be as good as random from one particle's drag to the next.
 struct LogArgument {
     int e, j;
-    double zh, zl;
+    double zh, zl, invc;
 };
+constexpr std::array<double, 128> halved_from_53(const double (&table)[128][3]) {
+    std::array<double, 128> out{};
+    for (int j = 0; j < 128; ++j) out[j] = j >= 53 ? 0.5 * table[j][0] : table[j][0];
+    return out;
+}
+constexpr std::array<double, 128> kLogMultiplier = halved_from_53(kLogTable);
 inline LogArgument log_argument(double x) {
     std::uint64_t ix = bits_of(x);
     int e = 0;
@@ -166,19 +178,16 @@ inline LogArgument log_argument(double x) {
         ix = bits_of(x * 0x1p54);
         e = -54;
     }
-    e += static_cast<int>(ix >> 52) - 1023;
     const std::uint64_t mant = ix & kMantissa;
     const int j = static_cast<int>(mant >> 45);
-    const bool lower = j >= 53;  // z in [0.70703125, 1)
-    if (lower) e += 1;
-    const std::uint64_t zbits = mant | (lower ? 0x3fe0000000000000ull : 0x3ff0000000000000ull);
+    e += static_cast<int>(ix >> 52) - 1023 + (j >= 53);
+    const std::uint64_t zbits = mant | 0x3ff0000000000000ull;  // (2z from row 53 on)
     const double zh = from_bits(zbits & ~((std::uint64_t(1) << 26) - 1));
-    return {e, j, zh, from_bits(zbits) - zh};
+    return {e, j, zh, from_bits(zbits) - zh, kLogMultiplier[j]};
 }
 
 inline void log_dd(double x, double& hi, double& lo) {  // finite x > 0
-    const auto [e, j, zh, zl] = log_argument(x);
-    const double invc = kLogTable[j][0];
+    const auto [e, j, zh, zl, invc] = log_argument(x);
     double r, rl;
     two_sum(zh * invc - 1.0, zl * invc, r, rl);
     double q = kLogPoly[7];
@@ -212,8 +221,8 @@ double log(double x) {
 // rounding and an error of about 2^-60 relative besides.
 namespace {
 inline void log_short(double x, double& A, double& B) {  // finite x > 0
-    const auto [e, j, zh, zl] = log_argument(x);
-    const double r = (zh * kLogTable[j][0] - 1.0) + zl * kLogTable[j][0];  // exact terms, one rounding
+    const auto [e, j, zh, zl, invc] = log_argument(x);
+    const double r = (zh * invc - 1.0) + zl * invc;  // exact terms, one rounding
     const double r2 = r * r;
     const double* c = kLogPolyShort;  // r^2 (c0 + c1 r + ... + c6 r^6), in Estrin's order
     const double q = ((c[0] + c[1] * r) + r2 * (c[2] + c[3] * r)) + (r2 * r2) * ((c[4] + c[5] * r) + r2 * c[6]);
@@ -419,9 +428,39 @@ inline void sin_cos_turns_kernel(double t, double& s, double& c) {
 
 void sin_cos_turns(double t, double& s, double& c) { sin_cos_turns_kernel(t, s, c); }
 
-void sin_cos_turns(double tx, double ty, double& sx, double& cx, double& sy, double& cy) {
-    sin_cos_turns_kernel(tx, sx, cx);  // (inlined twice: the two are independent and overlap)
-    sin_cos_turns_kernel(ty, sy, cy);
+void sin_cos_turns(const double* t, double* s, double* c, std::size_t n) {
+    // The kernel's operations on two phases side by side, one in each lane of
+    // a two-double vector: one instruction does both where the machine has
+    // such vectors, two where it has not (WebAssembly without SIMD); the same
+    // IEEE operations either way, so the same bits as one phase at a time.
+    typedef double Lanes __attribute__((vector_size(16)));
+    typedef long long LaneBits __attribute__((vector_size(16)));
+    std::size_t i = 0;
+    for (; i + 2 <= n; i += 2) {
+        Lanes phase;
+        std::memcpy(&phase, t + i, sizeof phase);
+        const Lanes u = phase * 64.0;
+        if (!(std::abs(u[0]) < 0x1p50 && std::abs(u[1]) < 0x1p50)) {
+            sin_cos_turns_kernel(t[i], s[i], c[i]);
+            sin_cos_turns_kernel(t[i + 1], s[i + 1], c[i + 1]);
+            continue;
+        }
+        const Lanes shifted = u + kRound;  // the nearest integer in the low bits
+        const Lanes ju = shifted - kRound;
+        const Lanes f = u - ju;
+        LaneBits bits;
+        std::memcpy(&bits, &shifted, sizeof bits);
+        const LaneBits j = bits & 63;  // ju mod 64, as (long long)ju & 63 gives it
+        const Lanes theta = f * kTwoPiBy64Hi + f * kTwoPiBy64Lo;
+        const Lanes t2 = theta * theta;
+        const Lanes sn = theta + theta * t2 * (kSinPoly[0] + t2 * (kSinPoly[1] + t2 * (kSinPoly[2] + t2 * kSinPoly[3])));
+        const Lanes cm1 = t2 * (-0.5 + t2 * (kCosPoly[0] + t2 * (kCosPoly[1] + t2 * kCosPoly[2])));
+        const Lanes S = {kTurnTable[j[0]][0], kTurnTable[j[1]][0]}, C = {kTurnTable[j[0]][1], kTurnTable[j[1]][1]};
+        const Lanes sines = S + (S * cm1 + C * sn), cosines = C + (C * cm1 - S * sn);
+        std::memcpy(s + i, &sines, sizeof sines);
+        std::memcpy(c + i, &cosines, sizeof cosines);
+    }
+    if (i < n) sin_cos_turns_kernel(t[i], s[i], c[i]);
 }
 
 double sin(double x) {

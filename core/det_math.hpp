@@ -17,6 +17,8 @@
 // operations and stay std::).
 #pragma once
 
+#include <cstddef>
+
 namespace pb::dmath {
 
 double exp(double x);
@@ -37,8 +39,9 @@ void sin_cos(double x, double& s, double& c);
 // sin_cos, within about 2e-16 of the true values (an ulp of 1, not of a
 // small result) and exact at the quarter turns.
 void sin_cos_turns(double t, double& s, double& c);
-// the same for two phases at once (a point of a two-dimensional field)
-void sin_cos_turns(double tx, double ty, double& sx, double& cx, double& sy, double& cy);
+// the same for the n phases t[0..n): s[k], c[k] as sin_cos_turns(t[k]) gives
+// them, bit for bit, two at a time (the points of a field, x and y phases)
+void sin_cos_turns(const double* t, double* s, double* c, std::size_t n);
 double acos(double x);
 double cbrt(double x);
 

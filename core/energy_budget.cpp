@@ -58,10 +58,11 @@ void EnergyBudget::after_kick(const State& s, const ForceModel& forces, double t
         gravity_work += w_g;
         fluid_change += change - w_g + spin;
         if (flow) {
-            const FlowPoint f = forces.flow().at(s.position[i], t);
+            FlowSample f;  // the fluid as the kick saw it
+            forces.flow().sample(&s.position[i], 1, t, &f);
             const Vec2 impulse = s.mass[i] * (s.velocity[i] - velocity_[i]) - force_g * h;
             flow_work += Real(f.u.x()) * impulse.x() + Real(f.u.y()) * impulse.y() +
-                         0.5L * f.vorticity() * s.inertia[i] * Real(s.omega[i] - omega_[i]);
+                         0.5L * f.vorticity * s.inertia[i] * Real(s.omega[i] - omega_[i]);
         }
     }
     e_numerical_ += gravity_work;

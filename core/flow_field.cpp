@@ -182,6 +182,11 @@ FlowField::FlowField(const Scene& scene) {
                 const double ratio = kx_ / ky_;
                 taylor_green_ = {speed_,        -speed_ * ratio,       speed_ * kx_,
                                  speed_ * ratio * kx_, -speed_ * ky_, -speed_ * ratio * ky_};
+                // omega_f = duy/dx - dux/dy = U0 (kx/ky) kx sx sy + U0 ky sx sy, and
+                // Du/Dt = (u . grad) u = (U0^2 kx sx cx (cy^2 + sy^2), U0^2 (kx/ky) kx sy cy (sx^2 + cx^2))
+                tg_vorticity_ = taylor_green_[3] - taylor_green_[4];
+                tg_accel_x_ = speed_ * speed_ * kx_;
+                tg_accel_y_ = speed_ * speed_ * ratio * kx_;
             }
             break;
         case FlowKind::Poiseuille:
@@ -207,8 +212,10 @@ FlowPoint FlowField::at(const Vec2& x, double t) const {
         case FlowKind::TaylorGreen: {
             // u = U0 (sin kx x cos ky y, -(kx/ky) cos kx x sin ky y): divergence-free;
             // the phases in turns (cells crossed), whose reduction is exact
-            double sx, cx, sy, cy;
-            dmath::sin_cos_turns(turns_x_ * x.x(), turns_y_ * x.y(), sx, cx, sy, cy);
+            const double phase[2] = {turns_x_ * x.x(), turns_y_ * x.y()};
+            double sine[2], cosine[2];
+            dmath::sin_cos_turns(phase, sine, cosine, 2);
+            const double sx = sine[0], sy = sine[1], cx = cosine[0], cy = cosine[1];
             // u = (U0 sx cy, -U0 (kx/ky) cx sy), du/dx = (U0 kx cx cy, U0 (kx/ky) kx sx sy),
             // du/dy = (-U0 ky sx sy, -U0 (kx/ky) ky cx cy)
             const auto& c = taylor_green_;
@@ -226,6 +233,34 @@ FlowPoint FlowField::at(const Vec2& x, double t) const {
         case FlowKind::File: return grid_at(x, t);
     }
     return p;
+}
+
+void FlowField::sample(const Vec2* x, std::size_t count, double t, FlowSample* out) const {
+    if (kind_ != FlowKind::TaylorGreen) {
+        for (std::size_t k = 0; k < count; ++k) {
+            const FlowPoint p = at(x[k], t);
+            out[k] = {p.u, p.vorticity(), p.material_acceleration()};
+        }
+        return;
+    }
+    constexpr std::size_t kChunk = 16;  // points a call into det_math
+    double phase[2 * kChunk], sine[2 * kChunk], cosine[2 * kChunk];
+    const auto& c = taylor_green_;
+    for (std::size_t first = 0; first < count; first += kChunk) {
+        const std::size_t m = std::min(kChunk, count - first);
+        for (std::size_t k = 0; k < m; ++k) {
+            phase[2 * k] = turns_x_ * x[first + k].x();
+            phase[2 * k + 1] = turns_y_ * x[first + k].y();
+        }
+        dmath::sin_cos_turns(phase, sine, cosine, 2 * m);
+        for (std::size_t k = 0; k < m; ++k) {
+            const double sx = sine[2 * k], sy = sine[2 * k + 1], cx = cosine[2 * k], cy = cosine[2 * k + 1];
+            FlowSample& o = out[first + k];
+            o.u = Vec2(c[0] * sx * cy, c[1] * cx * sy);
+            o.vorticity = tg_vorticity_ * sx * sy;
+            o.material_acceleration = Vec2(tg_accel_x_ * sx * cx, tg_accel_y_ * sy * cy);
+        }
+    }
 }
 
 FlowPoint FlowField::grid_at(const Vec2& x, double t) const {

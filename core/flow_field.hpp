@@ -56,6 +56,14 @@ struct FlowPoint {
     }
 };
 
+// What the fluid's forces need at a particle (physics.md 12): the velocity,
+// the vorticity omega_f and the acceleration along the fluid path Du/Dt.
+struct FlowSample {
+    Vec2 u = Vec2::Zero();                      // m/s
+    double vorticity = 0.0;                     // rad/s
+    Vec2 material_acceleration = Vec2::Zero();  // m/s^2
+};
+
 class FlowField {
 public:
     FlowField() = default;  // the still fluid
@@ -65,6 +73,11 @@ public:
     FlowKind kind() const { return kind_; }
     bool still() const { return kind_ == FlowKind::Still; }
     FlowPoint at(const Vec2& x, double t) const;
+    // u, omega_f and Du/Dt at the points x[0..count) at time t: at()'s values
+    // to rounding. Taylor-Green's from the closed forms of its vorticity and
+    // Du/Dt (fewer operations than through the gradient), its phases for all
+    // the points through one call into det_math; the other flows through at().
+    void sample(const Vec2* x, std::size_t count, double t, FlowSample* out) const;
     Vec2 velocity(const Vec2& x, double t) const { return at(x, t).u; }
 
 private:
@@ -76,6 +89,8 @@ private:
     double speed_ = 0.0, kx_ = 0.0, ky_ = 0.0, height_ = 1.0;
     double turns_x_ = 0.0, turns_y_ = 0.0;  // Taylor-Green: cells per metre, k / (2 pi)
     std::array<double, 6> taylor_green_{};   // Taylor-Green: the six terms' constant factors (at)
+    // Taylor-Green's omega_f = w sx sy and Du/Dt = (ax sx cx, ay sy cy) (sample)
+    double tg_vorticity_ = 0.0, tg_accel_x_ = 0.0, tg_accel_y_ = 0.0;
     std::shared_ptr<const FlowGrid> grid_;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace pb {
 
@@ -37,6 +38,8 @@ inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double
 // independent of one another, so the processor overlaps them instead of
 // waiting on one chain at a time. The operations per particle are the same
 // as one at a time: the same bits.
+// A stage may also take the block at once, stage(first, count, prepared),
+// where its work is cheaper for several particles together.
 template <class Prepared, class... Stages>
 void in_blocks(std::size_t n, int threads, Stages&&... stages) {
     constexpr std::size_t kBlock = 16;
@@ -45,7 +48,10 @@ void in_blocks(std::size_t n, int threads, Stages&&... stages) {
         for (std::size_t first = begin; first < end; first += kBlock) {
             const std::size_t count = std::min(kBlock, end - first);
             auto over_block = [&](auto& stage) {
-                for (std::size_t k = 0; k < count; ++k) stage(first + k, prepared[k]);
+                if constexpr (std::is_invocable_v<decltype(stage), std::size_t, std::size_t, Prepared*>)
+                    stage(first, count, prepared);
+                else
+                    for (std::size_t k = 0; k < count; ++k) stage(first + k, prepared[k]);
             };
             (over_block(stages), ...);
         }
@@ -57,7 +63,7 @@ void in_blocks(std::size_t n, int threads, Stages&&... stages) {
 // the flow at the particle, the drag rate at its relative velocity and (a
 // full kick) the exponential step over h
 struct ForceModel::FlowKick {
-    FlowPoint flow;
+    FlowSample flow;
     double beta;
     ExponentialStep step;
 };
@@ -150,10 +156,10 @@ __attribute__((always_inline)) inline void ForceModel::kick_one_in_flow(State& s
     // physics.md 12: the same update on the velocity relative to the fluid,
     // w = v - u(x, t), with u held over the kick (exact for Stokes drag in a
     // flow steady at the particle's position); in.beta is the drag rate at w
-    const FlowPoint& f = in.flow;
-    const double spin = s.omega[i] - 0.5 * f.vorticity();
+    const FlowSample& f = in.flow;
+    const double spin = s.omega[i] - 0.5 * f.vorticity;
     Vec2 base = gravity_accel_.empty() ? gravity_ : gravity_accel_[i];
-    if (!fluid_accel_k_.empty()) base += fluid_accel_k_[i] * f.material_acceleration();
+    if (!fluid_accel_k_.empty()) base += fluid_accel_k_[i] * f.material_acceleration;
     const Vec2 w = s.velocity[i] - f.u;
     Vec2 a = has_lift_ ? base + lift_acceleration(i, spin, w) : base;
     if (midpoint && (has_drag_ || has_lift_)) {
@@ -168,7 +174,7 @@ __attribute__((always_inline)) inline void ForceModel::kick_one_in_flow(State& s
     // vorticity here (one flow evaluation per particle and kick; velocity
     // Verlet's two half kicks make it a symmetric splitting)
     if (has_spin_drag_) {
-        const double spin_fluid = 0.5 * f.vorticity();
+        const double spin_fluid = 0.5 * f.vorticity;
         s.omega[i] = spin_fluid + (s.omega[i] - spin_fluid) * spin_decay_[i];
     }
 }
@@ -177,7 +183,12 @@ void ForceModel::kick_in_flow(State& s, double h, bool midpoint, double t) const
     if (has_spin_drag_) prepare_spin_decay(h);
     const bool full_step = !(midpoint && (has_drag_ || has_lift_));
     in_blocks<FlowKick>(
-        s.size(), threads_, [&](std::size_t i, FlowKick& in) { in.flow = flow_.at(s.position[i], t); },
+        s.size(), threads_,
+        [&](std::size_t first, std::size_t count, FlowKick* block) {
+            FlowSample flow[16];  // (in_blocks' block)
+            flow_.sample(&s.position[first], count, t, flow);
+            for (std::size_t k = 0; k < count; ++k) block[k].flow = flow[k];
+        },
         [&](std::size_t i, FlowKick& in) {
             in.beta = has_drag_ ? drag_rate(i, s.velocity[i] - in.flow.u) : 0.0;
         },

@@ -79,9 +79,9 @@ const std::vector<GoldenCase>& golden_cases() {
          0xe502cda0a2a92fbaull, 0x76ebda23999a1fc6ull},
         // the second stage's scenes: flows, mixtures, moving and open boundaries, shear, event-driven measures
         {"taylor-green", "taylor-green --tmax 1 --threads 1", 
-         0x36d2c5a1163d9f35ull, 0xc70a6be4d1498736ull},
+         0x1d4823b05f8aed45ull, 0xc70a6be4d1498736ull},
         {"settling-cells", "settling-cells --tmax 1 --threads 1", 
-         0xac24960f960e5866ull, 0x40e5ca34a3c11464ull},
+         0x1d0fb49ad1a8ef91ull, 0x40e5ca34a3c11464ull},
         {"channel", "channel --tmax 0.5 --threads 1", 
          0x16d57876aa0636ccull, 0x2543dbe7324faa3full},
         {"shear-flow", "shear-flow --tmax 1 --threads 1", 

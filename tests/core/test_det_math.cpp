@@ -8,10 +8,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -178,6 +180,28 @@ TEST_CASE("det_math: sin_cos_turns within 2.5e-16 of sin and cos of 2 pi t, exac
     CHECK((std::isnan(s) && std::isnan(c)));
     dm::sin_cos_turns(1e300, s, c);  // no fraction left: finite, on the circle
     CHECK(std::abs(s * s + c * c - 1.0) < 1e-15);
+}
+
+TEST_CASE("det_math: sin_cos_turns of an array gives each phase's sin_cos_turns bit for bit") {
+    // two phases a vector's lanes: odd counts, and a lane out of the table's
+    // range (huge, infinite, NaN) beside an ordinary one
+    pb::Rng rng(11);
+    std::vector<double> t;
+    for (int i = 0; i < 4001; ++i) t.push_back((rng.uniform() - 0.5) * (i % 3 ? 40.0 : 4e6));
+    for (double odd : {1e300, kInf, -kInf, std::numeric_limits<double>::quiet_NaN(), 0x1p44, -0.0, 0.25})
+        t.insert(t.begin() + 2 * int(t.size() / 7), odd);
+    for (std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(2), std::size_t(3), t.size()}) {
+        std::vector<double> s(n, 7.0), c(n, 7.0);
+        dm::sin_cos_turns(t.data(), s.data(), c.data(), n);
+        std::size_t differ = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            double sk, ck;
+            dm::sin_cos_turns(t[k], sk, ck);
+            differ += std::memcmp(&sk, &s[k], sizeof sk) != 0 || std::memcmp(&ck, &c[k], sizeof ck) != 0;
+        }
+        CAPTURE(n);
+        CHECK(differ == 0);
+    }
 }
 
 TEST_CASE("det_math: acos and cbrt within 1 ulp of the true value") {

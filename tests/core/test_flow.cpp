@@ -8,6 +8,7 @@
 
 #include "core/flow_field.hpp"
 #include "core/forces.hpp"
+#include "core/rng.hpp"
 #include "core/scene_file.hpp"
 
 #include <doctest/doctest.h>
@@ -161,6 +162,41 @@ TEST_CASE("flow: the flow field of each kind has the velocity, vorticity and Du/
         CHECK(p.u.x() == doctest::Approx(3.0 * 0.2));
         CHECK(p.vorticity() == -3.0);
         CHECK(p.okubo_weiss() == 0.0);  // simple shear: strain and rotation balance
+    }
+}
+
+TEST_CASE("flow: sample gives at()'s velocity, vorticity and Du/Dt at every point, for every flow") {
+    // Taylor-Green's sample takes the closed forms omega_f = U0 (kx^2/ky + ky)
+    // sx sy and Du/Dt = U0^2 kx (sx cx, (kx/ky) sy cy): the same numbers as the
+    // gradient gives, to rounding (a few ulps of the largest term)
+    pb::Scene scene;
+    scene.box.width = 2.0;
+    scene.box.height = 1.0;
+    scene.fluid.flow_speed = 0.2;
+    scene.fluid.flow_cells = Vec2(3.0, 2.0);  // kx != ky
+    scene.fluid.flow_velocity = Vec2(0.1, -0.2);
+    scene.fluid.flow_shear_rate = 3.0;
+    pb::Rng rng(3);
+    std::vector<Vec2> x(37);  // more than one of sample's chunks of 16, not a multiple
+    for (auto& p : x) p = Vec2(2.0 * rng.uniform(), rng.uniform());
+    for (pb::FlowKind kind : {pb::FlowKind::Still, pb::FlowKind::Uniform, pb::FlowKind::Shear,
+                              pb::FlowKind::TaylorGreen, pb::FlowKind::Poiseuille}) {
+        scene.fluid.flow = kind;
+        const pb::FlowField field(scene);
+        std::vector<pb::FlowSample> out(x.size());
+        field.sample(x.data(), x.size(), 0.0, out.data());
+        double worst_u = 0.0, worst_w = 0.0, worst_a = 0.0;
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            const pb::FlowPoint p = field.at(x[k], 0.0);
+            worst_u = std::max(worst_u, (out[k].u - p.u).norm());
+            worst_w = std::max(worst_w, std::abs(out[k].vorticity - p.vorticity()));
+            worst_a = std::max(worst_a, (out[k].material_acceleration - p.material_acceleration()).norm());
+        }
+        CAPTURE(int(kind));
+        CHECK(worst_u == 0.0);  // the same formula
+        // scales: U0 k ~ 4 1/s, U0^2 k ~ 0.25 m/s^2
+        CHECK(worst_w <= 4e-15);
+        CHECK(worst_a <= 4e-16);
     }
 }
 
