@@ -170,17 +170,22 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
         steps_since_build_ = 0;
         ++list_builds_;
     }
-    // the candidates are in (i, j) order, and so are the workers' ranges of them
+    // the candidates are in (i, j) order, and so are the workers' ranges of
+    // them; a test (two particles, scattered in memory) costs ~20 cycles, so a
+    // thousand of them are worth a parallel region
     per_worker_.resize(std::max(1, threads_));
     with_images(box, shear_offset_, [&](auto images) {
-        parallel_ranges(candidates_.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
-            auto& found = per_worker_[w];
-            found.clear();
-            PairContact c;
-            for (std::size_t k = begin; k < end; ++k)
-                if (test_pair<images.value>(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c))
-                    found.push_back(c);
-        });
+        parallel_ranges(
+            candidates_.size(), threads_,
+            [&](std::size_t begin, std::size_t end, int w) {
+                auto& found = per_worker_[w];
+                found.clear();
+                PairContact c;
+                for (std::size_t k = begin; k < end; ++k)
+                    if (test_pair<images.value>(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c))
+                        found.push_back(c);
+            },
+            1024);
     });
     for (const auto& found : per_worker_) out.insert(out.end(), found.begin(), found.end());
     for (auto& found : per_worker_) found.clear();
@@ -303,23 +308,27 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
                 const auto i = static_cast<std::int32_t>(ii);
                 const long cy = cell_of_[i] / ncx, cx = cell_of_[i] - cy * ncx;
                 const std::size_t first = found.size();
-                // (the neighbours' rows and columns wrapped by a compare, not a
-                // remainder: a division is dozens of cycles, a dozen a particle)
+                auto scan = [&](long row, long from, long to) {  // the particles of cells from..to of a row
+                    for (std::int32_t b = cell_start_[row + from], e = cell_start_[row + to + 1]; b < e; ++b) {
+                        const std::int32_t j = sorted_[b];
+                        if (j > i && test_pair<images.value>(s, box, 0.0, i, j, c, margin)) found.push_back({i, j});
+                    }
+                };
+                // Each neighbouring row's three cells are one run of the
+                // sorted particles (one loop, not three whose few particles
+                // make their ends unpredictable); a periodic column wrapped
+                // round the edge is a run of its own. Rows and columns are
+                // wrapped by a compare, not a remainder (a division is
+                // dozens of cycles).
+                const long from = std::max(cx - 1, 0L), to = std::min(cx + 1, ncx - 1);
                 for (long dy = -1; dy <= 1; ++dy) {
                     long ny = cy + dy;
                     if (periodic_y) ny = ny < 0 ? ny + ncy : (ny >= ncy ? ny - ncy : ny);
                     else if (ny < 0 || ny >= ncy) continue;
-                    for (long dx = -1; dx <= 1; ++dx) {
-                        long nx = cx + dx;
-                        if (periodic_x) nx = nx < 0 ? nx + ncx : (nx >= ncx ? nx - ncx : nx);
-                        else if (nx < 0 || nx >= ncx) continue;
-                        const long cell = ny * ncx + nx;
-                        for (std::int32_t b = cell_start_[cell], e = cell_start_[cell + 1]; b < e; ++b) {
-                            const std::int32_t j = sorted_[b];
-                            if (j > i && test_pair<images.value>(s, box, 0.0, i, j, c, margin))
-                                found.push_back({i, j});
-                        }
-                    }
+                    const long row = ny * ncx;
+                    scan(row, from, to);
+                    if (periodic_x && cx == 0) scan(row, ncx - 1, ncx - 1);
+                    if (periodic_x && cx == ncx - 1) scan(row, 0, 0);
                 }
                 // this particle's partners in j order (the cells gave them in cell order)
                 std::sort(found.begin() + first, found.end(),

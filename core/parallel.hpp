@@ -31,10 +31,11 @@ inline int hardware_threads() {
 }
 
 // body(begin, end, worker) on contiguous ranges covering [0, n), worker =
-// 0 .. workers-1 in range order.
+// 0 .. workers-1 in range order; in parallel from min_items on (a loop whose
+// items cost more than a particle's update starts sooner).
 template <class Body>
-void parallel_ranges(std::size_t n, int threads, Body&& body) {
-    const int workers = n >= kParallelMin ? std::max(1, threads) : 1;
+void parallel_ranges(std::size_t n, int threads, Body&& body, std::size_t min_items = kParallelMin) {
+    const int workers = n >= min_items ? std::max(1, threads) : 1;
     if (workers == 1) {
         body(std::size_t(0), n, 0);
         return;
