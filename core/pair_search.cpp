@@ -187,8 +187,7 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
             },
             1024);
     });
-    for (const auto& found : per_worker_) out.insert(out.end(), found.begin(), found.end());
-    for (auto& found : per_worker_) found.clear();
+    per_worker_.move_into(out);
 }
 
 void PairFinder::list_drift(const State& s, const BoxParams& box) {
@@ -336,10 +335,7 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
             }
         });
     });
-    std::size_t total = 0;
-    for (const auto& found : worker_candidates_) total += found.size();
-    candidates_.reserve(total);
-    for (const auto& found : worker_candidates_) candidates_.insert(candidates_.end(), found.begin(), found.end());
+    worker_candidates_.move_into(candidates_);
     return true;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "boundary.hpp"
+#include "parallel.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
@@ -92,7 +93,7 @@ private:
 
     int threads_ = 1;
     double shear_offset_ = 0.0;  // m, Lees-Edwards images (0: none or not displaced)
-    std::vector<std::vector<PairContact>> per_worker_;  // contacts found by each worker, in worker order
+    PerWorker<PairContact> per_worker_;  // contacts found by each worker, in worker order
 
     // the neighbour list
     bool list_valid_ = false;
@@ -101,7 +102,7 @@ private:
         std::int32_t i, j;
     };
     std::vector<Candidate> candidates_;       // pairs closer than r_i + r_j + skin at the build, (i, j) order
-    std::vector<std::vector<Candidate>> worker_candidates_;  // found by each worker at a build
+    PerWorker<Candidate> worker_candidates_;  // found by each worker at a build
     long grid_nx_ = 1, grid_ny_ = 1;          // the grid of the last sort_into_cells
     std::int64_t steps_since_build_ = 0;
     double displacement_per_step_ = -1.0;     // m, the fastest particle's over the last list (< 0: not yet known)

@@ -30,6 +30,38 @@ inline int hardware_threads() {
 #endif
 }
 
+// One vector for each worker of a loop, each on a cache line of its own: a
+// worker's push_back writes its vector's end pointer, and two workers'
+// pointers on one line would send that line from core to core at every push
+// (a list rebuild's thousands of candidates, a bed's wall contacts).
+template <class T>
+class PerWorker {
+public:
+    void resize(std::size_t workers) { slots_.resize(workers); }
+    std::size_t size() const { return slots_.size(); }
+    std::vector<T>& operator[](std::size_t w) { return slots_[w].items; }
+    const std::vector<T>& operator[](std::size_t w) const { return slots_[w].items; }
+    std::size_t total() const {
+        std::size_t n = 0;
+        for (const Slot& s : slots_) n += s.items.size();
+        return n;
+    }
+    // appends every worker's items to out, in worker order, and empties them
+    void move_into(std::vector<T>& out) {
+        out.reserve(out.size() + total());
+        for (Slot& s : slots_) {
+            out.insert(out.end(), s.items.begin(), s.items.end());
+            s.items.clear();
+        }
+    }
+
+private:
+    struct alignas(64) Slot {
+        std::vector<T> items;
+    };
+    std::vector<Slot> slots_;
+};
+
 // body(begin, end, worker) on contiguous ranges covering [0, n), worker =
 // 0 .. workers-1 in range order; in parallel from min_items on (a loop whose
 // items cost more than a particle's update starts sooner).

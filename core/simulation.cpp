@@ -411,10 +411,7 @@ void Simulation::find_contacts() {
             }
           });
         }
-        for (auto& found : worker_walls_) {
-            walls_.insert(walls_.end(), found.begin(), found.end());
-            found.clear();
-        }
+        worker_walls_.move_into(walls_);
         // (a swept obstacle contact of a centre that crossed a segment counts
         // as deep as it went)
         for (const auto& w : walls_) worst = std::max(worst, w.overlap / s.radius[w.i]);

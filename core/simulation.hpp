@@ -213,7 +213,7 @@ private:
     PairSearch pair_search_ = PairSearch::Auto;
     std::vector<PairContact> pairs_;
     std::vector<WallContact> walls_;
-    std::vector<std::vector<WallContact>> worker_walls_;  // wall contacts found by each worker
+    PerWorker<WallContact> worker_walls_;  // wall contacts found by each worker
     bool walls_found_in_drift_ = false;  // worker_walls_ filled by this step's drift (walls standing still)
     int threads_ = 1;
     bool auto_threads_ = false;
