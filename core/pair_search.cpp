@@ -172,7 +172,8 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     }
     // the candidates are in (i, j) order, and so are the workers' ranges of
     // them; a test (two particles, scattered in memory) costs ~20 cycles, so a
-    // thousand of them are worth a parallel region
+    // thousand of them are worth a parallel region where the step's particle
+    // loops have woken the workers anyway (a lone region costs more than that)
     per_worker_.resize(std::max(1, threads_));
     with_images(box, shear_offset_, [&](auto images) {
         parallel_ranges(
@@ -185,7 +186,7 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
                     if (test_pair<images.value>(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c))
                         found.push_back(c);
             },
-            1024);
+            n >= kParallelMin ? 1024 : kParallelMin);
     });
     per_worker_.move_into(out);
 }
