@@ -12,6 +12,9 @@ constexpr double kWindowSeconds = 2e-3;
 // second thread only adds the risk of waiting for a busy core).
 constexpr double kMargin = 0.95;
 constexpr long kMinRunWindows = 16, kMaxRunWindows = 1024;
+// Running on all cores, a window more than kBehind times one thread's pace
+// is behind (Phase::Run).
+constexpr double kBehind = 1.25;
 // (the probe on all cores starts right after the one on one thread, so its
 // first step is skipped too; see step_done)
 }  // namespace
@@ -24,6 +27,8 @@ void ThreadPolicy::choose(int threads) {
     phase_ = Phase::Run;
     done_ = 0;
     elapsed_ = 0.0;
+    window_start_ = 0.0;
+    windows_behind_ = 0;
 }
 
 void ThreadPolicy::step_done(double seconds) {
@@ -57,7 +62,24 @@ void ThreadPolicy::step_done(double seconds) {
             return choose(elapsed_ < kMargin * one_thread_time ? max_threads_ : 1);
         }
         case Phase::Run:
+            // On all cores, each window is held to the pace one thread had at
+            // the last probe: two windows in a row behind it (one alone may
+            // hold a neighbour-list rebuild, a step several times the others)
+            // mean another program has taken a core since, and the next probe
+            // could be thousands of steps away (probes grow rare on a quiet
+            // machine). Probe now.
+            if (chosen_ != 1 && done_ % window_ == 0) {
+                const bool behind = elapsed_ - window_start_ > kBehind * one_per_step_ * double(window_);
+                windows_behind_ = behind ? windows_behind_ + 1 : 0;
+                window_start_ = elapsed_;
+                if (windows_behind_ >= 2) {
+                    run_windows_ = kMinRunWindows;
+                    done_ = run_windows_ * window_;  // (falls through to the probe below)
+                }
+            }
             if (done_ < run_windows_ * window_) return;
+            window_start_ = 0.0;
+            windows_behind_ = 0;
             skip_next_ = chosen_ != 1;
             phase_ = Phase::ProbeOne;
             done_ = 0;

@@ -11,7 +11,9 @@
 // steps on one thread and a window on all, and runs on the faster until the
 // next probe. A probe on all cores that falls behind one thread's pace is cut
 // short, and probes that keep giving the same answer grow rarer, so probing
-// costs a few per cent at first and well under one per cent after.
+// costs a few per cent at first and well under one per cent after. While it
+// runs on all cores, a stretch of steps well behind one thread's pace at the
+// last probe starts a probe at once (a core taken after a long quiet run).
 #pragma once
 
 #include <cstdint>
@@ -42,6 +44,8 @@ private:
     double elapsed_ = 0.0;       // s, wall time of the current phase so far
     double one_per_step_ = 0.0;  // s, a step on one thread in the last probe
     long run_windows_ = 16;      // windows between probes (doubles while the answer holds)
+    double window_start_ = 0.0;  // s, elapsed_ where the run's current window began
+    int windows_behind_ = 0;     // windows in a row behind one thread's pace (Run on all cores)
 };
 
 }  // namespace pb

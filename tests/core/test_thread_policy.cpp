@@ -50,6 +50,31 @@ TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy
         const Outcome o = simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; });
         CHECK(o.steps_on_all > 0.9 * kSteps);
     }
+    SUBCASE("a core turns busy after a long quiet stretch: one thread within a few windows") {
+        // quiet for long enough that the probes have grown rare (thousands of
+        // steps apart), then another program takes a core: the policy notices
+        // its steps on both cores falling behind one thread's pace at once
+        // instead of at the next probe
+        pb::ThreadPolicy policy(2);
+        simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; });
+        const long busy_steps = 2000;
+        const Outcome o = simulate(policy, busy_steps, [](int t) { return t == 1 ? kOne : 7.0 * kOne; });
+        // the window under way, two windows of 8 steps behind, half a probe window and its untimed first step
+        CHECK(o.steps_on_all <= 40);
+        CHECK(o.seconds < busy_steps * kOne / 0.8);
+        // and back to both cores once it is free again
+        CHECK(simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; }).steps_on_all > 0.9 * kSteps);
+    }
+    SUBCASE("a step time that wanders does not keep it probing") {
+        // a bed whose step grows slowly (particles fed in): both cores stay chosen
+        pb::ThreadPolicy policy(2);
+        long k = 0;
+        const Outcome o = simulate(policy, kSteps, [&](int t) {
+            const double grow = 1.0 + 2.0 * double(k++) / double(kSteps);  // 3x slower by the end
+            return (t == 1 ? kOne : kOne / 1.8) * grow;
+        });
+        CHECK(o.steps_on_all > 0.97 * kSteps);
+    }
     SUBCASE("a second core that barely helps is not worth its risk") {
         pb::ThreadPolicy policy(2);
         const Outcome o = simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : 0.99 * kOne; });
