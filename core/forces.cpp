@@ -40,9 +40,9 @@ inline Vec2 exponential_update(const Vec2& v, const Vec2& a, double beta, double
 // as one at a time: the same bits.
 // A stage may also take the block at once, stage(first, count, prepared),
 // where its work is cheaper for several particles together.
+constexpr std::size_t kBlock = 16;  // particles a block of in_blocks
 template <class Prepared, class... Stages>
 void in_blocks(std::size_t n, int threads, Stages&&... stages) {
-    constexpr std::size_t kBlock = 16;
     parallel_ranges(n, threads, [&](std::size_t begin, std::size_t end, int) {
         Prepared prepared[kBlock];
         for (std::size_t first = begin; first < end; first += kBlock) {
@@ -185,7 +185,7 @@ void ForceModel::kick_in_flow(State& s, double h, bool midpoint, double t) const
     in_blocks<FlowKick>(
         s.size(), threads_,
         [&](std::size_t first, std::size_t count, FlowKick* block) {
-            FlowSample flow[16];  // (in_blocks' block)
+            FlowSample flow[kBlock];
             flow_.sample(&s.position[first], count, t, flow);
             for (std::size_t k = 0; k < count; ++k) block[k].flow = flow[k];
         },
