@@ -407,34 +407,52 @@ void sin_cos(double x, double& s, double& c) {
 // correction below 0.05, so the error is about an ulp of 1 (2.2e-16) at
 // most, and the quarter turns are exact.
 namespace {
+// two phases side by side, one in each lane of a two-double vector: one
+// instruction does both where the machine has such vectors, two where it has
+// not (WebAssembly without SIMD); the same IEEE operations either way
+typedef double Lanes __attribute__((vector_size(16)));
+typedef long long LaneBits __attribute__((vector_size(16)));
+// the table's entries for j = the nearest integer to u mod 64, from the low
+// bits of u + kRound (as (long long)ju & 63 gives it)
+inline void turn_entries(double shifted, double& S, double& C) {
+    const auto j = static_cast<int>(bits_of(shifted) & 63);
+    S = kTurnTable[j][0];
+    C = kTurnTable[j][1];
+}
+inline void turn_entries(const Lanes& shifted, Lanes& S, Lanes& C) {
+    LaneBits bits;
+    std::memcpy(&bits, &shifted, sizeof bits);
+    const LaneBits j = bits & 63;
+    S = Lanes{kTurnTable[j[0]][0], kTurnTable[j[1]][0]};
+    C = Lanes{kTurnTable[j[0]][1], kTurnTable[j[1]][1]};
+}
+// the method above for u = 64 t with |u| < 2^50, on one phase or two
+template <class V>
+inline void sin_cos_of_turns64(const V& u, V& s, V& c) {
+    const V shifted = u + kRound;
+    const V f = u - (shifted - kRound);
+    V S, C;
+    turn_entries(shifted, S, C);
+    const V theta = f * kTwoPiBy64Hi + f * kTwoPiBy64Lo;
+    const V t2 = theta * theta;
+    const V sn = theta + theta * t2 * (kSinPoly[0] + t2 * (kSinPoly[1] + t2 * (kSinPoly[2] + t2 * kSinPoly[3])));
+    const V cm1 = t2 * (-0.5 + t2 * (kCosPoly[0] + t2 * (kCosPoly[1] + t2 * kCosPoly[2])));
+    s = S + (S * cm1 + C * sn);
+    c = C + (C * cm1 - S * sn);
+}
 inline void sin_cos_turns_kernel(double t, double& s, double& c) {
     const double u = 64.0 * t;
     if (!(std::abs(u) < 0x1p50)) {  // huge, infinite or NaN: in radians (the phase has no fraction left)
         sin_cos(t * (64.0 * kTwoPiBy64Hi), s, c);
         return;
     }
-    const double ju = (u + kRound) - kRound;
-    const double f = u - ju;
-    const int j = static_cast<int>(static_cast<long long>(ju) & 63);
-    const double theta = f * kTwoPiBy64Hi + f * kTwoPiBy64Lo;
-    const double t2 = theta * theta;
-    const double sn = theta + theta * t2 * (kSinPoly[0] + t2 * (kSinPoly[1] + t2 * (kSinPoly[2] + t2 * kSinPoly[3])));
-    const double cm1 = t2 * (-0.5 + t2 * (kCosPoly[0] + t2 * (kCosPoly[1] + t2 * kCosPoly[2])));
-    const double S = kTurnTable[j][0], C = kTurnTable[j][1];
-    s = S + (S * cm1 + C * sn);
-    c = C + (C * cm1 - S * sn);
+    sin_cos_of_turns64(u, s, c);
 }
 }  // namespace
 
 void sin_cos_turns(double t, double& s, double& c) { sin_cos_turns_kernel(t, s, c); }
 
 void sin_cos_turns(const double* t, double* s, double* c, std::size_t n) {
-    // The kernel's operations on two phases side by side, one in each lane of
-    // a two-double vector: one instruction does both where the machine has
-    // such vectors, two where it has not (WebAssembly without SIMD); the same
-    // IEEE operations either way, so the same bits as one phase at a time.
-    typedef double Lanes __attribute__((vector_size(16)));
-    typedef long long LaneBits __attribute__((vector_size(16)));
     std::size_t i = 0;
     for (; i + 2 <= n; i += 2) {
         Lanes phase;
@@ -445,18 +463,8 @@ void sin_cos_turns(const double* t, double* s, double* c, std::size_t n) {
             sin_cos_turns_kernel(t[i + 1], s[i + 1], c[i + 1]);
             continue;
         }
-        const Lanes shifted = u + kRound;  // the nearest integer in the low bits
-        const Lanes ju = shifted - kRound;
-        const Lanes f = u - ju;
-        LaneBits bits;
-        std::memcpy(&bits, &shifted, sizeof bits);
-        const LaneBits j = bits & 63;  // ju mod 64, as (long long)ju & 63 gives it
-        const Lanes theta = f * kTwoPiBy64Hi + f * kTwoPiBy64Lo;
-        const Lanes t2 = theta * theta;
-        const Lanes sn = theta + theta * t2 * (kSinPoly[0] + t2 * (kSinPoly[1] + t2 * (kSinPoly[2] + t2 * kSinPoly[3])));
-        const Lanes cm1 = t2 * (-0.5 + t2 * (kCosPoly[0] + t2 * (kCosPoly[1] + t2 * kCosPoly[2])));
-        const Lanes S = {kTurnTable[j[0]][0], kTurnTable[j[1]][0]}, C = {kTurnTable[j[0]][1], kTurnTable[j[1]][1]};
-        const Lanes sines = S + (S * cm1 + C * sn), cosines = C + (C * cm1 - S * sn);
+        Lanes sines, cosines;
+        sin_cos_of_turns64(u, sines, cosines);
         std::memcpy(s + i, &sines, sizeof sines);
         std::memcpy(c + i, &cosines, sizeof cosines);
     }

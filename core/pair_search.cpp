@@ -9,6 +9,10 @@
 namespace pb {
 
 namespace {
+// Pair tests from which the neighbour list's per-step tests run in parallel
+// (where the step's particle loops do): a test costs ~20 cycles, far more
+// than a particle's update.
+constexpr std::size_t kParallelMinPairTests = 1024;
 // The skin of the neighbour list, relative to the smallest radius: larger
 // lists, rarer rebuilds.
 constexpr double kSkinPerRadius = 0.3;
@@ -171,8 +175,7 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
         ++list_builds_;
     }
     // the candidates are in (i, j) order, and so are the workers' ranges of
-    // them; a test (two particles, scattered in memory) costs ~20 cycles, so a
-    // thousand of them are worth a parallel region where the step's particle
+    // them; in parallel from kParallelMinPairTests where the step's particle
     // loops have woken the workers anyway (a lone region costs more than that)
     per_worker_.resize(std::max(1, threads_));
     with_images(box, shear_offset_, [&](auto images) {
@@ -186,7 +189,7 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
                     if (test_pair<images.value>(s, box, shear_offset_, candidates_[k].i, candidates_[k].j, c))
                         found.push_back(c);
             },
-            n >= kParallelMin ? 1024 : kParallelMin);
+            n >= kParallelMin ? kParallelMinPairTests : kParallelMin);
     });
     per_worker_.move_into(out);
 }

@@ -38,7 +38,6 @@ template <class T>
 class PerWorker {
 public:
     void resize(std::size_t workers) { slots_.resize(workers); }
-    std::size_t size() const { return slots_.size(); }
     std::vector<T>& operator[](std::size_t w) { return slots_[w].items; }
     const std::vector<T>& operator[](std::size_t w) const { return slots_[w].items; }
     std::size_t total() const {

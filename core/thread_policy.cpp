@@ -31,6 +31,13 @@ void ThreadPolicy::choose(int threads) {
     windows_behind_ = 0;
 }
 
+void ThreadPolicy::start_probe() {
+    skip_next_ = chosen_ != 1;
+    phase_ = Phase::ProbeOne;
+    done_ = 0;
+    elapsed_ = 0.0;
+}
+
 void ThreadPolicy::step_done(double seconds) {
     if (max_threads_ == 1) return;
     // The first step after a change of thread count pays for waking threads
@@ -73,17 +80,11 @@ void ThreadPolicy::step_done(double seconds) {
                 windows_behind_ = behind ? windows_behind_ + 1 : 0;
                 window_start_ = elapsed_;
                 if (windows_behind_ >= 2) {
-                    run_windows_ = kMinRunWindows;
-                    done_ = run_windows_ * window_;  // (falls through to the probe below)
+                    run_windows_ = kMinRunWindows;  // (whatever the probe finds, look again soon)
+                    return start_probe();
                 }
             }
-            if (done_ < run_windows_ * window_) return;
-            window_start_ = 0.0;
-            windows_behind_ = 0;
-            skip_next_ = chosen_ != 1;
-            phase_ = Phase::ProbeOne;
-            done_ = 0;
-            elapsed_ = 0.0;
+            if (done_ >= run_windows_ * window_) start_probe();
             return;
     }
 }

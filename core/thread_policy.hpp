@@ -34,6 +34,7 @@ public:
 private:
     enum class Phase : std::int8_t { ProbeOne, ProbeAll, Run };
     void choose(int threads);
+    void start_probe();
 
     int max_threads_ = 1;
     int chosen_ = 1;
