@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "collision.hpp"
+#include "height_order.hpp"
 #include "init.hpp"
 #include "parallel.hpp"
 
@@ -194,7 +195,8 @@ std::size_t Simulation::memory_bytes() const {
            bytes_of(s.radius) + bytes_of(s.mass) + bytes_of(s.inv_mass) + bytes_of(s.inertia) +
            bytes_of(s.inv_inertia) + bytes_of(s.id) + bytes_of(s.group) + forces_.memory_bytes() + finder_.memory_bytes() +
            bytes_of(pairs_) + bytes_of(walls_) + bytes_of(pair_impact_) + bytes_of(wall_impact_) +
-           bytes_of(support_order_) + bytes_of(previous_pairs_) + bytes_of(order_);
+           bytes_of(support_order_) + bytes_of(support_scratch_) + bytes_of(support_counts_) +
+           bytes_of(previous_pairs_) + bytes_of(order_);
 }
 
 void Simulation::step() {
@@ -707,73 +709,27 @@ void Simulation::propagate_support() {
         if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
     }
     // The pairs by (height of the lower particle, pair): a strict order, so
-    // any sort gives the same sequence. Last support pass's sequence, with this
-    // step's heights, is nearly sorted (a bed's heights change little a step):
-    // it is taken over -- mapped onto this step's contacts by their keys when
-    // the contacts changed, the new ones sorted apart and merged in -- and
-    // insertion-sorted, unless that has to move entries far (then the full sort).
+    // any sort gives the same sequence. While the contacts are those of last
+    // step, last step's sequence with this step's heights is nearly sorted (a
+    // bed's heights change little a step) and an insertion sort finishes it,
+    // unless that moves entries far (a flowing silo); otherwise the heights
+    // are radix-sorted afresh (height_order.hpp).
     auto height_of = [&](std::size_t k) {
         const auto& p = pairs_[k];
         return std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j]));
     };
     const std::size_t n_pairs = pairs_.size();
-    auto insertion_sort = [&](std::vector<std::pair<double, std::int32_t>>& v) {
-        const std::size_t max_moves = 4 * v.size() + 64;
-        std::size_t moves = 0;
-        for (std::size_t a = 1; a < v.size(); ++a) {
-            const auto entry = v[a];
-            std::size_t b = a;
-            while (b > 0 && entry < v[b - 1]) {
-                v[b] = v[b - 1];
-                --b;
-                if (++moves > max_moves) break;
-            }
-            v[b] = entry;  // (the entries are all there, in some order)
-            if (moves > max_moves) return std::sort(v.begin(), v.end());
-        }
-    };
-    const bool keyed = contact_key_pairs_ == n_pairs && contact_keys_.size() >= n_pairs;
-    if (support_valid_ && support_set_ == contact_set_ && support_order_.size() == n_pairs) {
+    bool ordered = false;
+    if (support_set_ == contact_set_ && support_order_.size() == n_pairs) {
         for (auto& entry : support_order_) entry.first = height_of(std::size_t(entry.second));
-        insertion_sort(support_order_);
-    } else if (support_valid_ && keyed && support_keys_.size() == support_order_.size()) {
-        // both key lists are ascending (pairs in (i, j) order)
-        const std::uint64_t* keys = contact_keys_.data();
-        support_map_.assign(support_keys_.size(), -1);
-        support_seen_.assign(n_pairs, 0);
-        for (std::size_t a = 0, b = 0; a < support_keys_.size() && b < n_pairs;) {
-            if (support_keys_[a] < keys[b]) ++a;
-            else if (keys[b] < support_keys_[a]) ++b;
-            else {
-                support_map_[a] = std::int32_t(b);
-                support_seen_[b] = 1;
-                ++a;
-                ++b;
-            }
-        }
-        std::size_t kept = 0;
-        for (const auto& entry : support_order_) {
-            const std::int32_t k = support_map_[std::size_t(entry.second)];
-            if (k >= 0) support_order_[kept++] = {height_of(std::size_t(k)), k};
-        }
-        support_order_.resize(kept);
-        insertion_sort(support_order_);
-        support_fresh_.clear();
-        for (std::size_t k = 0; k < n_pairs; ++k)
-            if (!support_seen_[k]) support_fresh_.push_back({height_of(k), static_cast<std::int32_t>(k)});
-        std::sort(support_fresh_.begin(), support_fresh_.end());
-        support_merged_.resize(n_pairs);
-        std::merge(support_order_.begin(), support_order_.end(), support_fresh_.begin(), support_fresh_.end(),
-                   support_merged_.begin());
-        support_order_.swap(support_merged_);
-    } else {
+        ordered = insertion_sort_within(support_order_, n_pairs);
+    }
+    if (!ordered) {
         support_order_.resize(n_pairs);
         for (std::size_t k = 0; k < n_pairs; ++k) support_order_[k] = {height_of(k), static_cast<std::int32_t>(k)};
-        std::sort(support_order_.begin(), support_order_.end());
+        sort_by_key_radix(support_order_, support_scratch_, support_counts_);
     }
-    support_valid_ = keyed;
     support_set_ = contact_set_;
-    if (keyed) support_keys_.assign(contact_keys_.begin(), contact_keys_.begin() + std::ptrdiff_t(n_pairs));
     for (const auto& entry : support_order_) {
         const auto& p = pairs_[entry.second];
         const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);

@@ -248,13 +248,9 @@ private:
     std::uint64_t coloured_set_ = 0;
     std::size_t coloured_pairs_ = 0, coloured_walls_ = 0;
     // (height, pair) of propagate_support, last in the order of contact set support_set_
-    std::vector<std::pair<double, std::int32_t>> support_order_;
-    bool support_valid_ = false;
+    std::vector<std::pair<double, std::int32_t>> support_order_, support_scratch_;
+    std::vector<std::uint32_t> support_counts_;  // scratch of the radix sort
     std::uint64_t support_set_ = 0;
-    std::vector<std::uint64_t> support_keys_;  // the pair keys support_order_ refers to
-    std::vector<std::int32_t> support_map_;    // scratch: last pass's pairs in this step's list (-1: gone)
-    std::vector<char> support_seen_;           // scratch: this step's pairs that were in last pass's list
-    std::vector<std::pair<double, std::int32_t>> support_fresh_, support_merged_;  // scratch
     std::vector<std::uint64_t> previous_pairs_;  // report-original: pairs in contact last step (id keys)
     // with obstacles: the centres at the start of the step, for the swept
     // contact test (BoundaryModel::segment_contact), and the particles the
