@@ -306,15 +306,28 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
         parallel_ranges(s.size(), threads_, [&](std::size_t begin, std::size_t end, int w) {
             auto& found = worker_candidates_[w];
             found.clear();
-            PairContact c;
+            // found[0, count) are the candidates; the particles of a run are
+            // written past them and kept (count moved on) if they qualify, with
+            // no branch on the outcome: a branch on a few particles' distances
+            // is as good as random, and the rebuild's cost was mostly those.
+            std::size_t count = 0;
             for (std::size_t ii = begin; ii < end; ++ii) {
                 const auto i = static_cast<std::int32_t>(ii);
                 const long cy = cell_of_[i] / ncx, cx = cell_of_[i] - cy * ncx;
-                const std::size_t first = found.size();
+                const std::size_t first = count;
+                const Vec2 xi = s.position[i];
+                const double ri = s.radius[i];
                 auto scan = [&](long row, long from, long to) {  // the particles of cells from..to of a row
-                    for (std::int32_t b = cell_start_[row + from], e = cell_start_[row + to + 1]; b < e; ++b) {
+                    const std::int32_t b0 = cell_start_[row + from], e = cell_start_[row + to + 1];
+                    if (found.size() < count + std::size_t(e - b0)) found.resize(2 * (count + std::size_t(e - b0)) + 64);
+                    Candidate* out = found.data();
+                    for (std::int32_t b = b0; b < e; ++b) {
                         const std::int32_t j = sorted_[b];
-                        if (j > i && test_pair<images.value>(s, box, 0.0, i, j, c, margin)) found.push_back({i, j});
+                        // (the test of test_pair: the same candidates)
+                        const Vec2 d = separation_through<images.value>(xi, s.position[j], box, 0.0);
+                        const double sigma = ri + s.radius[j] + margin;
+                        out[count] = {i, j};
+                        count += std::size_t((j > i) & (d.squaredNorm() < sigma * sigma));
                     }
                 };
                 // Each neighbouring row's three cells are one run of the
@@ -334,9 +347,14 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
                     if (periodic_x && cx == ncx - 1) scan(row, 0, 0);
                 }
                 // this particle's partners in j order (the cells gave them in cell order)
-                std::sort(found.begin() + first, found.end(),
-                          [](const Candidate& a, const Candidate& b) { return a.j < b.j; });
+                for (std::size_t a = first + 1; a < count; ++a) {
+                    const Candidate entry = found[a];
+                    std::size_t b = a;
+                    for (; b > first && entry.j < found[b - 1].j; --b) found[b] = found[b - 1];
+                    found[b] = entry;
+                }
             }
+            found.resize(count);
         });
     });
     worker_candidates_.move_into(candidates_);
