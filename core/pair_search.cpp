@@ -168,7 +168,11 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
             candidates_.reserve(found.size());
             for (const PairContact& c : found) candidates_.push_back({c.i, c.j});
         }
-        built_at_ = s.position;
+        built_at_.resize(n);
+        parallel_ranges(n, threads_, [&](std::size_t begin, std::size_t end, int) {
+            std::copy(s.position.begin() + std::ptrdiff_t(begin), s.position.begin() + std::ptrdiff_t(end),
+                      built_at_.begin() + std::ptrdiff_t(begin));
+        });
         built_offset_ = shear_offset_;
         list_valid_ = true;
         steps_since_build_ = 0;
@@ -281,13 +285,16 @@ bool PairFinder::sort_into_cells(const State& s, const BoxParams& box, double ma
     const double inv_cw = ncx / box.width, inv_ch = ncy / box.height;
     const long cells = ncx * ncy;
     cell_of_.resize(n);
+    // (each worker reads the positions of its own range, which its drift wrote)
+    parallel_ranges(std::size_t(n), threads_, [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const long cx = cell_index(s.position[i].x() * inv_cw, ncx);
+            const long cy = cell_index(s.position[i].y() * inv_ch, ncy);
+            cell_of_[i] = static_cast<std::int32_t>(cy * ncx + cx);
+        }
+    });
     cell_start_.assign(cells + 1, 0);
-    for (std::int32_t i = 0; i < n; ++i) {
-        const long cx = cell_index(s.position[i].x() * inv_cw, ncx);
-        const long cy = cell_index(s.position[i].y() * inv_ch, ncy);
-        cell_of_[i] = static_cast<std::int32_t>(cy * ncx + cx);
-        ++cell_start_[cell_of_[i] + 1];
-    }
+    for (std::int32_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
     for (long c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
     sorted_.resize(n);
     std::vector<std::int32_t>& fill = scratch_cells_;
