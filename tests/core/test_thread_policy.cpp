@@ -57,11 +57,16 @@ TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy
         // instead of at the next probe
         pb::ThreadPolicy policy(2);
         simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; });
+        auto busy = [](int t) { return t == 1 ? kOne : 7.0 * kOne; };
+        // the window under way, two windows of 8 steps behind, the probe's
+        // one-thread window, half its window on all cores (16 steps) and its
+        // untimed first step
+        const Outcome first = simulate(policy, 100, busy);
+        CHECK(first.steps_on_all <= 8 + 16 + 16 + 1);
+        // the later probes, each cut short, cost less and less
         const long busy_steps = 2000;
-        const Outcome o = simulate(policy, busy_steps, [](int t) { return t == 1 ? kOne : 7.0 * kOne; });
-        // the window under way, two windows of 8 steps behind, half a probe window and its untimed first step
-        CHECK(o.steps_on_all <= 40);
-        CHECK(o.seconds < busy_steps * kOne / 0.8);
+        const Outcome o = simulate(policy, busy_steps - 100, busy);
+        CHECK(first.seconds + o.seconds < busy_steps * kOne / 0.8);
         // and back to both cores once it is free again
         CHECK(simulate(policy, kSteps, [](int t) { return t == 1 ? kOne : kOne / 1.8; }).steps_on_all > 0.9 * kSteps);
     }
@@ -74,6 +79,27 @@ TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy
             return (t == 1 ? kOne : kOne / 1.8) * grow;
         });
         CHECK(o.steps_on_all > 0.97 * kSteps);
+    }
+    SUBCASE("a neighbour-list rebuild every 22 steps does not decide a probe") {
+        // the gas of 10^5 at dt = 1e-3: a step of 0.5 ms on one thread, a
+        // rebuild of 9 ms every 22 steps, both 1.6x faster on two threads; a
+        // probe window of 8 steps holds a rebuild or not, by chance
+        pb::ThreadPolicy policy(2);
+        long k = 0;
+        const Outcome o = simulate(policy, kSteps, [&](int t) {
+            const double one = (k++ % 22 == 21) ? 9e-3 : 0.5e-3;
+            return t == 1 ? one : one / 1.6;
+        });
+        CHECK(o.steps_on_all > 0.95 * kSteps);
+    }
+    SUBCASE("busy, with rebuilds: still one thread") {
+        pb::ThreadPolicy policy(2);
+        long k = 0;
+        const Outcome o = simulate(policy, kSteps, [&](int t) {
+            const double one = (k++ % 22 == 21) ? 9e-3 : 0.5e-3;
+            return t == 1 ? one : 5.0 * one;
+        });
+        CHECK(o.steps_on_all < 0.02 * kSteps);
     }
     SUBCASE("a second core that barely helps is not worth its risk") {
         pb::ThreadPolicy policy(2);
