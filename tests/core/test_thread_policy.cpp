@@ -25,6 +25,15 @@ Outcome simulate(pb::ThreadPolicy& policy, long steps, const std::function<doubl
     }
     return out;
 }
+// Step times with a neighbour-list rebuild every 22 steps, 18 steps' cost
+// (the gas of 10^5 at dt = 1e-3: 0.5 ms a step on one thread); all cores
+// take `all` times one thread's time.
+std::function<double(int)> with_rebuilds(double all) {
+    return [all, k = 0L](int t) mutable {
+        const double one = (k++ % 22 == 21) ? 9e-3 : 0.5e-3;
+        return t == 1 ? one : all * one;
+    };
+}
 }  // namespace
 
 TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy core") {
@@ -85,21 +94,11 @@ TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy
         // rebuild of 9 ms every 22 steps, both 1.6x faster on two threads; a
         // probe window of 8 steps holds a rebuild or not, by chance
         pb::ThreadPolicy policy(2);
-        long k = 0;
-        const Outcome o = simulate(policy, kSteps, [&](int t) {
-            const double one = (k++ % 22 == 21) ? 9e-3 : 0.5e-3;
-            return t == 1 ? one : one / 1.6;
-        });
-        CHECK(o.steps_on_all > 0.95 * kSteps);
+        CHECK(simulate(policy, kSteps, with_rebuilds(1.0 / 1.6)).steps_on_all > 0.95 * kSteps);
     }
     SUBCASE("busy, with rebuilds: still one thread") {
         pb::ThreadPolicy policy(2);
-        long k = 0;
-        const Outcome o = simulate(policy, kSteps, [&](int t) {
-            const double one = (k++ % 22 == 21) ? 9e-3 : 0.5e-3;
-            return t == 1 ? one : 5.0 * one;
-        });
-        CHECK(o.steps_on_all < 0.02 * kSteps);
+        CHECK(simulate(policy, kSteps, with_rebuilds(5.0)).steps_on_all < 0.02 * kSteps);
     }
     SUBCASE("a second core that barely helps is not worth its risk") {
         pb::ThreadPolicy policy(2);
