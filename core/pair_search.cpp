@@ -1,6 +1,7 @@
 #include "pair_search.hpp"
 
 #include "parallel.hpp"
+#include "sorting.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -44,16 +45,29 @@ inline void with_images(const BoxParams& box, double shear_offset, Body&& body) 
     }
 }
 
+// The separation of particle j from i, their reach r_i + r_j + margin, and
+// whether j is within it: the one distance test of the pair search.
+struct Reach {
+    Vec2 d;
+    double sigma;
+    bool within;
+};
+template <Images kImages>
+inline Reach reach_of(const Vec2& xi, double ri, const Vec2& xj, double rj, double margin, const BoxParams& box,
+                      double shear_offset) {
+    const Vec2 d = separation_through<kImages>(xi, xj, box, shear_offset);
+    const double sigma = ri + rj + margin;
+    return {d, sigma, d.squaredNorm() < sigma * sigma};
+}
+
 template <Images kImages = Images::Sheared>
 inline bool test_pair(const State& s, const BoxParams& box, double shear_offset, std::int32_t i, std::int32_t j,
                       PairContact& c, double margin = 0.0) {
-    const Vec2 d = separation_through<kImages>(s.position[i], s.position[j], box, shear_offset);
-    const double sigma = s.radius[i] + s.radius[j] + margin;
-    const double dist2 = d.squaredNorm();
-    if (!(dist2 < sigma * sigma)) return false;
+    const Reach r = reach_of<kImages>(s.position[i], s.radius[i], s.position[j], s.radius[j], margin, box, shear_offset);
+    if (!r.within) return false;
     c.i = i;
     c.j = j;
-    c.overlap = sigma - margin - normal_of(d, c.normal);
+    c.overlap = r.sigma - margin - normal_of(r.d, c.normal);
     return true;
 }
 }  // namespace
@@ -330,11 +344,10 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
                     Candidate* out = found.data();
                     for (std::int32_t b = b0; b < e; ++b) {
                         const std::int32_t j = sorted_[b];
-                        // (the test of test_pair: the same candidates)
-                        const Vec2 d = separation_through<images.value>(xi, s.position[j], box, 0.0);
-                        const double sigma = ri + s.radius[j] + margin;
+                        const bool within =
+                            reach_of<images.value>(xi, ri, s.position[j], s.radius[j], margin, box, 0.0).within;
                         out[count] = {i, j};
-                        count += std::size_t((j > i) & (d.squaredNorm() < sigma * sigma));
+                        count += std::size_t((j > i) & within);
                     }
                 };
                 // Each neighbouring row's three cells are one run of the
@@ -354,12 +367,8 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
                     if (periodic_x && cx == ncx - 1) scan(row, 0, 0);
                 }
                 // this particle's partners in j order (the cells gave them in cell order)
-                for (std::size_t a = first + 1; a < count; ++a) {
-                    const Candidate entry = found[a];
-                    std::size_t b = a;
-                    for (; b > first && entry.j < found[b - 1].j; --b) found[b] = found[b - 1];
-                    found[b] = entry;
-                }
+                insertion_sort_within(found.data() + first, found.data() + count,
+                                      [](const Candidate& a, const Candidate& b) { return a.j < b.j; });
             }
             found.resize(count);
         });

@@ -1,9 +1,9 @@
 #include "simulation.hpp"
 
 #include "collision.hpp"
-#include "height_order.hpp"
 #include "init.hpp"
 #include "parallel.hpp"
+#include "sorting.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -713,7 +713,7 @@ void Simulation::propagate_support() {
     // step, last step's sequence with this step's heights is nearly sorted (a
     // bed's heights change little a step) and an insertion sort finishes it,
     // unless that moves entries far (a flowing silo); otherwise the heights
-    // are radix-sorted afresh (height_order.hpp).
+    // are sorted afresh (sorting.hpp: a radix sort).
     auto height_of = [&](std::size_t k) {
         const auto& p = pairs_[k];
         return std::min(up.dot(s.position[p.i]), up.dot(s.position[p.j]));
@@ -722,12 +722,13 @@ void Simulation::propagate_support() {
     bool ordered = false;
     if (support_set_ == contact_set_ && support_order_.size() == n_pairs) {
         for (auto& entry : support_order_) entry.first = height_of(std::size_t(entry.second));
-        ordered = insertion_sort_within(support_order_, n_pairs);
+        ordered = insertion_sort_within(support_order_.data(), support_order_.data() + n_pairs,
+                                        std::less<KeyedIndex>(), n_pairs);
     }
     if (!ordered) {
         support_order_.resize(n_pairs);
         for (std::size_t k = 0; k < n_pairs; ++k) support_order_[k] = {height_of(k), static_cast<std::int32_t>(k)};
-        sort_by_key_radix(support_order_, support_scratch_, support_counts_);
+        sort_by_key(support_order_, support_scratch_, support_counts_);
     }
     support_set_ = contact_set_;
     for (const auto& entry : support_order_) {

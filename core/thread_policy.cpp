@@ -12,14 +12,13 @@ constexpr double kWindowSeconds = 2e-3;
 // second thread only adds the risk of waiting for a busy core).
 constexpr double kMargin = 0.95;
 constexpr long kMinRunWindows = 16, kMaxRunWindows = 1024;
-// A probe window has at least this many steps: a neighbour-list rebuild, a
+// A probe window has at least kMinProbeSteps steps: a neighbour-list rebuild, a
 // step that costs as much as a dozen or more others, comes every 20-50 steps
 // in a moving gas, and in a window of 8 steps it is there or not by chance
 // (one thread timed without one, all cores with one: all cores lose).
 // Over 32 steps the windows hold one or two. Steps so long that 32 of them
 // take more than kMaxProbeSeconds keep the shorter window: a probe that
 // long is a large part of a short run (and of a bench's repeat).
-constexpr long kMinProbeSteps = 32;
 constexpr double kMaxProbeSeconds = 25e-3;
 // Running on all cores, a window more than kBehind times one thread's pace
 // is behind (Phase::Run); a probe on all cores kFarBehind after its first
@@ -61,15 +60,14 @@ void ThreadPolicy::step_done(double seconds) {
     }
     ++done_;
     elapsed_ += seconds;
-    const long probe_window =
-        std::max(window_, one_per_step_ > 0.0 ? std::min(kMinProbeSteps, long(kMaxProbeSeconds / one_per_step_))
-                                              : kMinProbeSteps);
     switch (phase_) {
         case Phase::ProbeOne:
-            if (done_ < probe_window) return;
+            if (done_ < probe_window_) return;
             one_per_step_ = elapsed_ / double(done_);
             // windows of about kWindowSeconds (at least 8 steps)
             window_ = std::clamp(long(kWindowSeconds / std::max(one_per_step_, 1e-9)), 8L, 1L << 20);
+            probe_window_ =
+                std::max(window_, std::min(kMinProbeSteps, long(kMaxProbeSeconds / std::max(one_per_step_, 1e-9))));
             phase_ = Phase::ProbeAll;
             skip_next_ = max_threads_ != 1;
             done_ = 0;
@@ -81,9 +79,9 @@ void ThreadPolicy::step_done(double seconds) {
             // much), after half the probe if behind at all
             const double one_thread_time = one_per_step_ * double(done_);
             const bool behind = (done_ >= window_ && elapsed_ > kFarBehind * one_thread_time) ||
-                                (2 * done_ >= probe_window && elapsed_ > one_thread_time);
+                                (2 * done_ >= probe_window_ && elapsed_ > one_thread_time);
             if (behind && elapsed_ > 0.5 * kWindowSeconds) return choose(1);
-            if (done_ < probe_window) return;
+            if (done_ < probe_window_) return;
             return choose(elapsed_ < kMargin * one_thread_time ? max_threads_ : 1);
         }
         case Phase::Run:

@@ -40,7 +40,9 @@ private:
     int chosen_ = 1;
     Phase phase_ = Phase::ProbeOne;
     bool skip_next_ = false;     // the next step follows a change of thread count: not timed
-    long window_ = 8;            // steps per window (grown until a window lasts about kWindowSeconds; a probe's has 32 at least)
+    long window_ = 8;            // steps per window (grown until a window lasts about kWindowSeconds)
+    static constexpr long kMinProbeSteps = 32;  // (why: thread_policy.cpp)
+    long probe_window_ = kMinProbeSteps;  // steps per probe window: window_, or kMinProbeSteps within kMaxProbeSeconds
     long done_ = 0;              // steps of the current phase so far
     double elapsed_ = 0.0;       // s, wall time of the current phase so far
     double one_per_step_ = 0.0;  // s, a step on one thread in the last probe

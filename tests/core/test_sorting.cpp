@@ -1,8 +1,8 @@
-// The support pass's ordering of contacts by (height, index): the radix sort
-// and the bounded insertion sort must give exactly std::sort's sequence (the
-// support pass's results depend on the order, bit for bit).
+// The steppers' small sorts (core/sorting.hpp): the support pass's ordering
+// of contacts by (height, index) and the bounded insertion sort must give
+// exactly std::sort's sequence (the results depend on the order, bit for bit).
 
-#include "core/height_order.hpp"
+#include "core/sorting.hpp"
 
 #include <doctest/doctest.h>
 
@@ -25,7 +25,7 @@ std::vector<KeyedIndex> indexed(const std::vector<double>& keys) {
 void check_radix(const std::vector<double>& keys) {
     std::vector<KeyedIndex> v = indexed(keys), scratch;
     std::vector<std::uint32_t> counts;
-    pb::sort_by_key_radix(v, scratch, counts);
+    pb::sort_by_key(v, scratch, counts);
     std::vector<KeyedIndex> expected = indexed(keys);
     std::sort(expected.begin(), expected.end());
     REQUIRE(v.size() == expected.size());
@@ -36,12 +36,20 @@ void check_radix(const std::vector<double>& keys) {
 }
 }  // namespace
 
-TEST_CASE("height order: the radix sort gives std::sort's sequence") {
+TEST_CASE("sorting: sort_by_key gives std::sort's sequence, radix-sorted or not") {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    SUBCASE("empty and single") {
+    SUBCASE("empty, single and short lists (std::sort)") {
         check_radix({});
         check_radix({0.5});
+        std::vector<double> keys(255);
+        for (double& h : keys) h = std::floor(8.0 * unit(rng)) * 0.1;
+        check_radix(keys);
+    }
+    SUBCASE("the shortest radix-sorted list") {
+        std::vector<double> keys(256);
+        for (double& h : keys) h = std::floor(8.0 * unit(rng)) * 0.1;
+        check_radix(keys);
     }
     SUBCASE("spread heights") {
         std::vector<double> keys(20000);
@@ -74,7 +82,7 @@ TEST_CASE("height order: the radix sort gives std::sort's sequence") {
     }
 }
 
-TEST_CASE("height order: the insertion sort finishes a nearly sorted list and gives up on a shuffled one") {
+TEST_CASE("sorting: the insertion sort finishes a nearly sorted list and gives up on a shuffled one") {
     std::mt19937_64 rng(11);
     std::vector<double> keys(5000);
     for (std::size_t k = 0; k < keys.size(); ++k) keys[k] = 1e-3 * double(k);
@@ -82,12 +90,17 @@ TEST_CASE("height order: the insertion sort finishes a nearly sorted list and gi
     // a few neighbours swapped: a handful of moves
     for (std::size_t k = 10; k + 1 < v.size(); k += 97) std::swap(v[k], v[k + 1]);
     std::vector<KeyedIndex> expected = indexed(keys);
-    CHECK(pb::insertion_sort_within(v, v.size()));
+    CHECK(pb::insertion_sort_within(v.data(), v.data() + v.size(), std::less<KeyedIndex>(), v.size()));
     CHECK(v == expected);
 
     std::shuffle(v.begin(), v.end(), rng);
-    CHECK_FALSE(pb::insertion_sort_within(v, v.size()));
+    CHECK_FALSE(pb::insertion_sort_within(v.data(), v.data() + v.size(), std::less<KeyedIndex>(), v.size()));
     // what it leaves is still every entry once
     std::sort(v.begin(), v.end());
+    CHECK(v == expected);
+
+    // with no bound (as the pair search sorts a particle's partners) it sorts anything
+    std::shuffle(v.begin(), v.end(), rng);
+    CHECK(pb::insertion_sort_within(v.data(), v.data() + v.size(), std::less<KeyedIndex>()));
     CHECK(v == expected);
 }
