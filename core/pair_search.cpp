@@ -93,16 +93,16 @@ const char* to_string(PairSearch method) {
 
 void PairFinder::find(const State& s, const BoxParams& box, std::vector<PairContact>& out,
                       PairSearch method, double shear_offset) {
-    out.clear();
     shear_offset_ = shear_offset;
     if (method == PairSearch::Auto)
         method = s.size() <= kBruteForceMax ? PairSearch::BruteForce : PairSearch::NeighborList;
     if (method == PairSearch::NeighborList) {
-        neighbor_list(s, box, out);
+        neighbor_list(s, box, out);  // (it sizes out itself)
         last_method_ = PairSearch::NeighborList;
         return;
     }
     displacement_provided_ = false;
+    out.clear();
     if (method == PairSearch::Grid && grid(s, box, 0.0, out)) {
         std::sort(out.begin(), out.end(), by_pair);
         last_method_ = PairSearch::Grid;
@@ -209,7 +209,7 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
             },
             n >= kParallelMin ? kParallelMinPairTests : kParallelMin);
     });
-    per_worker_.move_into(out);
+    per_worker_.copy_into(out, threads_);
 }
 
 void PairFinder::list_drift(const State& s, const BoxParams& box) {

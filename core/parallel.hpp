@@ -30,6 +30,29 @@ inline int hardware_threads() {
 #endif
 }
 
+// body(begin, end, worker) on contiguous ranges covering [0, n), worker =
+// 0 .. workers-1 in range order; in parallel from min_items on (a loop whose
+// items cost more than a particle's update starts sooner).
+template <class Body>
+void parallel_ranges(std::size_t n, int threads, Body&& body, std::size_t min_items = kParallelMin) {
+    const int workers = n >= min_items ? std::max(1, threads) : 1;
+    if (workers == 1) {
+        body(std::size_t(0), n, 0);
+        return;
+    }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(workers)
+    {
+        const int w = omp_get_thread_num();
+        const int count = omp_get_num_threads();
+        const std::size_t begin = n * w / count, end = n * (w + 1) / count;
+        body(begin, end, w);
+    }
+#else
+    body(std::size_t(0), n, 0);
+#endif
+}
+
 // One vector for each worker of a loop, each on a cache line of its own: a
 // worker's push_back writes its vector's end pointer, and two workers'
 // pointers on one line would send that line from core to core at every push
@@ -54,35 +77,37 @@ public:
         }
     }
 
+    // The same when out is to hold these items only, in parallel: each worker
+    // copies its own items (still in its core's cache) to their place in out,
+    // where the next loops over them will read them, instead of one core
+    // pulling every other core's items through its cache. out is resized, not
+    // cleared first, so its elements are constructed only where it grows.
+    void copy_into(std::vector<T>& out, int threads) {
+        std::vector<std::size_t> offset(slots_.size() + 1, 0);
+        std::size_t filled = 0;
+        for (std::size_t k = 0; k < slots_.size(); ++k) {
+            offset[k + 1] = offset[k] + slots_[k].items.size();
+            filled += !slots_[k].items.empty();
+        }
+        out.resize(offset.back());
+        auto copy = [&](std::size_t first, std::size_t last, int) {
+            for (std::size_t k = first; k < last; ++k) {
+                std::copy(slots_[k].items.begin(), slots_[k].items.end(), out.begin() + std::ptrdiff_t(offset[k]));
+                slots_[k].items.clear();
+            }
+        };
+        // one region per worker's slot, the slots in worker order (a lone
+        // filled slot: no region)
+        if (filled > 1) parallel_ranges(slots_.size(), threads, copy, 0);
+        else copy(0, slots_.size(), 0);
+    }
+
 private:
     struct alignas(64) Slot {
         std::vector<T> items;
     };
     std::vector<Slot> slots_;
 };
-
-// body(begin, end, worker) on contiguous ranges covering [0, n), worker =
-// 0 .. workers-1 in range order; in parallel from min_items on (a loop whose
-// items cost more than a particle's update starts sooner).
-template <class Body>
-void parallel_ranges(std::size_t n, int threads, Body&& body, std::size_t min_items = kParallelMin) {
-    const int workers = n >= min_items ? std::max(1, threads) : 1;
-    if (workers == 1) {
-        body(std::size_t(0), n, 0);
-        return;
-    }
-#ifdef _OPENMP
-#pragma omp parallel num_threads(workers)
-    {
-        const int w = omp_get_thread_num();
-        const int count = omp_get_num_threads();
-        const std::size_t begin = n * w / count, end = n * (w + 1) / count;
-        body(begin, end, w);
-    }
-#else
-    body(std::size_t(0), n, 0);
-#endif
-}
 
 // A barrier for the workers of one parallel region, between the phases of a
 // colouring: OpenMP's costs ~1.3 us on the 2-core machine, and a dense bed's
@@ -146,6 +171,53 @@ void parallel_phases(const std::vector<std::int32_t>& starts, std::size_t min_it
     }
 #else
     for (std::size_t c = 0; c < phases; ++c) body(std::size_t(starts[c]), std::size_t(starts[c + 1]), 0);
+#endif
+}
+
+// parallel_phases run pass after pass in one parallel region (a dense bed's
+// step has ten velocity passes and four overlap passes, and a region costs
+// ~3 us to start on the 2-core machine, ten times a barrier): body(begin, end,
+// worker) over every phase of a pass, then after_pass(pass) on one worker
+// while the others wait, which says whether another pass follows (at most
+// `passes` in all). Returns the passes run. The same sequence on one worker.
+template <class Body, class AfterPass>
+int parallel_passes(const std::vector<std::int32_t>& starts, int threads, int passes, Body&& body,
+                    AfterPass&& after_pass) {
+    const std::size_t phases = starts.empty() ? 0 : starts.size() - 1;
+    const int workers = std::max(1, threads);
+    auto one_worker = [&] {
+        int run = 0;
+        for (bool more = passes > 0; more;) {
+            for (std::size_t c = 0; c < phases; ++c) body(std::size_t(starts[c]), std::size_t(starts[c + 1]), 0);
+            more = after_pass(run++) && run < passes;
+        }
+        return run;
+    };
+    if (workers == 1 || phases == 0) return one_worker();
+#ifdef _OPENMP
+    int run = 0;
+    PhaseBarrier barrier;
+    bool more = passes > 0;
+#pragma omp parallel num_threads(workers)
+    {
+        const int w = omp_get_thread_num();
+        const int count = omp_get_num_threads();  // (the region may have fewer threads than asked)
+        for (int pass = 0; more; ++pass) {
+            for (std::size_t c = 0; c < phases; ++c) {
+                const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
+                body(first + n * w / count, first + n * (w + 1) / count, w);
+                barrier.wait(count);
+            }
+            if (w == 0) {
+                more = after_pass(pass) && pass + 1 < passes;
+                run = pass + 1;
+            }
+            barrier.wait(count);  // (every worker reads more only after it was set)
+        }
+    }
+    return run;
+#else
+    return one_worker();
 #endif
 }
 

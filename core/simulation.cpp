@@ -506,17 +506,20 @@ void Simulation::resolve_velocities() {
     // Passes stop when nothing approaches (to 1e-9 of the rest velocity).
     const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
     colour_contacts(n_pairs, n_walls);
-    auto pass = [&](auto materials, auto measure) {
-        return colours_active_
-                   ? coloured_velocity_pass<materials.value, measure.value>(rest_velocity, velocity_tolerance, n_pairs)
-                   : velocity_pass<materials.value, measure.value>(rest_velocity, velocity_tolerance, n_pairs, n_walls);
+    const int passes = std::max(1, c.iterations);
+    auto run = [&](auto materials, auto measure) {
+        if (colours_active_)
+            return coloured_velocity_passes<materials.value, measure.value>(rest_velocity, velocity_tolerance, n_pairs,
+                                                                            passes);
+        bool changed = true;
+        for (int pass = 0; pass < passes && changed; ++pass)
+            changed = velocity_pass<materials.value, measure.value>(rest_velocity, velocity_tolerance, n_pairs, n_walls);
+        return changed;
     };
-    bool changed = true;
-    for (int pass_index = 0; pass_index < std::max(1, c.iterations) && changed; ++pass_index)
-        changed = measure_impulses_ ? (materials_ ? pass(std::true_type{}, std::true_type{})
-                                                  : pass(std::false_type{}, std::true_type{}))
-                                    : (materials_ ? pass(std::true_type{}, std::false_type{})
-                                                  : pass(std::false_type{}, std::false_type{}));
+    const bool changed = measure_impulses_ ? (materials_ ? run(std::true_type{}, std::true_type{})
+                                                         : run(std::false_type{}, std::true_type{}))
+                                           : (materials_ ? run(std::true_type{}, std::false_type{})
+                                                         : run(std::false_type{}, std::false_type{}));
     // (the support pass orders contacts along gravity: none without it)
     if (rest_velocity > 0.0 && changed && scene_.forces.gravity != Vec2::Zero()) propagate_support();
 
@@ -601,34 +604,44 @@ bool Simulation::velocity_pass(double rest_velocity, double velocity_tolerance, 
 }
 
 template <bool kMaterials, bool kMeasure>
-bool Simulation::coloured_velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs) {
+bool Simulation::coloured_velocity_passes(double rest_velocity, double velocity_tolerance, std::size_t n_pairs,
+                                          int passes) {
     const std::size_t n_walls = walls_.size();
     std::vector<char> worker_changed(std::max(1, threads_), 0);
     contact_pair_push_.resize(n_pairs);
     contact_pair_tangential_.resize(n_pairs);
     contact_push_.resize(n_walls);
     contact_work_.resize(n_walls);
-    parallel_phases(colour_start_, 0, threads_, [&](std::size_t begin, std::size_t end, int w) {
-        bool changed = false;
-        for (std::size_t q = begin; q < end; ++q) {
-            const auto k = std::size_t(colour_order_[q]);
-            if (k < n_pairs)
-                changed |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance, contact_pair_push_[k],
+    bool changed = false;  // by the last pass
+    parallel_passes(
+        colour_start_, threads_, passes,
+        [&](std::size_t begin, std::size_t end, int w) {
+            bool any = false;
+            for (std::size_t q = begin; q < end; ++q) {
+                const auto k = std::size_t(colour_order_[q]);
+                if (k < n_pairs)
+                    any |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance, contact_pair_push_[k],
                                                             contact_pair_tangential_[k]);
-            else
-                changed |= collide_wall_contact<kMaterials>(k - n_pairs, rest_velocity, velocity_tolerance,
+                else
+                    any |= collide_wall_contact<kMaterials>(k - n_pairs, rest_velocity, velocity_tolerance,
                                                             contact_push_[k - n_pairs], contact_work_[k - n_pairs]);
-        }
-        worker_changed[w] |= changed;
-    });
-    // the tallies in contact order, as the serial pass adds them
-    if constexpr (kMeasure)
-        for (std::size_t k = 0; k < n_pairs; ++k) tally_pair(k, contact_pair_push_[k], contact_pair_tangential_[k]);
-    for (std::size_t k = 0; k < n_walls; ++k) {
-        if (!std::isnan(contact_work_[k])) counters_.wall_work[walls_[k].wall] += contact_work_[k];
-        if constexpr (kMeasure) counters_.interval_impulses.wall[walls_[k].wall] += contact_push_[k];
-    }
-    return std::find(worker_changed.begin(), worker_changed.end(), 1) != worker_changed.end();
+            }
+            worker_changed[w] |= any;
+        },
+        [&](int) {
+            // the tallies in contact order, as the serial pass adds them
+            if constexpr (kMeasure)
+                for (std::size_t k = 0; k < n_pairs; ++k)
+                    tally_pair(k, contact_pair_push_[k], contact_pair_tangential_[k]);
+            for (std::size_t k = 0; k < n_walls; ++k) {
+                if (!std::isnan(contact_work_[k])) counters_.wall_work[walls_[k].wall] += contact_work_[k];
+                if constexpr (kMeasure) counters_.interval_impulses.wall[walls_[k].wall] += contact_push_[k];
+            }
+            changed = std::find(worker_changed.begin(), worker_changed.end(), 1) != worker_changed.end();
+            std::fill(worker_changed.begin(), worker_changed.end(), 0);
+            return changed;
+        });
+    return changed;
 }
 
 void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
@@ -781,24 +794,28 @@ void Simulation::remove_overlaps() {
     const bool obstacles = boundary_.has_obstacles();
     if (obstacles) moved_.assign(s.size(), 0);
     if (c.model == CollisionModel::Crowe) {
-        std::vector<char> worker_moved(std::max(1, threads_), 0);
-        for (int pass = 0; pass < c.position_iterations; ++pass) {
-            bool moved = false;
-            if (colours_active_) {
-                // a dense bed: colour by colour, as the velocity passes
-                std::fill(worker_moved.begin(), worker_moved.end(), 0);
-                parallel_phases(pair_colour_start_, 0, threads_,
-                                [&](std::size_t begin, std::size_t end, int w) {
-                                    bool any = false;
-                                    for (std::size_t q = begin; q < end; ++q)
-                                        any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
-                                    worker_moved[w] |= any;
-                                });
-                moved = std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
-            } else {
+        if (colours_active_) {
+            // a dense bed: colour by colour, as the velocity passes
+            std::vector<char> worker_moved(std::max(1, threads_), 0);
+            parallel_passes(
+                pair_colour_start_, threads_, c.position_iterations,
+                [&](std::size_t begin, std::size_t end, int w) {
+                    bool any = false;
+                    for (std::size_t q = begin; q < end; ++q)
+                        any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
+                    worker_moved[w] |= any;
+                },
+                [&](int) {
+                    const bool moved = std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
+                    std::fill(worker_moved.begin(), worker_moved.end(), 0);
+                    return moved;
+                });
+        } else {
+            for (int pass = 0; pass < c.position_iterations; ++pass) {
+                bool moved = false;
                 for (std::size_t k = 0; k < pairs_.size(); ++k) moved |= overlap_pass_pair(k, obstacles);
+                if (!moved) break;
             }
-            if (!moved) break;
         }
     }
     // only particles that touched a wall, or were just moved (clamped above), can be outside

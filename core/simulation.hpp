@@ -172,10 +172,11 @@ private:
     // [[group]]), else collision.* and the wall's. True if any impulse changed.
     template <bool kMaterials, bool kMeasure>
     bool velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs, std::size_t n_walls);
-    // The same pass over the contacts of a dense bed, colour by colour
-    // (colour_contacts), each colour's contacts on all threads.
+    // The same passes over the contacts of a dense bed, colour by colour
+    // (colour_contacts), each colour's contacts on all threads: up to `passes`
+    // while any changed an impulse; true if the last one did.
     template <bool kMaterials, bool kMeasure>
-    bool coloured_velocity_pass(double rest_velocity, double velocity_tolerance, std::size_t n_pairs);
+    bool coloured_velocity_passes(double rest_velocity, double velocity_tolerance, std::size_t n_pairs, int passes);
     // One collision of pair contact k / wall contact k (the body of both passes);
     // true if it changed a velocity by more than the tolerance.
     template <bool kMaterials>

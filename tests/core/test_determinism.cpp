@@ -11,6 +11,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <tuple>
 #include <iomanip>
 #include <sstream>
 
@@ -222,4 +223,68 @@ TEST_CASE("determinism: parallel_phases holds every worker at each phase's end")
         return a;
     };
     CHECK(run(2) == run(1));
+}
+
+TEST_CASE("determinism: parallel_passes runs each pass's phases, then its after_pass on one worker") {
+    // 50 phases a pass, as in the test above; after_pass sums the array (every
+    // worker's writes must be in), and the passes go on while the sum is below
+    // a bound, at most 9. Two workers and one give the same arrays, the same
+    // sums and the same number of passes.
+    std::vector<std::int32_t> starts;
+    for (int c = 0; c <= 50; ++c) starts.push_back(64 * c);
+    auto run = [&](int threads, int max_passes) {
+        std::vector<double> a(64, 1.0), b(64, 0.0), sums;
+        std::vector<int> seen;
+        const int passes = pb::parallel_passes(
+            starts, threads, max_passes,
+            [&](std::size_t begin, std::size_t end, int) {
+                const std::size_t phase = begin / 64;
+                std::vector<double>& from = phase % 2 ? b : a;
+                std::vector<double>& to = phase % 2 ? a : b;
+                for (std::size_t q = begin; q < end; ++q) {
+                    const std::size_t k = q % 64;
+                    to[k] = from[(k + 32) % 64] * 0.75 + from[(k + 33) % 64] * 0.5;
+                }
+            },
+            [&](int pass) {
+                seen.push_back(pass);
+                double sum = 0.0;
+                for (double x : a) sum += x;
+                sums.push_back(sum);
+                return sum < 1e20;
+            });
+        return std::make_tuple(passes, seen, sums, a);
+    };
+    const auto one = run(1, 9), two = run(2, 9);
+    CHECK(one == two);
+    // the sum grows 1.25^50 = 7e4 a pass from 64: past 1e20 in the fourth
+    CHECK(std::get<0>(one) == 4);
+    CHECK(std::get<1>(one) == std::vector<int>{0, 1, 2, 3});
+    CHECK(std::get<0>(run(2, 3)) == 3);
+    CHECK(std::get<0>(run(2, 0)) == 0);
+}
+
+TEST_CASE("determinism: PerWorker::copy_into puts every worker's items in worker order") {
+    // each worker copies its own items: out holds exactly what move_into
+    // would append to an empty vector, whatever out held before, and the
+    // workers' vectors are left empty
+    for (int threads : {1, 2, 3}) {
+        for (std::size_t before : {std::size_t(0), std::size_t(5), std::size_t(100000)}) {
+            pb::PerWorker<int> items;
+            items.resize(std::size_t(threads));
+            pb::parallel_ranges(
+                20000, threads,
+                [&](std::size_t begin, std::size_t end, int w) {
+                    for (std::size_t i = begin; i < end; ++i)
+                        if (i % 3 != 0) items[std::size_t(w)].push_back(int(i));
+                },
+                0);
+            std::vector<int> out(before, -7), expected;
+            for (int i = 0; i < 20000; ++i)
+                if (i % 3 != 0) expected.push_back(i);
+            items.copy_into(out, threads);
+            CHECK(out == expected);
+            CHECK(items.total() == 0);
+        }
+    }
 }
