@@ -166,10 +166,10 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
         skin_ = displacement_per_step_ < 0.0 ? kSkinPerRadius * r_min : choose_skin(s, displacement_per_step_);
         const bool sheared = shear_offset_ != 0.0;
         std::vector<PairContact> found;
-        candidates_.clear();
         if (!sheared && list_candidates(s, box, skin_)) {
             // in (i, j) order already
         } else {
+            candidates_.clear();
             if (!(sheared && grid(s, box, skin_, found))) {
                 found.clear();
                 const auto m = static_cast<std::int32_t>(n);
@@ -373,7 +373,7 @@ bool PairFinder::list_candidates(const State& s, const BoxParams& box, double ma
             found.resize(count);
         });
     });
-    worker_candidates_.move_into(candidates_);
+    worker_candidates_.copy_into(candidates_, threads_);
     return true;
 }
 
