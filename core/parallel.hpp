@@ -82,7 +82,9 @@ public:
     // where the next loops over them will read them, instead of one core
     // pulling every other core's items through its cache. out is resized, not
     // cleared first, so its elements are constructed only where it grows.
-    void copy_into(std::vector<T>& out, int threads) {
+    // Fewer than min_items in all are copied by one worker: a region costs
+    // more than copying them, and beside a busy core far more.
+    void copy_into(std::vector<T>& out, int threads, std::size_t min_items = kParallelMin) {
         std::vector<std::size_t> offset(slots_.size() + 1, 0);
         std::size_t filled = 0;
         for (std::size_t k = 0; k < slots_.size(); ++k) {
@@ -96,9 +98,9 @@ public:
                 slots_[k].items.clear();
             }
         };
-        // one region per worker's slot, the slots in worker order (a lone
-        // filled slot: no region)
-        if (filled > 1) parallel_ranges(slots_.size(), threads, copy, 0);
+        // one worker per slot, the slots in worker order (a lone filled slot:
+        // no region)
+        if (filled > 1 && offset.back() >= min_items) parallel_ranges(slots_.size(), threads, copy, 0);
         else copy(0, slots_.size(), 0);
     }
 

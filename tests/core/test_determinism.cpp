@@ -268,19 +268,21 @@ TEST_CASE("determinism: PerWorker::copy_into puts every worker's items in worker
     // each worker copies its own items: out holds exactly what move_into
     // would append to an empty vector, whatever out held before, and the
     // workers' vectors are left empty
+    // (2000 items: below kParallelMin, one worker copies them all)
+    for (int n : {2000, 20000})
     for (int threads : {1, 2, 3}) {
         for (std::size_t before : {std::size_t(0), std::size_t(5), std::size_t(100000)}) {
             pb::PerWorker<int> items;
             items.resize(std::size_t(threads));
             pb::parallel_ranges(
-                20000, threads,
+                std::size_t(n), threads,
                 [&](std::size_t begin, std::size_t end, int w) {
                     for (std::size_t i = begin; i < end; ++i)
                         if (i % 3 != 0) items[std::size_t(w)].push_back(int(i));
                 },
                 0);
             std::vector<int> out(before, -7), expected;
-            for (int i = 0; i < 20000; ++i)
+            for (int i = 0; i < n; ++i)
                 if (i % 3 != 0) expected.push_back(i);
             items.copy_into(out, threads);
             CHECK(out == expected);
