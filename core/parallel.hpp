@@ -68,22 +68,14 @@ public:
         for (const Slot& s : slots_) n += s.items.size();
         return n;
     }
-    // appends every worker's items to out, in worker order, and empties them
-    void move_into(std::vector<T>& out) {
-        out.reserve(out.size() + total());
-        for (Slot& s : slots_) {
-            out.insert(out.end(), s.items.begin(), s.items.end());
-            s.items.clear();
-        }
-    }
-
-    // The same when out is to hold these items only, in parallel: each worker
-    // copies its own items (still in its core's cache) to their place in out,
-    // where the next loops over them will read them, instead of one core
-    // pulling every other core's items through its cache. out is resized, not
-    // cleared first, so its elements are constructed only where it grows.
-    // Fewer than min_items in all are copied by one worker: a region costs
-    // more than copying them, and beside a busy core far more.
+    // out = every worker's items, in worker order; the workers' vectors are
+    // emptied. Each worker copies its own items (still in its core's cache)
+    // to their place in out, where the next loops over them will read them,
+    // instead of one core pulling every other core's items through its
+    // cache. out is resized, not cleared first, so its elements are
+    // constructed only where it grows. Fewer than min_items in all are
+    // copied by one worker: a region costs more than copying them, and
+    // beside a busy core far more.
     void copy_into(std::vector<T>& out, int threads, std::size_t min_items = kParallelMin) {
         std::vector<std::size_t> offset(slots_.size() + 1, 0);
         std::size_t filled = 0;
@@ -112,7 +104,7 @@ private:
 };
 
 // A barrier for the workers of one parallel region, between the phases of a
-// colouring: OpenMP's costs ~1.3 us on the 2-core machine, and a dense bed's
+// colouring (parallel_passes): OpenMP's costs ~1.3 us on the 2-core machine, and a dense bed's
 // step has a hundred or more of them (ten colours, ten passes), as much as
 // the passes' work. The last to arrive starts the next generation; the others
 // spin on it, and yield once they have spun for longer than a phase lasts
@@ -144,44 +136,17 @@ private:
     alignas(64) std::atomic<unsigned> generation_{0};
 };
 
-// body(begin, end, worker) over the phases of a colouring: phase c is the
-// range [starts[c], starts[c + 1]), split among the workers, and every worker
-// finishes phase c before any starts c + 1 (one barrier between phases, all
-// in one parallel region). For work whose items within a phase are
-// independent (contacts of one colour share no particle), so the result does
-// not depend on the number of workers. One worker below min_items in all.
-template <class Body>
-void parallel_phases(const std::vector<std::int32_t>& starts, std::size_t min_items, int threads, Body&& body) {
-    const std::size_t phases = starts.empty() ? 0 : starts.size() - 1;
-    const std::size_t items = phases ? std::size_t(starts.back()) : 0;
-    const int workers = items >= min_items ? std::max(1, threads) : 1;
-    if (workers == 1) {
-        for (std::size_t c = 0; c < phases; ++c) body(std::size_t(starts[c]), std::size_t(starts[c + 1]), 0);
-        return;
-    }
-#ifdef _OPENMP
-    PhaseBarrier barrier;
-#pragma omp parallel num_threads(workers)
-    {
-        const int w = omp_get_thread_num();
-        const int count = omp_get_num_threads();  // (the region may have fewer threads than asked)
-        for (std::size_t c = 0; c < phases; ++c) {
-            const std::size_t first = std::size_t(starts[c]), n = std::size_t(starts[c + 1]) - first;
-            body(first + n * w / count, first + n * (w + 1) / count, w);
-            if (c + 1 < phases) barrier.wait(count);  // (the region's end waits after the last)
-        }
-    }
-#else
-    for (std::size_t c = 0; c < phases; ++c) body(std::size_t(starts[c]), std::size_t(starts[c + 1]), 0);
-#endif
-}
-
-// parallel_phases run pass after pass in one parallel region (a dense bed's
+// body(begin, end, worker) over the phases of a colouring, pass after pass:
+// phase c is the range [starts[c], starts[c + 1]), split among the workers,
+// and every worker finishes phase c before any starts c + 1 (a barrier after
+// each phase). For work whose items within a phase are independent
+// (contacts of one colour share no particle), so the result does not depend
+// on the number of workers. After each pass, after_pass(pass) runs on one
+// worker while the others wait and says whether another pass follows (at
+// most `passes` in all). All passes are one parallel region: a dense bed's
 // step has ten velocity passes and four overlap passes, and a region costs
-// ~3 us to start on the 2-core machine, ten times a barrier): body(begin, end,
-// worker) over every phase of a pass, then after_pass(pass) on one worker
-// while the others wait, which says whether another pass follows (at most
-// `passes` in all). Returns the passes run. The same sequence on one worker.
+// ~3 us to start on the 2-core machine, ten times a barrier. Returns the
+// passes run. The same sequence on one worker.
 template <class Body, class AfterPass>
 int parallel_passes(const std::vector<std::int32_t>& starts, int threads, int passes, Body&& body,
                     AfterPass&& after_pass) {

@@ -386,7 +386,6 @@ void Simulation::wrap_periodic() {
 void Simulation::find_contacts() {
     auto& s = state_;
     finder_.find(s, scene_.box, pairs_, pair_search_, boundary_.shear_offset());
-    walls_.clear();
     double worst = 0.0;
     for (const auto& c : pairs_)
         worst = std::max(worst, c.overlap / std::min(s.radius[c.i], s.radius[c.j]));
@@ -413,10 +412,12 @@ void Simulation::find_contacts() {
             }
           });
         }
-        worker_walls_.move_into(walls_);
+        worker_walls_.copy_into(walls_, threads_);
         // (a swept obstacle contact of a centre that crossed a segment counts
         // as deep as it went)
         for (const auto& w : walls_) worst = std::max(worst, w.overlap / s.radius[w.i]);
+    } else {
+        walls_.clear();
     }
     walls_found_in_drift_ = false;
     counters_.max_overlap = std::max(counters_.max_overlap, worst);

@@ -202,7 +202,7 @@ TEST_CASE("determinism: what a step keeps from the last (colouring, support orde
     CHECK(pbtest::identical(kept.state(), state));
 }
 
-TEST_CASE("determinism: parallel_phases holds every worker at each phase's end") {
+TEST_CASE("determinism: parallel_passes holds every worker at each phase's end") {
     // 2000 phases over one array of 64 values: phase c's item q reads the
     // values the other worker wrote in phase c - 1 (the array's other half)
     // and writes its own; a worker let through early would read stale values.
@@ -211,7 +211,7 @@ TEST_CASE("determinism: parallel_phases holds every worker at each phase's end")
     for (int c = 0; c <= 2000; ++c) starts.push_back(64 * c);
     auto run = [&](int threads) {
         std::vector<double> a(64, 1.0), b(64, 0.0);
-        pb::parallel_phases(starts, 0, threads, [&](std::size_t begin, std::size_t end, int) {
+        pb::parallel_passes(starts, threads, 1, [&](std::size_t begin, std::size_t end, int) {
             const std::size_t phase = begin / 64;
             std::vector<double>& from = phase % 2 ? b : a;
             std::vector<double>& to = phase % 2 ? a : b;
@@ -219,7 +219,7 @@ TEST_CASE("determinism: parallel_phases holds every worker at each phase's end")
                 const std::size_t k = q % 64;
                 to[k] = from[(k + 32) % 64] * 1.0001 + from[(k + 33) % 64] * 0.5 + double(phase % 7);
             }
-        });
+        }, [](int) { return false; });  // (one pass)
         return a;
     };
     CHECK(run(2) == run(1));
@@ -265,9 +265,9 @@ TEST_CASE("determinism: parallel_passes runs each pass's phases, then its after_
 }
 
 TEST_CASE("determinism: PerWorker::copy_into puts every worker's items in worker order") {
-    // each worker copies its own items: out holds exactly what move_into
-    // would append to an empty vector, whatever out held before, and the
-    // workers' vectors are left empty
+    // each worker copies its own items: out holds exactly every worker's
+    // items in worker order, whatever out held before, and the workers'
+    // vectors are left empty
     // (2000 items: below kParallelMin, one worker copies them all)
     for (int n : {2000, 20000})
     for (int threads : {1, 2, 3}) {
