@@ -221,8 +221,10 @@ void Simulation::step() {
     }
     if (policy_.threads() != threads_) use_threads(policy_.threads());
     const auto start = std::chrono::steady_clock::now();
+    const std::int64_t builds = finder_.list_builds();
     for (int k = 0; k < scene_.integrator.substeps; ++k) substep();
-    policy_.step_done(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    policy_.step_done(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                      finder_.list_builds() != builds);
 }
 
 void Simulation::substep() {

@@ -10,10 +10,15 @@
 // case holds, so the policy measures: every so often it times a window of
 // steps on one thread and a window on all, and runs on the faster until the
 // next probe. A probe on all cores that falls behind one thread's pace is cut
-// short, and probes that keep giving the same answer grow rarer, so probing
-// costs a few per cent at first and well under one per cent after. While it
+// short (at the very step that puts it a window and ten steps behind: beside a
+// busy core one step can wait a 16 ms time slice), what it lost spaces the
+// next probe out, and probes that keep giving the same answer grow rarer, so
+// probing costs a few per cent at first and well under one per cent after. While it
 // runs on all cores, a stretch of steps well behind one thread's pace at the
 // last probe starts a probe at once (a core taken after a long quiet run).
+// Steps that rebuild the neighbour list cost many others and come every few
+// dozen steps: a window holds one or not by chance, so while they are rare
+// they are not timed at all, and windows compare the steps that are alike.
 #pragma once
 
 #include <cstdint>
@@ -28,13 +33,16 @@ public:
     int max_threads() const { return max_threads_; }
     // Threads for the next step.
     int threads() const { return phase_ == Phase::ProbeOne ? 1 : phase_ == Phase::ProbeAll ? max_threads_ : chosen_; }
-    // The step just taken at threads() took this long (wall-clock seconds).
-    void step_done(double seconds);
+    // The step just taken at threads() took this long (wall-clock seconds);
+    // irregular: it did a rare piece of work the others do not (a neighbour
+    // list rebuilt), so it is left out of the timing while such steps are rare.
+    void step_done(double seconds, bool irregular = false);
 
 private:
     enum class Phase : std::int8_t { ProbeOne, ProbeAll, Run };
     void choose(int threads);
     void start_probe();
+    void begin_phase(Phase phase);
 
     int max_threads_ = 1;
     int chosen_ = 1;
@@ -49,6 +57,12 @@ private:
     long run_windows_ = 16;      // windows between probes (doubles while the answer holds)
     double window_start_ = 0.0;  // s, elapsed_ where the run's current window began
     int windows_behind_ = 0;     // windows in a row behind one thread's pace (Run on all cores)
+    double phase_seconds_ = 0.0;     // s, every step of the phase on all cores, irregular ones too
+    double phase_one_thread_ = 0.0;  // s, what those steps would have taken on one thread
+    double irregular_one_ = 0.0;     // s, an irregular step on one thread (a running mean; 0: none seen)
+    bool warmed_up_ = false;     // the run's first window on one thread was left untimed
+    long steps_ = 0;             // steps seen in all, and how many were irregular
+    long irregular_steps_ = 0;
 };
 
 }  // namespace pb

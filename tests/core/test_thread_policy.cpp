@@ -14,23 +14,26 @@ struct Outcome {
     double seconds = 0.0;
     long steps_on_all = 0;
 };
-Outcome simulate(pb::ThreadPolicy& policy, long steps, const std::function<double(int)>& step_time) {
+// irregular(k): whether step k is flagged irregular (a rebuild) to the policy
+Outcome simulate(pb::ThreadPolicy& policy, long steps, const std::function<double(int)>& step_time,
+                 const std::function<bool(long)>& irregular = {}) {
     Outcome out;
     for (long k = 0; k < steps; ++k) {
         const int threads = policy.threads();
         const double t = step_time(threads);
         out.seconds += t;
         out.steps_on_all += threads == policy.max_threads();
-        policy.step_done(t);
+        policy.step_done(t, irregular && irregular(k));
     }
     return out;
 }
 // Step times with a neighbour-list rebuild every 22 steps, 18 steps' cost
 // (the gas of 10^5 at dt = 1e-3: 0.5 ms a step on one thread); all cores
 // take `all` times one thread's time.
+bool is_rebuild(long k) { return k % 22 == 21; }
 std::function<double(int)> with_rebuilds(double all) {
     return [all, k = 0L](int t) mutable {
-        const double one = (k++ % 22 == 21) ? 9e-3 : 0.5e-3;
+        const double one = is_rebuild(k++) ? 9e-3 : 0.5e-3;
         return t == 1 ? one : all * one;
     };
 }
@@ -93,12 +96,41 @@ TEST_CASE("thread policy: all cores on a quiet machine, one thread beside a busy
         // the gas of 10^5 at dt = 1e-3: a step of 0.5 ms on one thread, a
         // rebuild of 9 ms every 22 steps, both 1.6x faster on two threads; a
         // probe window of 8 steps holds a rebuild or not, by chance
-        pb::ThreadPolicy policy(2);
-        CHECK(simulate(policy, kSteps, with_rebuilds(1.0 / 1.6)).steps_on_all > 0.95 * kSteps);
+        pb::ThreadPolicy flagged(2), unflagged(2);
+        CHECK(simulate(flagged, kSteps, with_rebuilds(1.0 / 1.6), is_rebuild).steps_on_all > 0.95 * kSteps);
+        CHECK(simulate(unflagged, kSteps, with_rebuilds(1.0 / 1.6)).steps_on_all > 0.95 * kSteps);
     }
     SUBCASE("busy, with rebuilds: still one thread") {
+        pb::ThreadPolicy flagged(2), unflagged(2);
+        CHECK(simulate(flagged, kSteps, with_rebuilds(5.0), is_rebuild).steps_on_all < 0.02 * kSteps);
+        CHECK(simulate(unflagged, kSteps, with_rebuilds(5.0)).steps_on_all < 0.02 * kSteps);
+    }
+    SUBCASE("busy: a flagged rebuild that waits a time slice is not left out") {
+        // beside a busy core, a rebuild on two threads waited 20-45 ms
+        // against 4-12 ms on one (measured): the probe on all cores is cut
+        // at that step, and the loss spaces the next probe out
         pb::ThreadPolicy policy(2);
-        CHECK(simulate(policy, kSteps, with_rebuilds(5.0)).steps_on_all < 0.02 * kSteps);
+        const Outcome o = simulate(
+            policy, kSteps,
+            [k = 0L](int t) mutable {
+                const bool rebuild = is_rebuild(k++);
+                if (t == 1) return rebuild ? 9e-3 : 0.7e-3;
+                return rebuild ? 40e-3 : 0.65e-3;  // the plain steps barely behind
+            },
+            is_rebuild);
+        const double one_thread = kSteps * (21 * 0.7e-3 + 9e-3) / 22;
+        CHECK(o.seconds < one_thread / 0.97);
+    }
+    SUBCASE("busy and erratic: a probe that happened to be fast does not hold all cores for long") {
+        // beside a busy core the steps on two threads are fast for a while,
+        // then wait a time slice: most of the time, several times one thread
+        pb::ThreadPolicy policy(2);
+        const Outcome o = simulate(policy, kSteps, [k = 0L](int t) mutable {
+            ++k;
+            if (t == 1) return kOne;
+            return (k / 40) % 3 == 0 ? 0.6 * kOne : 4.0 * kOne;
+        });
+        CHECK(o.seconds < kSteps * kOne / 0.95);
     }
     SUBCASE("a second core that barely helps is not worth its risk") {
         pb::ThreadPolicy policy(2);
