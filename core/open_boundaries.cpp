@@ -157,7 +157,25 @@ void OpenBoundaries::insert_entering(State& s, bool& changed) {
     for (double r : s.radius) r_max = std::max(r_max, r);
     for (const auto& q : state_.queue) r_max = std::max(r_max, q.radius);
     Occupancy occupied(scene_.box, r_max, s.size() + 16);
-    occupied.add_all(s);
+    // Only the particles that can touch a place drawn in an inlet: within two
+    // of the largest radii of its region (a walled box; through periodic
+    // images every particle). The same answers as with all of them, for a
+    // fraction of the work: in a silo the inlet is a strip above the bed.
+    const BoxParams& box = scene_.box;
+    if (box.periodic_x() || box.periodic_y()) {
+        occupied.add_all(s);
+    } else {
+        const double reach = 2.0 * r_max * (1.0 + 1e-3);
+        auto near_an_inlet = [&](const Vec2& x) {
+            for (const InletParams& in : inlets)
+                if (x.x() > in.region_lo.x() - reach && x.x() < in.region_hi.x() + reach &&
+                    x.y() > in.region_lo.y() - reach && x.y() < in.region_hi.y() + reach)
+                    return true;
+            return false;
+        };
+        for (std::size_t i = 0; i < s.size(); ++i)
+            if (near_an_inlet(s.position[i])) occupied.add(s.position[i], s.radius[i]);
+    }
     occupied.avoid_obstacles(scene_, s.time);  // where the obstacles are now (they may move)
     const double kappa = scene_.inertia_factor();
     std::vector<char> full(inlets.size(), 0);  // an inlet that found no room waits for the next step

@@ -208,6 +208,35 @@ TEST_CASE("open boundaries: each insertion overlaps nothing and lies inside the 
     CHECK(sim.open_boundaries().state().made[0] > 20);
 }
 
+TEST_CASE("open boundaries: an inlet sees the particles around its region, not only those in it") {
+    // a ring of particles at rest whose centres lie just outside the region,
+    // reaching into it: the insertions must stay clear of them (placement
+    // looks only at particles within reach of the region)
+    pb::Scene scene = falling_scene(0);
+    scene.forces.gravity = Vec2::Zero();
+    const double r = scene.particles.radius;
+    pb::InletParams in;
+    in.name = "feed";
+    in.region_lo = Vec2(0.1, 0.3);
+    in.region_hi = Vec2(0.16, 0.36);
+    in.rate = 1e5;  // far more than fit: the region is filled at once
+    in.count = 1000;
+    scene.inlets.push_back(in);
+    for (double t = 0.0; t < 0.06; t += 2.1 * r) {
+        scene.explicit_particles.push_back({0.1 + t, 0.3 - 0.5 * r, 0.0, 0.0});
+        scene.explicit_particles.push_back({0.1 + t, 0.36 + 0.5 * r, 0.0, 0.0});
+        scene.explicit_particles.push_back({0.1 - 0.5 * r, 0.3 + t, 0.0, 0.0});
+        scene.explicit_particles.push_back({0.16 + 0.5 * r, 0.3 + t, 0.0, 0.0});
+    }
+    pb::Simulation sim(scene);
+    const std::size_t ring = sim.state().size();
+    REQUIRE(ring == scene.explicit_particles.size());
+    sim.step();
+    const std::size_t added = sim.state().size() - ring;
+    CHECK(added > 3);  // some fit between the ring's reach and each other
+    check_inserted(sim.state(), added, in);
+}
+
 TEST_CASE("open boundaries: the run guard does not report a particle leaving through an open side") {
     pb::Scene scene = falling_scene(1);
     scene.explicit_particles.push_back({0.15, -0.001, 0.0, -1.0});
