@@ -72,6 +72,47 @@ inline bool test_pair(const State& s, const BoxParams& box, double shear_offset,
 }
 }  // namespace
 
+namespace {
+// The smallest, largest and mean radius in one pass (four lanes, so that the
+// loop is not one long chain of dependent additions: 10^5 radii took ~0.4
+// Mcycles that way, at every rebuild). The mean only guides the choice of the
+// skin, which changes when the list is rebuilt and never which pairs it finds:
+// its last bits do not matter.
+struct RadiusRange {
+    double min = HUGE_VAL, max = -HUGE_VAL, mean = 0.0;
+};
+RadiusRange radius_range(const std::vector<double>& radius) {
+    constexpr int kLanes = 4;
+    double lo[kLanes], hi[kLanes], sum[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+        lo[l] = HUGE_VAL;
+        hi[l] = -HUGE_VAL;
+        sum[l] = 0.0;
+    }
+    const std::size_t n = radius.size();
+    std::size_t k = 0;
+    for (; k + kLanes <= n; k += kLanes)
+        for (int l = 0; l < kLanes; ++l) {
+            lo[l] = std::min(lo[l], radius[k + l]);
+            hi[l] = std::max(hi[l], radius[k + l]);
+            sum[l] += radius[k + l];
+        }
+    for (; k < n; ++k) {
+        lo[0] = std::min(lo[0], radius[k]);
+        hi[0] = std::max(hi[0], radius[k]);
+        sum[0] += radius[k];
+    }
+    RadiusRange range;
+    for (int l = 0; l < kLanes; ++l) {
+        range.min = std::min(range.min, lo[l]);
+        range.max = std::max(range.max, hi[l]);
+        range.mean += sum[l];
+    }
+    range.mean /= double(std::max<std::size_t>(n, 1));
+    return range;
+}
+}  // namespace
+
 GridDimensions grid_dimensions(double width, double height, double min_cell, std::size_t particles) {
     const double max_cells = 4.0 * double(particles) + 1024.0;
     const double cell = std::max(min_cell, std::sqrt(width * height / max_cells));
@@ -162,11 +203,12 @@ void PairFinder::neighbor_list(const State& s, const BoxParams& box, std::vector
     }
     if (rebuild) {
         if (list_valid_ && built_at_.size() == n) list_drift(s, box);
-        const double r_min = *std::min_element(s.radius.begin(), s.radius.end());
-        skin_ = displacement_per_step_ < 0.0 ? kSkinPerRadius * r_min : choose_skin(s, displacement_per_step_);
+        const RadiusRange radii = radius_range(s.radius);
+        skin_ = displacement_per_step_ < 0.0 ? kSkinPerRadius * radii.min
+                                             : choose_skin(n, radii.min, 2.0 * radii.mean, displacement_per_step_);
         const bool sheared = shear_offset_ != 0.0;
         std::vector<PairContact> found;
-        if (!sheared && list_candidates(s, box, skin_)) {
+        if (!sheared && list_candidates(s, box, skin_, radii.max)) {
             // in (i, j) order already
         } else {
             candidates_.clear();
@@ -256,18 +298,13 @@ void PairFinder::list_drift(const State& s, const BoxParams& box) {
     displacement_per_step_ = std::sqrt(measure(mid).max2) / steps;
 }
 
-double PairFinder::choose_skin(const State& s, double displacement_per_step) const {
+double PairFinder::choose_skin(std::size_t n, double r_min, double d, double displacement_per_step) const {
     // Work per particle and step, in units of one pair test: the candidates
     // c(skin), tested every step, plus a rebuild (about 6 c tests on the grid
     // and a fixed ~20 for sorting and copying) every (skin/2)/displacement
     // steps. c grows as (d + skin)^2, d the mean diameter, from the count of
     // the last list (which knows how densely the particles are packed where
     // they are: a bed in a mostly empty silo is dense).
-    const std::size_t n = s.size();
-    const double r_min = *std::min_element(s.radius.begin(), s.radius.end());
-    double r_sum = 0.0;
-    for (double r : s.radius) r_sum += r;
-    const double d = 2.0 * r_sum / double(n);
     const double c_now = std::max(0.5, double(candidates_.size()) / double(n));
     static const double kSkins[] = {0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
     double best = kSkinPerRadius * r_min, best_cost = HUGE_VAL;
@@ -285,9 +322,8 @@ double PairFinder::choose_skin(const State& s, double displacement_per_step) con
     return best;
 }
 
-bool PairFinder::sort_into_cells(const State& s, const BoxParams& box, double margin) {
+bool PairFinder::sort_into_cells(const State& s, const BoxParams& box, double margin, double r_max) {
     const auto n = static_cast<std::int32_t>(s.size());
-    const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
     // no pair interacts farther apart than 2 r_max + margin
     const GridDimensions dims = grid_dimensions(box.width, box.height, 2.0 * r_max + margin, s.size());
     const long ncx = dims.nx, ncy = dims.ny;
@@ -317,9 +353,9 @@ bool PairFinder::sort_into_cells(const State& s, const BoxParams& box, double ma
     return true;
 }
 
-bool PairFinder::list_candidates(const State& s, const BoxParams& box, double margin) {
+bool PairFinder::list_candidates(const State& s, const BoxParams& box, double margin, double r_max) {
     if (s.size() == 0) return true;
-    if (!sort_into_cells(s, box, margin)) return false;
+    if (!sort_into_cells(s, box, margin, r_max)) return false;
     const long ncx = grid_nx_, ncy = grid_ny_;
     const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
     worker_candidates_.resize(std::max(1, threads_));
@@ -387,7 +423,7 @@ void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<P
 
 bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out) {
     if (s.size() == 0) return true;
-    if (!sort_into_cells(s, box, margin)) return false;
+    if (!sort_into_cells(s, box, margin, *std::max_element(s.radius.begin(), s.radius.end()))) return false;
     const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
     const long ncx = grid_nx_, ncy = grid_ny_;
     const bool sheared = shear_offset_ != 0.0;

@@ -71,19 +71,21 @@ private:
     bool grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out);
     // The counting sort of the particles into the cells of the grid (cell_of_,
     // cell_start_, sorted_); false if the box is too small for a grid.
-    bool sort_into_cells(const State& s, const BoxParams& box, double margin);
+    // r_max: the largest radius (the cells are sized for it).
+    bool sort_into_cells(const State& s, const BoxParams& box, double margin, double r_max);
     // The neighbour list's candidates (pairs closer than r_i + r_j + margin)
     // in (i, j) order, found in parallel: each worker takes a range of i and
     // scans the nine cells around each for j > i, so the workers' lists joined
     // in worker order are already sorted, whatever their number. False as
     // sort_into_cells. (Not for sheared images: grid() serves those.)
-    bool list_candidates(const State& s, const BoxParams& box, double margin);
+    bool list_candidates(const State& s, const BoxParams& box, double margin, double r_max);
     void neighbor_list(const State& s, const BoxParams& box, std::vector<PairContact>& out);
     // The skin for the next list: the one of a few that minimises the
     // estimated work per step (candidates tested every step, plus the
     // rebuild's share), from the fastest particle's displacement per step
     // since the last build.
-    double choose_skin(const State& s, double displacement_per_step) const;
+    // (n particles, the smallest radius r_min and the mean diameter d)
+    double choose_skin(std::size_t n, double r_min, double d, double displacement_per_step) const;
 
     PairSearch last_method_ = PairSearch::Auto;
     std::vector<std::int32_t> cell_of_;     // (N) cell index of each particle
