@@ -107,7 +107,9 @@ void ThreadPolicy::step_done(double seconds, bool irregular) {
     elapsed_ += seconds;
     switch (phase_) {
         case Phase::ProbeOne:
-            if (done_ < probe_window_) return;
+            // (the window, or what fits in kMaxProbeSeconds: the first probe
+            // does not know yet how long a step takes)
+            if (done_ < probe_window_ && elapsed_ < kMaxProbeSeconds) return;
             if (!warmed_up_) {
                 // a run's first steps are not its pace (the first list, caches
                 // still cold: up to twice a later step): time the next window
