@@ -61,6 +61,11 @@ void ThreadPolicy::choose(int threads) {
 }
 
 void ThreadPolicy::start_probe() {
+    // a run on one thread just timed hundreds of steps on one thread: the
+    // probe's own few dozen count only where they are faster (one thread's
+    // steps are slowed now and then when the scheduler puts it beside the busy
+    // program: 4.5 ms a step against 0.67 for 26 steps, seen in a probe)
+    one_in_run_ = phase_ == Phase::Run && chosen_ == 1 && done_ >= kMinProbeSteps ? elapsed_ / double(done_) : 0.0;
     skip_next_ = chosen_ != 1;
     begin_phase(Phase::ProbeOne);
 }
@@ -119,6 +124,7 @@ void ThreadPolicy::step_done(double seconds, bool irregular) {
                 return;
             }
             one_per_step_ = elapsed_ / double(done_);
+            if (one_in_run_ > 0.0) one_per_step_ = std::min(one_per_step_, one_in_run_);
             // windows of about kWindowSeconds (at least 8 steps)
             window_ = std::clamp(long(kWindowSeconds / std::max(one_per_step_, 1e-9)), 8L, 1L << 20);
             probe_window_ =

@@ -59,6 +59,7 @@ private:
     int windows_behind_ = 0;     // windows in a row behind one thread's pace (Run on all cores)
     double phase_seconds_ = 0.0;     // s, every step of the phase on all cores, irregular ones too
     double phase_one_thread_ = 0.0;  // s, what those steps would have taken on one thread
+    double one_in_run_ = 0.0;        // s, a step in the run on one thread before this probe (0: none)
     double irregular_one_ = 0.0;     // s, an irregular step on one thread (a running mean; 0: none seen)
     bool warmed_up_ = false;     // the run's first window on one thread was left untimed
     long steps_ = 0;             // steps seen in all, and how many were irregular
