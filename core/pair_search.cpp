@@ -70,9 +70,7 @@ inline bool test_pair(const State& s, const BoxParams& box, double shear_offset,
     c.overlap = r.sigma - margin - normal_of(r.d, c.normal);
     return true;
 }
-}  // namespace
 
-namespace {
 // The smallest, largest and mean radius in one pass (four lanes, so that the
 // loop is not one long chain of dependent additions: 10^5 radii took ~0.4
 // Mcycles that way, at every rebuild). The mean only guides the choice of the
@@ -82,31 +80,23 @@ struct RadiusRange {
     double min = HUGE_VAL, max = -HUGE_VAL, mean = 0.0;
 };
 RadiusRange radius_range(const std::vector<double>& radius) {
-    constexpr int kLanes = 4;
-    double lo[kLanes], hi[kLanes], sum[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-        lo[l] = HUGE_VAL;
-        hi[l] = -HUGE_VAL;
-        sum[l] = 0.0;
-    }
+    constexpr std::size_t kLanes = 4;
+    RadiusRange lane[kLanes];  // (mean: the lane's sum, until the end)
+    auto add = [](RadiusRange& l, double r) {
+        l.min = std::min(l.min, r);
+        l.max = std::max(l.max, r);
+        l.mean += r;
+    };
     const std::size_t n = radius.size();
     std::size_t k = 0;
     for (; k + kLanes <= n; k += kLanes)
-        for (int l = 0; l < kLanes; ++l) {
-            lo[l] = std::min(lo[l], radius[k + l]);
-            hi[l] = std::max(hi[l], radius[k + l]);
-            sum[l] += radius[k + l];
-        }
-    for (; k < n; ++k) {
-        lo[0] = std::min(lo[0], radius[k]);
-        hi[0] = std::max(hi[0], radius[k]);
-        sum[0] += radius[k];
-    }
+        for (std::size_t l = 0; l < kLanes; ++l) add(lane[l], radius[k + l]);
+    for (; k < n; ++k) add(lane[0], radius[k]);
     RadiusRange range;
-    for (int l = 0; l < kLanes; ++l) {
-        range.min = std::min(range.min, lo[l]);
-        range.max = std::max(range.max, hi[l]);
-        range.mean += sum[l];
+    for (const RadiusRange& l : lane) {
+        range.min = std::min(range.min, l.min);
+        range.max = std::max(range.max, l.max);
+        range.mean += l.mean;
     }
     range.mean /= double(std::max<std::size_t>(n, 1));
     return range;
@@ -423,7 +413,7 @@ void PairFinder::brute_force(const State& s, const BoxParams& box, std::vector<P
 
 bool PairFinder::grid(const State& s, const BoxParams& box, double margin, std::vector<PairContact>& out) {
     if (s.size() == 0) return true;
-    if (!sort_into_cells(s, box, margin, *std::max_element(s.radius.begin(), s.radius.end()))) return false;
+    if (!sort_into_cells(s, box, margin, radius_range(s.radius).max)) return false;
     const bool periodic_x = box.periodic_x(), periodic_y = box.periodic_y();
     const long ncx = grid_nx_, ncy = grid_ny_;
     const bool sheared = shear_offset_ != 0.0;

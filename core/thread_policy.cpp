@@ -70,6 +70,11 @@ void ThreadPolicy::start_probe() {
     begin_phase(Phase::ProbeOne);
 }
 
+void ThreadPolicy::probe_now() {
+    run_windows_ = kMinRunWindows;  // (whatever the probe finds, look again soon)
+    start_probe();
+}
+
 void ThreadPolicy::begin_phase(Phase phase) {
     phase_ = phase;
     done_ = 0;
@@ -98,13 +103,12 @@ void ThreadPolicy::step_done(double seconds, bool irregular) {
     // pace a phase on all cores is: a step beside a busy core can wait a whole
     // time slice of the scheduler (a rebuild 20-45 ms against 4-12 ms), and
     // more than a window behind is enough to know, at any step.
-    if (on_all && phase_ != Phase::ProbeOne) {
+    if (on_all) {  // (a probe on one thread is not on all)
         phase_seconds_ += seconds;
         phase_one_thread_ += rare ? (irregular_one_ > 0.0 ? irregular_one_ : seconds) : one_per_step_;
         if (phase_seconds_ > kFarBehind * phase_one_thread_ + kWindowSeconds + kSpikeSteps * one_per_step_) {
             if (phase_ == Phase::ProbeAll) return choose(1);
-            run_windows_ = kMinRunWindows;  // (whatever the probe finds, look again soon)
-            return start_probe();
+            return probe_now();
         }
     }
     if (rare) return;
@@ -154,10 +158,7 @@ void ThreadPolicy::step_done(double seconds, bool irregular) {
                 const bool behind = elapsed_ - window_start_ > kBehind * one_per_step_ * double(window_);
                 windows_behind_ = behind ? windows_behind_ + 1 : 0;
                 window_start_ = elapsed_;
-                if (windows_behind_ >= 2) {
-                    run_windows_ = kMinRunWindows;  // (whatever the probe finds, look again soon)
-                    return start_probe();
-                }
+                if (windows_behind_ >= 2) return probe_now();
             }
             if (done_ >= run_windows_ * window_) start_probe();
             return;

@@ -42,6 +42,8 @@ private:
     enum class Phase : std::int8_t { ProbeOne, ProbeAll, Run };
     void choose(int threads);
     void start_probe();
+    // a run on all cores fell behind one thread's pace: probe at once
+    void probe_now();
     void begin_phase(Phase phase);
 
     int max_threads_ = 1;
