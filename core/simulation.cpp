@@ -508,7 +508,20 @@ void Simulation::resolve_velocities() {
     // the blow on as a sequence of binary collisions would (Newton's cradle).
     // Passes stop when nothing approaches (to 1e-9 of the rest velocity).
     const double velocity_tolerance = 1e-9 * std::max(rest_velocity, 1e-9);
-    colour_contacts(n_pairs, n_walls);
+    // The support pass's order (positions and contacts alone) is found on a
+    // second thread while the first colours the contacts: both are serial.
+    const bool support_follows = rest_velocity > 0.0 && scene_.forces.gravity != Vec2::Zero();
+    if (support_follows && threads_ > 1 && colouring_ && n_pairs + n_walls >= colour_min_contacts_) {
+        parallel_ranges(2, threads_, [&](std::size_t begin, std::size_t end, int) {
+            for (std::size_t task = begin; task < end; ++task) {
+                if (task == 0) colour_contacts(n_pairs, n_walls);
+                else order_support();
+            }
+        }, 0);
+        support_ordered_ = true;
+    } else {
+        colour_contacts(n_pairs, n_walls);
+    }
     const int passes = std::max(1, c.iterations);
     auto run = [&](auto materials, auto measure) {
         if (colours_active_)
@@ -524,7 +537,8 @@ void Simulation::resolve_velocities() {
                                            : (materials_ ? run(std::true_type{}, std::false_type{})
                                                          : run(std::false_type{}, std::false_type{}));
     // (the support pass orders contacts along gravity: none without it)
-    if (rest_velocity > 0.0 && changed && scene_.forces.gravity != Vec2::Zero()) propagate_support();
+    if (support_follows && changed) propagate_support();
+    support_ordered_ = false;
 
     for (char impact : pair_impact_) counters_.collisions += impact;
     for (char impact : wall_impact_) counters_.wall_hits += impact;
@@ -622,9 +636,13 @@ bool Simulation::coloured_velocity_passes(double rest_velocity, double velocity_
             bool any = false;
             for (std::size_t q = begin; q < end; ++q) {
                 const auto k = std::size_t(colour_order_[q]);
-                if (k < n_pairs)
-                    any |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance, contact_pair_push_[k],
-                                                            contact_pair_tangential_[k]);
+                if (k < n_pairs) {
+                    // (the impulses are kept for the tallies only)
+                    double push, tangential;
+                    any |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance,
+                                                            kMeasure ? contact_pair_push_[k] : push,
+                                                            kMeasure ? contact_pair_tangential_[k] : tangential);
+                }
                 else
                     any |= collide_wall_contact<kMaterials>(k - n_pairs, rest_velocity, velocity_tolerance,
                                                             contact_push_[k - n_pairs], contact_work_[k - n_pairs]);
@@ -703,27 +721,9 @@ void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
     coloured_walls_ = n_walls;
 }
 
-void Simulation::propagate_support() {
-    // Shock propagation (Guendelman, Bridson & Fedkiw 2003): Gauss-Seidel
-    // passes carry the weight of a column down to the floor only slowly, and
-    // the approach they leave would keep a bed jittering. One last pass, from
-    // the floor up, treats the lower particle of each contact as immovable and
-    // removes what approach is left (inelastically): nothing in a stack then
-    // approaches, and kinetic energy can only go down.
+void Simulation::order_support() {
     auto& s = state_;
     const Vec2 up = -scene_.forces.gravity.normalized();
-    // walls are immovable: the approach relative to the wall's surface goes
-    // (a vibrating floor carries its bed)
-    const auto& elements = boundary_.walls();
-    for (std::size_t k = 0; k < walls_.size(); ++k) {
-        const auto& w = walls_[k];
-        const WallElement& element = elements[w.wall];
-        ContactAccumulator acc;
-        solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal, s.radius[w.i], 0.0,
-                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc, element.point_velocity);
-        if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
-        if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
-    }
     // The pairs by (height of the lower particle, pair): a strict order, so
     // any sort gives the same sequence. While the contacts are those of last
     // step, last step's sequence with this step's heights is nearly sorted (a
@@ -747,6 +747,31 @@ void Simulation::propagate_support() {
         sort_by_key(support_order_, support_scratch_, support_counts_);
     }
     support_set_ = contact_set_;
+}
+
+void Simulation::propagate_support() {
+    // Shock propagation (Guendelman, Bridson & Fedkiw 2003): Gauss-Seidel
+    // passes carry the weight of a column down to the floor only slowly, and
+    // the approach they leave would keep a bed jittering. One last pass, from
+    // the floor up, treats the lower particle of each contact as immovable and
+    // removes what approach is left (inelastically): nothing in a stack then
+    // approaches, and kinetic energy can only go down.
+    auto& s = state_;
+    const Vec2 up = -scene_.forces.gravity.normalized();
+    // walls are immovable: the approach relative to the wall's surface goes
+    // (a vibrating floor carries its bed)
+    const auto& elements = boundary_.walls();
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+        const auto& w = walls_[k];
+        const WallElement& element = elements[w.wall];
+        ContactAccumulator acc;
+        solve_contact(s.velocity[w.i], s.omega[w.i], nullptr, nullptr, w.normal, s.radius[w.i], 0.0,
+                      s.inv_mass[w.i], 0.0, s.inv_inertia[w.i], 0.0, 0.0, 0.0, 0.0, acc, element.point_velocity);
+        if (element.moving) add_wall_work(w.wall, w.normal, acc, element.point_velocity);
+        if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
+    }
+    if (!support_ordered_) order_support();
+    support_ordered_ = false;
     for (const auto& entry : support_order_) {
         const auto& p = pairs_[entry.second];
         const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
@@ -839,9 +864,15 @@ __attribute__((flatten)) bool Simulation::overlap_pass_pair(std::size_t k, bool 
     const auto& p = pairs_[k];
     const int i = p.i, j = p.j;
     const Vec2 d = boundary_.min_image(s.position[j] - s.position[i]);
+    const double allowed = c.allowed_overlap * std::min(s.radius[i], s.radius[j]);
+    // Most pairs of a bed are within the allowance after the first pass: a
+    // squared distance clearly beyond it (by a relative 1e-9, far above the
+    // rounding of the test below) skips the square root; the rest are decided
+    // exactly as always.
+    const double reach = s.radius[i] + s.radius[j] - allowed;
+    if (reach > 0.0 && d.squaredNorm() > reach * reach * (1.0 + 1e-9)) return false;
     Vec2 n;
     const double dist = normal_of(d, n);
-    const double allowed = c.allowed_overlap * std::min(s.radius[i], s.radius[j]);
     const double excess = s.radius[i] + s.radius[j] - dist - allowed;
     if (excess <= 0.0) return false;
     const double wi = s.inv_mass[i], wj = s.inv_mass[j];

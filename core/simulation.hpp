@@ -193,6 +193,10 @@ private:
     bool overlap_pass_pair(std::size_t k, bool obstacles);
     void build_materials();
     void propagate_support();
+    // support_order_ for this step's contacts and heights (propagate_support's
+    // order; support_ordered_ once found this step)
+    void order_support();
+    bool support_ordered_ = false;
     void resolve_report_original_pairs();
     void remove_overlaps();
     void clamp_to_walls(std::size_t i) {
