@@ -537,8 +537,20 @@ void Simulation::resolve_velocities() {
                                            : (materials_ ? run(std::true_type{}, std::false_type{})
                                                          : run(std::false_type{}, std::false_type{}));
     // (the support pass orders contacts along gravity: none without it)
-    if (support_follows && changed) propagate_support();
-    support_ordered_ = false;
+    // On more than one thread a dense bed's support pass (velocities) runs
+    // beside the first overlap pass (positions): neither reads what the other
+    // writes. Not with the energy budget or a measurement, which look at the
+    // velocities or positions in between.
+    if (support_follows && changed) {
+        if (threads_ > 1 && colours_active_ && c.position_iterations > 0 && !budget_ && !measure_impulses_) {
+            if (!support_ordered_) order_support();  // (positions change next)
+            support_ordered_ = true;
+            support_pending_ = true;
+        } else {
+            propagate_support();
+        }
+    }
+    if (!support_pending_) support_ordered_ = false;
 
     for (char impact : pair_impact_) counters_.collisions += impact;
     for (char impact : wall_impact_) counters_.wall_hits += impact;
@@ -747,9 +759,16 @@ void Simulation::order_support() {
         sort_by_key(support_order_, support_scratch_, support_counts_);
     }
     support_set_ = contact_set_;
+    // which of each pair is the lower (the pass itself then reads no position)
+    support_i_lower_.resize(n_pairs);
+    for (std::size_t q = 0; q < n_pairs; ++q) {
+        const auto& p = pairs_[support_order_[q].second];
+        support_i_lower_[q] = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
+    }
 }
 
 void Simulation::propagate_support() {
+    support_pending_ = false;
     // Shock propagation (Guendelman, Bridson & Fedkiw 2003): Gauss-Seidel
     // passes carry the weight of a column down to the floor only slowly, and
     // the approach they leave would keep a bed jittering. One last pass, from
@@ -757,7 +776,6 @@ void Simulation::propagate_support() {
     // removes what approach is left (inelastically): nothing in a stack then
     // approaches, and kinetic energy can only go down.
     auto& s = state_;
-    const Vec2 up = -scene_.forces.gravity.normalized();
     // walls are immovable: the approach relative to the wall's surface goes
     // (a vibrating floor carries its bed)
     const auto& elements = boundary_.walls();
@@ -772,9 +790,9 @@ void Simulation::propagate_support() {
     }
     if (!support_ordered_) order_support();
     support_ordered_ = false;
-    for (const auto& entry : support_order_) {
-        const auto& p = pairs_[entry.second];
-        const bool i_lower = up.dot(s.position[p.i]) <= up.dot(s.position[p.j]);
+    for (std::size_t q = 0; q < support_order_.size(); ++q) {
+        const auto& p = pairs_[support_order_[q].second];
+        const bool i_lower = support_i_lower_[q];
         const int i = p.i, j = p.j;
         // Holding the lower particle fixed only removes energy while it does not
         // itself move towards the upper one (then the upper one is merely
@@ -821,23 +839,44 @@ void Simulation::remove_overlaps() {
     // the report's exchange never separated overlapping pairs
     const bool obstacles = boundary_.has_obstacles();
     if (obstacles) moved_.assign(s.size(), 0);
+    if (support_pending_ && !(c.model == CollisionModel::Crowe && colours_active_)) propagate_support();
     if (c.model == CollisionModel::Crowe) {
         if (colours_active_) {
             // a dense bed: colour by colour, as the velocity passes
+            int passes = c.position_iterations;
+            if (support_pending_) {
+                // the first pass on one worker, colour by colour, while the
+                // other runs the support pass
+                bool moved = false;
+                parallel_ranges(2, threads_, [&](std::size_t begin, std::size_t end, int) {
+                    for (std::size_t task = begin; task < end; ++task) {
+                        if (task == 0) {
+                            propagate_support();
+                            continue;
+                        }
+                        for (std::int32_t q = 0; q < pair_colour_start_.back(); ++q)  // (colours active: not empty)
+                            moved |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
+                    }
+                }, 0);
+                passes = moved ? passes - 1 : 0;
+            }
             std::vector<char> worker_moved(std::max(1, threads_), 0);
-            parallel_passes(
-                pair_colour_start_, threads_, c.position_iterations,
-                [&](std::size_t begin, std::size_t end, int w) {
-                    bool any = false;
-                    for (std::size_t q = begin; q < end; ++q)
-                        any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
-                    worker_moved[w] |= any;
-                },
-                [&](int) {
-                    const bool moved = std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
-                    std::fill(worker_moved.begin(), worker_moved.end(), 0);
-                    return moved;
-                });
+            if (passes > 0) {
+                parallel_passes(
+                    pair_colour_start_, threads_, passes,
+                    [&](std::size_t begin, std::size_t end, int w) {
+                        bool any = false;
+                        for (std::size_t q = begin; q < end; ++q)
+                            any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
+                        worker_moved[w] |= any;
+                    },
+                    [&](int) {
+                        const bool moved =
+                            std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
+                        std::fill(worker_moved.begin(), worker_moved.end(), 0);
+                        return moved;
+                    });
+            }
         } else {
             for (int pass = 0; pass < c.position_iterations; ++pass) {
                 bool moved = false;

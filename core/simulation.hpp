@@ -197,6 +197,8 @@ private:
     // order; support_ordered_ once found this step)
     void order_support();
     bool support_ordered_ = false;
+    bool support_pending_ = false;  // resolve_velocities left the support pass to remove_overlaps
+    std::vector<char> support_i_lower_;  // (support_order_) the pair's i is the lower particle
     void resolve_report_original_pairs();
     void remove_overlaps();
     void clamp_to_walls(std::size_t i) {
