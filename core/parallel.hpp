@@ -53,6 +53,15 @@ void parallel_ranges(std::size_t n, int threads, Body&& body, std::size_t min_it
 #endif
 }
 
+// first() and second() side by side on two workers (one after the other
+// on one): two serial jobs that share nothing they write.
+template <class First, class Second>
+void side_by_side(int threads, First&& first, Second&& second) {
+    parallel_ranges(2, std::min(threads, 2), [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t job = begin; job < end; ++job) job == 0 ? first() : second();
+    }, 0);
+}
+
 // One vector for each worker of a loop, each on a cache line of its own: a
 // worker's push_back writes its vector's end pointer, and two workers'
 // pointers on one line would send that line from core to core at every push

@@ -511,17 +511,11 @@ void Simulation::resolve_velocities() {
     // The support pass's order (positions and contacts alone) is found on a
     // second thread while the first colours the contacts: both are serial.
     const bool support_follows = rest_velocity > 0.0 && scene_.forces.gravity != Vec2::Zero();
-    if (support_follows && threads_ > 1 && colouring_ && n_pairs + n_walls >= colour_min_contacts_) {
-        parallel_ranges(2, threads_, [&](std::size_t begin, std::size_t end, int) {
-            for (std::size_t task = begin; task < end; ++task) {
-                if (task == 0) colour_contacts(n_pairs, n_walls);
-                else order_support();
-            }
-        }, 0);
-        support_ordered_ = true;
-    } else {
+    support_ordered_ = support_follows && threads_ > 1 && colouring_applies(n_pairs + n_walls);
+    if (support_ordered_)
+        side_by_side(threads_, [&] { colour_contacts(n_pairs, n_walls); }, [&] { order_support(); });
+    else
         colour_contacts(n_pairs, n_walls);
-    }
     const int passes = std::max(1, c.iterations);
     auto run = [&](auto materials, auto measure) {
         if (colours_active_)
@@ -537,20 +531,15 @@ void Simulation::resolve_velocities() {
                                            : (materials_ ? run(std::true_type{}, std::false_type{})
                                                          : run(std::false_type{}, std::false_type{}));
     // (the support pass orders contacts along gravity: none without it)
-    // On more than one thread a dense bed's support pass (velocities) runs
-    // beside the first overlap pass (positions): neither reads what the other
-    // writes. Not with the energy budget or a measurement, which look at the
-    // velocities or positions in between.
+    // Ordered beside the colouring, a dense bed's support pass (velocities)
+    // runs beside the first overlap pass (positions): neither reads what the
+    // other writes. Not with the energy budget or a measurement, which look
+    // at the velocities or positions in between.
     if (support_follows && changed) {
-        if (threads_ > 1 && colours_active_ && c.position_iterations > 0 && !budget_ && !measure_impulses_) {
-            if (!support_ordered_) order_support();  // (positions change next)
-            support_ordered_ = true;
-            support_pending_ = true;
-        } else {
-            propagate_support();
-        }
+        support_pending_ = support_ordered_ && colours_active_ && crowe_pairs && c.position_iterations > 0 &&
+                           !budget_ && !measure_impulses_;
+        if (!support_pending_) propagate_support();
     }
-    if (!support_pending_) support_ordered_ = false;
 
     for (char impact : pair_impact_) counters_.collisions += impact;
     for (char impact : wall_impact_) counters_.wall_hits += impact;
@@ -680,7 +669,7 @@ bool Simulation::coloured_velocity_passes(double rest_velocity, double velocity_
 void Simulation::colour_contacts(std::size_t n_pairs, std::size_t n_walls) {
     colours_active_ = false;
     const std::size_t contacts = n_pairs + n_walls;
-    if (!colouring_ || contacts < colour_min_contacts_ || boundary_.lees_edwards()) return;
+    if (!colouring_applies(contacts)) return;
     // The colouring is a function of the contact list alone: while the list is
     // the one last coloured (a bed at rest keeps its contacts for many steps),
     // last colouring is this one.
@@ -789,7 +778,6 @@ void Simulation::propagate_support() {
         if (measure_impulses_) counters_.interval_impulses.wall[w.wall] += acc.push;
     }
     if (!support_ordered_) order_support();
-    support_ordered_ = false;
     for (std::size_t q = 0; q < support_order_.size(); ++q) {
         const auto& p = pairs_[support_order_[q].second];
         const bool i_lower = support_i_lower_[q];
@@ -839,44 +827,33 @@ void Simulation::remove_overlaps() {
     // the report's exchange never separated overlapping pairs
     const bool obstacles = boundary_.has_obstacles();
     if (obstacles) moved_.assign(s.size(), 0);
-    if (support_pending_ && !(c.model == CollisionModel::Crowe && colours_active_)) propagate_support();
     if (c.model == CollisionModel::Crowe) {
         if (colours_active_) {
             // a dense bed: colour by colour, as the velocity passes
+            std::vector<char> worker_moved(std::max(1, threads_), 0);
+            auto pass = [&](std::size_t begin, std::size_t end, int w) {
+                bool any = false;
+                for (std::size_t q = begin; q < end; ++q)
+                    any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
+                worker_moved[w] |= any;
+            };
+            auto any_moved = [&](int) {
+                const bool moved = std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
+                std::fill(worker_moved.begin(), worker_moved.end(), 0);
+                return moved;
+            };
             int passes = c.position_iterations;
             if (support_pending_) {
-                // the first pass on one worker, colour by colour, while the
-                // other runs the support pass
+                // the first pass on one worker (its colours one after the
+                // other are one range), the support pass on the other
                 bool moved = false;
-                parallel_ranges(2, threads_, [&](std::size_t begin, std::size_t end, int) {
-                    for (std::size_t task = begin; task < end; ++task) {
-                        if (task == 0) {
-                            propagate_support();
-                            continue;
-                        }
-                        for (std::int32_t q = 0; q < pair_colour_start_.back(); ++q)  // (colours active: not empty)
-                            moved |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
-                    }
-                }, 0);
+                side_by_side(threads_, [&] { propagate_support(); }, [&] {
+                    pass(0, std::size_t(pair_colour_start_.back()), 0);
+                    moved = any_moved(0);
+                });
                 passes = moved ? passes - 1 : 0;
             }
-            std::vector<char> worker_moved(std::max(1, threads_), 0);
-            if (passes > 0) {
-                parallel_passes(
-                    pair_colour_start_, threads_, passes,
-                    [&](std::size_t begin, std::size_t end, int w) {
-                        bool any = false;
-                        for (std::size_t q = begin; q < end; ++q)
-                            any |= overlap_pass_pair(std::size_t(pair_colour_order_[q]), obstacles);
-                        worker_moved[w] |= any;
-                    },
-                    [&](int) {
-                        const bool moved =
-                            std::find(worker_moved.begin(), worker_moved.end(), 1) != worker_moved.end();
-                        std::fill(worker_moved.begin(), worker_moved.end(), 0);
-                        return moved;
-                    });
-            }
+            if (passes > 0) parallel_passes(pair_colour_start_, threads_, passes, pass, any_moved);
         } else {
             for (int pass = 0; pass < c.position_iterations; ++pass) {
                 bool moved = false;

@@ -190,13 +190,17 @@ private:
     // Greedy colouring of the contacts (pairs, then walls, in order): the
     // first colour neither particle has yet. Sets colours_active_.
     void colour_contacts(std::size_t n_pairs, std::size_t n_walls);
+    // A step with this many contacts colours them (colour_contacts).
+    bool colouring_applies(std::size_t contacts) const {
+        return colouring_ && contacts >= colour_min_contacts_ && !boundary_.lees_edwards();
+    }
     bool overlap_pass_pair(std::size_t k, bool obstacles);
     void build_materials();
     void propagate_support();
     // support_order_ for this step's contacts and heights (propagate_support's
-    // order; support_ordered_ once found this step)
+    // order), and which of each pair is the lower
     void order_support();
-    bool support_ordered_ = false;
+    bool support_ordered_ = false;  // order_support ran this step, beside the colouring
     bool support_pending_ = false;  // resolve_velocities left the support pass to remove_overlaps
     std::vector<char> support_i_lower_;  // (support_order_) the pair's i is the lower particle
     void resolve_report_original_pairs();
