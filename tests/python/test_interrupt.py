@@ -78,7 +78,7 @@ def test_step_releases_the_gil():
     t.start()
     time.sleep(0.01)  # the counter is running
     begin = time.monotonic()
-    sim.step(3000)  # ~0.5 s
+    sim.step(3000)  # ~0.1 s (the silo still filling): 10 ticks need 0.01 s
     end = time.monotonic()
     done.set()
     t.join()
@@ -88,19 +88,27 @@ def test_step_releases_the_gil():
 
 
 def test_one_simulation_in_two_threads_is_refused():
+    """A second thread's step is refused while the first is inside one. The
+    first keeps stepping until told to stop, so the test does not depend on how
+    long a step takes (an early silo of few grains steps in microseconds)."""
     sim = pb.Simulation("silo")
-    errors = []
+    stop = threading.Event()
 
-    def step():
-        try:
-            sim.step(2000)
-        except RuntimeError as e:
-            errors.append(str(e))
+    def keep_stepping():
+        while not stop.is_set():
+            sim.step(200)
 
-    a, b = threading.Thread(target=step), threading.Thread(target=step)
+    a = threading.Thread(target=keep_stepping)
     a.start()
-    time.sleep(0.05)
-    b.start()
-    a.join()
-    b.join()
-    assert errors and "busy in another thread" in errors[0]
+    refused = None
+    try:
+        deadline = time.monotonic() + 10.0
+        while refused is None and time.monotonic() < deadline:
+            try:
+                sim.step(1)  # succeeds only if it fell between two of the other's calls
+            except RuntimeError as e:
+                refused = str(e)
+    finally:
+        stop.set()
+        a.join()
+    assert refused is not None and "busy in another thread" in refused, refused
