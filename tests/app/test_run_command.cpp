@@ -114,3 +114,27 @@ TEST_CASE("no subcommand without a display prints help and exits 2") {
     if (!std::getenv("DISPLAY")) CHECK(r.exit_code == 2);
     CHECK(r.out.find("run") != std::string::npos);
 }
+
+TEST_CASE("examples/silo-10000.toml runs: the widened silo fills at its inlet with the study's solver settings") {
+    // docs/performance.md times its 10 s; here 0.2 s (500 steps): the inlet
+    // owes 4000 of the 10 000 grains by then and places what its region has
+    // room for (about 3200), none has reached the outlet yet
+    const char* source = std::getenv("PARTICLEBOX_SOURCE_DIR");
+    REQUIRE(source != nullptr);
+    const auto dir = scratch_dir("silo10000");
+    const auto r = run_particlebox(
+        "run " + (fs::path(source) / "examples" / "silo-10000.toml").string() + " --tmax 0.2 --out " + dir.string());
+    REQUIRE(r.exit_code == 0);
+    const std::string summary = read_text(dir / "summary.json");
+    CHECK(summary.find("\"scene\": \"silo-10000\"") != std::string::npos);
+    CHECK(summary.find("\"steps\": 500,") != std::string::npos);  // dt = 4e-4 s
+    CHECK(summary.find("\"fast_steps\": 0,") != std::string::npos);
+    const std::string scene = read_text(dir / "scene.toml");
+    CHECK(scene.find("iterations = 5") != std::string::npos);
+    const int grains = count_lines(read_text(dir / "final_state.csv")) - 1;
+    CHECK(grains >= 3000);
+    CHECK(grains <= 4000);
+    CHECK(summary.find("\"inserted\": " + std::to_string(grains) + ",") != std::string::npos);
+    CHECK(summary.find("\"discharged\": 0,") != std::string::npos);
+    fs::remove_all(dir);
+}
