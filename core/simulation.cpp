@@ -535,11 +535,10 @@ void Simulation::resolve_velocities() {
     // runs beside the first overlap pass (positions): neither reads what the
     // other writes. Not with the energy budget or a measurement, which look
     // at the velocities or positions in between.
-    if (support_follows && changed) {
-        support_pending_ = support_ordered_ && colours_active_ && crowe_pairs && c.position_iterations > 0 &&
-                           !budget_ && !measure_impulses_;
-        if (!support_pending_) propagate_support();
-    }
+    const bool support_now = support_follows && changed;
+    support_pending_ = support_now && support_ordered_ && colours_active_ && crowe_pairs &&
+                       c.position_iterations > 0 && !budget_ && !measure_impulses_;
+    if (support_now && !support_pending_) propagate_support();
 
     for (char impact : pair_impact_) counters_.collisions += impact;
     for (char impact : wall_impact_) counters_.wall_hits += impact;
@@ -626,8 +625,10 @@ bool Simulation::coloured_velocity_passes(double rest_velocity, double velocity_
                                           int passes) {
     const std::size_t n_walls = walls_.size();
     std::vector<char> worker_changed(std::max(1, threads_), 0);
-    contact_pair_push_.resize(n_pairs);
-    contact_pair_tangential_.resize(n_pairs);
+    if constexpr (kMeasure) {  // (the pairs' impulses are kept for the tallies only)
+        contact_pair_push_.resize(n_pairs);
+        contact_pair_tangential_.resize(n_pairs);
+    }
     contact_push_.resize(n_walls);
     contact_work_.resize(n_walls);
     bool changed = false;  // by the last pass
@@ -638,7 +639,6 @@ bool Simulation::coloured_velocity_passes(double rest_velocity, double velocity_
             for (std::size_t q = begin; q < end; ++q) {
                 const auto k = std::size_t(colour_order_[q]);
                 if (k < n_pairs) {
-                    // (the impulses are kept for the tallies only)
                     double push, tangential;
                     any |= collide_pair_contact<kMaterials>(k, rest_velocity, velocity_tolerance,
                                                             kMeasure ? contact_pair_push_[k] : push,
@@ -757,7 +757,6 @@ void Simulation::order_support() {
 }
 
 void Simulation::propagate_support() {
-    support_pending_ = false;
     // Shock propagation (Guendelman, Bridson & Fedkiw 2003): Gauss-Seidel
     // passes carry the weight of a column down to the floor only slowly, and
     // the approach they leave would keep a bed jittering. One last pass, from

@@ -201,7 +201,7 @@ private:
     // order), and which of each pair is the lower
     void order_support();
     bool support_ordered_ = false;  // order_support ran this step, beside the colouring
-    bool support_pending_ = false;  // resolve_velocities left the support pass to remove_overlaps
+    bool support_pending_ = false;  // this step, resolve_velocities left the support pass to remove_overlaps
     std::vector<char> support_i_lower_;  // (support_order_) the pair's i is the lower particle
     void resolve_report_original_pairs();
     void remove_overlaps();

@@ -96,7 +96,10 @@ def test_one_simulation_in_two_threads_is_refused():
 
     def keep_stepping():
         while not stop.is_set():
-            sim.step(200)
+            try:
+                sim.step(200)
+            except RuntimeError:  # the main thread's step(1) was inside: go on
+                pass
 
     a = threading.Thread(target=keep_stepping)
     a.start()
