@@ -337,6 +337,16 @@ long grid_capacity(const BoxParams& box, double radius) {
     return g.max_cols * g.max_rows;
 }
 
+namespace {
+// The centre of site k of count along a periodic axis of length L: (k + 1/2)
+// L / count, as always; where (k + 1/2) L overflows (a 1e308 m box, found by
+// the fuzzer) the fraction is taken first.
+double periodic_site(long k, long count, double L) {
+    const double scaled = (double(k) + 0.5) * L;
+    return std::isfinite(scaled) ? scaled / double(count) : L * ((double(k) + 0.5) / double(count));
+}
+}  // namespace
+
 std::vector<Vec2> grid_positions(const BoxParams& box, long n, double radius) {
     const GridShape g = grid_shape(box, radius);
     const double W = box.width, H = box.height;
@@ -355,9 +365,9 @@ std::vector<Vec2> grid_positions(const BoxParams& box, long n, double radius) {
         double x, y;
         const double aw = W - 2.0 * g.margin, ah = H - 2.0 * g.margin;
         // the fraction first: aw * col overflows in a 1e308 m box (fuzzer)
-        if (box.periodic_x()) x = (col + 0.5) * W / cols;
+        if (box.periodic_x()) x = periodic_site(col, cols, W);
         else x = cols > 1 ? g.margin + aw * (col / double(cols - 1)) : 0.5 * W;
-        if (box.periodic_y()) y = (row + 0.5) * H / rows;
+        if (box.periodic_y()) y = periodic_site(row, rows, H);
         else y = rows > 1 ? g.margin + ah * (row / double(rows - 1)) : 0.5 * H;
         out.emplace_back(x, y);
     }
